@@ -1,0 +1,34 @@
+# Every target makes its own virtual environment in .venv from pyproject.toml.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+
+.PHONY: run test test-fast bench paper clean distclean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test,plot]"
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## run: the main job on the default config
+run: $(STAMP)
+	$(BIN)/blister pv-table
+
+## test: the whole test suite (what CI runs)
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+## bench: measured benchmarks, written to docs/benchmarks.md
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
+
+clean:
+	rm -rf runs/* .pytest_cache
+	touch runs/.gitkeep
+
+distclean: clean
+	rm -rf $(VENV) *.egg-info

@@ -1,0 +1,108 @@
+"""The ``blister`` command line: parse, call the library, write.
+
+Every user error ends in one line on stderr naming the field and the fix, and
+exit code 2; no traceback.
+"""
+import logging
+import sys
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .config import load_yaml
+from .errors import BlisterError, ConvergenceError, InputError
+
+log = logging.getLogger("blistercli")
+
+
+def _configure_logging(verbose, quiet):
+    level = logging.WARNING if quiet else (logging.DEBUG if verbose else logging.INFO)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    log.handlers[:] = [handler]
+    log.setLevel(level)
+    log.propagate = False
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="blister")
+@click.option("-v", "--verbose", is_flag=True, help="More log output.")
+@click.option("-q", "--quiet", is_flag=True, help="Only warnings and errors.")
+@click.pass_context
+def cli(ctx, verbose, quiet):
+    """Blistering of thermo-sensitive hydrogels: tables, phase diagram, ensembles."""
+    _configure_logging(verbose, quiet)
+    ctx.obj = {"quiet": quiet}
+
+
+def _float_list(ctx, param, value):
+    return [float(v) for v in value] if value else []
+
+
+@cli.command("pv-table")
+@click.option("--out", "out", type=click.Path(), default="runs/pv-table/pv-table.h5",
+              show_default=True, help="HDF5 file to write.")
+@click.option("--config", "config_path", type=click.Path(), help="YAML with nodes, v_max and cases.")
+@click.option("--R0-m", "R0_m", multiple=True, type=float, help="Defect radius [m] (repeatable).")
+@click.option("--H-m", "H_m", multiple=True, type=float, help="Skin thickness [m] (repeatable).")
+@click.option("--E-Pa", "E_Pa", multiple=True, type=float, help="Skin modulus [Pa] (repeatable).")
+@click.option("--rho-rel", multiple=True, type=float, help="rho/rho0 for E = 3 rho R T (repeatable).")
+@click.option("--T-K", "T_K", multiple=True, type=float, help="Temperature [K] (repeatable).")
+@click.option("--G0", "G0", multiple=True, type=float, help="Adhesion energy [J/m^2] (repeatable).")
+@click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
+@click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
+@click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs.")
+def pv_table(out, config_path, R0_m, H_m, E_Pa, rho_rel, T_K, G0, nodes, v_max, force):
+    """Write the P-V master curve (and dimensional cases) to HDF5."""
+    from itertools import product
+
+    from .pvtable import resolve_table_inputs, write_table
+
+    raw = load_yaml(config_path, "--config") if config_path else {}
+    if nodes is not None:
+        raw["nodes"] = nodes
+    if v_max is not None:
+        raw["v_max"] = v_max
+    if R0_m or H_m or E_Pa or rho_rel or T_K or G0:
+        from .constants import DEFECT_RADIUS, G0_PAPER, SKIN_THICKNESS
+        moduli = [{"E_Pa": e} for e in E_Pa] or [
+            {"rho_rel": r, "T_K": t} for r, t in product(rho_rel or [1.0], T_K or [320.0])]
+        cases = [dict(R0_m=r, H_m=h, G0_J_per_m2=g, **m) for r, h, g, m in product(
+            R0_m or [DEFECT_RADIUS], H_m or [SKIN_THICKNESS], G0 or [G0_PAPER], moduli)]
+        raw["cases"] = list(raw.get("cases") or []) + cases
+    inputs = resolve_table_inputs(raw)
+    path, cached = write_table(out, inputs, force=force)
+    click.echo(f"{path}{' (cached)' if cached else ''}")
+
+
+def main(argv=None):
+    """Console-script entry point: click in non-standalone mode, one-line errors."""
+    try:
+        cli.main(args=argv, prog_name="blister", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except click.exceptions.Abort:
+        click.echo("interrupted", err=True)
+        return 130
+    except click.UsageError as exc:
+        opt = ""
+        click.echo(f"error: {opt}{exc.format_message()} (see 'blister --help')", err=True)
+        return 2
+    except InputError as exc:
+        click.echo(f"error: {exc}", err=True)
+        return 2
+    except ConvergenceError as exc:
+        click.echo(f"error: numerical failure: {exc}", err=True)
+        return 3
+    except BlisterError as exc:
+        click.echo(f"error: {exc}", err=True)
+        return 2
+    except KeyboardInterrupt:
+        click.echo("interrupted", err=True)
+        return 130
+    return 0
+
+
+def entry():
+    sys.exit(main())

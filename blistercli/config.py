@@ -1,0 +1,141 @@
+"""Config loading and validation: every problem becomes one line naming the field.
+
+A small declarative schema (field -> :class:`Field`) rather than a validation
+library, so that messages say exactly which key, what range and what to do,
+and unknown keys are answered with the nearest valid name.
+"""
+import difflib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class Field:
+    kind: type                  # float, int, str, bool, list, dict
+    default: object = None      # None: required unless optional
+    low: float = None
+    high: float = None
+    choices: tuple = None
+    items: object = None        # Field for list items, or a schema dict for dict items
+    optional: bool = False
+    help: str = ""
+
+    def describe_range(self):
+        if self.choices:
+            return "one of " + ", ".join(map(str, self.choices))
+        if self.low is not None and self.high is not None:
+            return f"a number in [{self.low:g}, {self.high:g}]"
+        if self.low is not None:
+            return f"a number >= {self.low:g}"
+        return f"a {self.kind.__name__}"
+
+
+def load_yaml(path, field="config"):
+    """Read a YAML mapping; syntax errors are reported with their line."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except IsADirectoryError:
+        raise InputError(field, f"{path} is a directory", "give the path of a YAML file") from None
+    except OSError as exc:
+        raise InputError(field, f"cannot read {path}: {exc.strerror}", "check the path") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(field, f"{path} is not UTF-8 text (byte {exc.start})",
+                         "save the config as UTF-8") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise InputError(field, f"YAML syntax error{where}: {problem}",
+                         "fix the YAML syntax") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise InputError(field, f"top level must be a mapping of keys, got {type(data).__name__}",
+                         "write 'key: value' lines")
+    return data
+
+
+def _number(value, f, name):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(name, f"must be {f.describe_range()}, got {value!r}", "give a number")
+    value = float(value)
+    if not math.isfinite(value) and not (f.high == math.inf and value == math.inf):
+        raise InputError(name, f"must be finite, got {value}", f"give {f.describe_range()}")
+    if (f.low is not None and value < f.low) or (f.high is not None and value > f.high):
+        raise InputError(name, f"{value:g} is out of range", f"give {f.describe_range()}")
+    return value
+
+
+def check_value(value, f, name):
+    if f.kind is float:
+        return _number(value, f, name)
+    if f.kind is int:
+        if isinstance(value, bool) or not (isinstance(value, int) or
+                                           (isinstance(value, float) and value.is_integer())):
+            raise InputError(name, f"must be a whole number, got {value!r}",
+                             f"give {f.describe_range().replace('a number', 'an integer')}")
+        v = int(value)
+        _number(v, f, name)
+        return v
+    if f.kind is bool:
+        if not isinstance(value, bool):
+            raise InputError(name, f"must be true or false, got {value!r}", "write true or false")
+        return value
+    if f.kind is str:
+        if not isinstance(value, str):
+            raise InputError(name, f"must be text, got {value!r}", f"give {f.describe_range()}")
+        if f.choices and value not in f.choices:
+            near = difflib.get_close_matches(value, f.choices, n=1)
+            hint = f"did you mean {near[0]!r}?" if near else f"give {f.describe_range()}"
+            raise InputError(name, f"unknown value {value!r}", hint)
+        return value
+    if f.kind is list:
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and isinstance(f.items, Field):
+            value = [value]
+        if not isinstance(value, list):
+            raise InputError(name, f"must be a list, got {value!r}", "write [a, b, c]")
+        return [check_item(v, f.items, f"{name}[{i}]") for i, v in enumerate(value)]
+    if f.kind is dict:
+        return validate(value, f.items, name)
+    raise TypeError(f.kind)
+
+
+def check_item(value, items, name):
+    if isinstance(items, Field):
+        return check_value(value, items, name)
+    return validate(value, items, name)
+
+
+def validate(data, schema, where=""):
+    """Check ``data`` against ``schema``; return a dict with defaults filled in."""
+    prefix = f"{where}." if where else ""
+    if not isinstance(data, dict):
+        raise InputError(where or "config", f"must be a mapping, got {data!r}",
+                         "write 'key: value' entries")
+    out = {}
+    for key in data:
+        if key not in schema:
+            near = difflib.get_close_matches(str(key), list(schema), n=1, cutoff=0.5)
+            hint = f"did you mean {near[0]!r}?" if near else f"valid keys: {', '.join(schema)}"
+            raise InputError(f"{prefix}{key}", "unknown key", hint)
+    for key, f in schema.items():
+        name = f"{prefix}{key}"
+        if key in data and data[key] is not None:
+            out[key] = check_value(data[key], f, name)
+        elif f.default is not None:
+            out[key] = f.default
+        elif f.optional:
+            out[key] = None
+        else:
+            raise InputError(name, "is required", f"add '{key}:' ({f.describe_range()})")
+    return out

@@ -1,0 +1,13 @@
+"""Physical constants and the paper's reference values (SI units)."""
+
+GAS_CONSTANT = 8.314462618          # R [J/(mol K)]; k_B T -> R T when rho is in mol/m^3
+WATER_MOLAR_VOLUME = 1.8e-5         # v [m^3/mol] (NOTES note 5)
+RHO0 = 103.02                       # reference crosslink density rho0 [mol/m^3] (Sec. 2.1)
+SKIN_THICKNESS = 20e-6              # h [m] (Sec. 3.1)
+G0_PAPER = 0.05                     # critical energy release rate [J/m^2 = Pa m] (Sec. 3.1)
+DEFECT_RADIUS = 1e-3                # R0 [m], "around a millimeter" (Sec. 3.1)
+T_PREPARATION = 293.0               # swollen reference temperature [K] (Sec. 2.1; the text also says 298)
+
+# Documented validity ranges of the inputs (checked by the CLI and the config loader).
+T_RANGE_K = (273.15, 373.15)        # liquid water
+RHO_REL_RANGE = (0.01, 100.0)       # rho / rho0

@@ -1,0 +1,135 @@
+"""The dimensionless master P-V curve of the fixed-neck skin (NOTES note 4).
+
+Nothing in eqs. 2-4 carries a length, so p = P R/(mu H) is one function of
+v = V/R^3: one curve serves every defect radius R, shear modulus mu and
+thickness H. This module builds it once (by continuation with
+:mod:`blistercli.skin`), locates its pressure maximum by a solve, and
+evaluates it anywhere, also past the table:
+
+* below ``v[0]``: the small-deflection (Hencky) law p ~ v^3, matched at v[0];
+* above ``v[-1]``: the large-inflation law p ~ v^k with the local slope k at
+  v[-1] (k -> -1/3, a bubble whose pressure falls like a sphere's, 1/radius).
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+from scipy.optimize import brentq
+
+from . import skin
+from .errors import ConvergenceError
+
+V_MIN, V_KNEE, V_MAX = 1e-3, 8.0, 1000.0
+# Points per decade below and above V_KNEE: chosen so that a cubic spline
+# through (v, p) is within 1e-6 relative of the exact curve on [0.05, 8]
+# (tests/test_master.py measures it).
+POINTS_PER_DECADE = (90, 30)
+
+
+def default_volumes(v_min=V_MIN, v_knee=V_KNEE, v_max=V_MAX, per_decade=POINTS_PER_DECADE):
+    """Log-spaced volumes, denser below ``v_knee`` where the table must be exact."""
+    n1 = int(np.ceil(per_decade[0] * np.log10(v_knee / v_min))) + 1
+    lo = np.geomspace(v_min, v_knee, n1)
+    if v_max <= v_knee:
+        return lo[lo <= v_max]
+    n2 = int(np.ceil(per_decade[1] * np.log10(v_max / v_knee))) + 1
+    return np.concatenate([lo, np.geomspace(v_knee, v_max, n2)[1:]])
+
+
+@dataclass
+class MasterCurve:
+    """Fixed-neck P-V curve in dimensionless form (R = neck radius).
+
+    Attributes are arrays over the samples: ``v`` = V/R^3, ``p`` = P R/(mu H),
+    ``dp_dv`` (exact, from the branch tangent), ``g`` = G/(mu H),
+    ``pole_stretch``, ``neck_stretch``, ``neck_angle`` [rad]; ``p_max`` and
+    ``v_at_max`` locate the pressure maximum (by a solve, not from samples).
+    """
+
+    v: np.ndarray
+    p: np.ndarray
+    dp_dv: np.ndarray
+    g: np.ndarray
+    pole_stretch: np.ndarray
+    neck_stretch: np.ndarray
+    neck_angle: np.ndarray
+    p_max: float
+    v_at_max: float
+    nodes: int
+    _spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+    _g_spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+
+    def __post_init__(self):
+        lv = np.log(self.v)
+        # Hermite in (log v, log p) with exact slopes: the curve is smooth there
+        # (power laws at both ends), so few samples give high accuracy.
+        self._spline = CubicHermiteSpline(lv, np.log(self.p), self.dp_dv * self.v / self.p)
+        self._k_hi = float(self.dp_dv[-1] * self.v[-1] / self.p[-1])
+        gl = np.gradient(self.g, self.v)
+        self._g_spline = CubicHermiteSpline(self.v, self.g, gl)
+
+    def pressure(self, v):
+        """p = P R / (mu H) at v = V / R^3 (vectorised; extended past the table)."""
+        v = np.asarray(v, float)
+        lv = np.log(np.maximum(v, 1e-300))
+        out = np.exp(self._spline(np.clip(lv, np.log(self.v[0]), np.log(self.v[-1]))))
+        lo, hi = v < self.v[0], v > self.v[-1]
+        if np.any(lo):
+            out = np.where(lo, self.p[0] * (np.maximum(v, 0) / self.v[0]) ** 3, out)
+        if np.any(hi):
+            out = np.where(hi, self.p[-1] * (v / self.v[-1]) ** self._k_hi, out)
+        return out
+
+    def pressure_slope(self, v):
+        """dp/dv of :meth:`pressure` [-]."""
+        v = np.asarray(v, float)
+        lv = np.log(np.clip(v, self.v[0], self.v[-1]))
+        dlog = self._spline(lv, 1)
+        out = self.pressure(v) / np.maximum(v, 1e-300) * dlog
+        lo, hi = v < self.v[0], v > self.v[-1]
+        out = np.where(lo, 3.0 * self.p[0] * np.maximum(v, 0) ** 2 / self.v[0] ** 3, out)
+        out = np.where(hi, self._k_hi * self.pressure(v) / np.maximum(v, 1e-300), out)
+        return out
+
+    def energy_release_rate(self, v):
+        """g = G / (mu H) at v (interpolated; zero-clamped below the table)."""
+        v = np.asarray(v, float)
+        return np.where(v < self.v[0], self.g[0] * (np.maximum(v, 0) / self.v[0]) ** 4,
+                        self._g_spline(np.clip(v, self.v[0], self.v[-1])))
+
+
+def locate_maximum(states, grid, xtol=1e-13):
+    """(v, p) at dp/dv = 0 by Brent's method on the solver, bracketed by samples."""
+    slopes = np.array([s.dp_dv for s in states])
+    idx = np.nonzero((slopes[:-1] > 0) & (slopes[1:] <= 0))[0]
+    if idx.size == 0:
+        raise ConvergenceError("the P-V curve has no pressure maximum inside the table; "
+                               "raise v_max")
+    lo = states[idx[0]]
+    cache = {}
+
+    def slope(v):
+        guess = np.concatenate([lo.a, lo.b, lo.psi, [lo.p]]) + lo.dU_dv * (v - lo.v)
+        cache[v] = skin.solve_at_volume(v, grid, guess, tol=1e-13)
+        return cache[v].dp_dv
+
+    v_star = brentq(slope, states[idx[0]].v, states[idx[0] + 1].v, xtol=xtol, rtol=1e-14)
+    s = cache.get(v_star) or skin.solve_at_volume(v_star, grid, tol=1e-13)
+    return s.v, s.p
+
+
+def build_master_curve(volumes=None, nodes=skin.DEFAULT_NODES, tol=1e-11):
+    """Solve the fixed-neck skin along ``volumes`` and return a :class:`MasterCurve`."""
+    volumes = default_volumes() if volumes is None else np.asarray(volumes, float)
+    grid = skin.Grid.build(nodes)
+    states = skin.continuation(volumes, grid, tol)
+    v_max, p_max = locate_maximum(states, grid)
+    return MasterCurve(
+        v=volumes,
+        p=np.array([s.p for s in states]),
+        dp_dv=np.array([s.dp_dv for s in states]),
+        g=np.array([s.g for s in states]),
+        pole_stretch=np.array([s.pole_stretch for s in states]),
+        neck_stretch=np.array([s.neck_stretch for s in states]),
+        neck_angle=np.array([s.neck_angle for s in states]),
+        p_max=p_max, v_at_max=v_max, nodes=nodes)
