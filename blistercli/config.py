@@ -66,6 +66,12 @@ def load_yaml(path, field="config"):
 
 
 def _number(value, f, name):
+    # PyYAML (YAML 1.1) reads 1e-3 and 1.0e6 as text; accept what float() reads.
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(name, f"must be {f.describe_range()}, got {value!r}", "give a number")
     value = float(value)

@@ -217,6 +217,7 @@ def solve_at_volume(v, grid=None, guess=None, tol=1e-11, max_iter=30):
     grid = grid or Grid.build()
     U = small_deflection_guess(grid, v) if guess is None else np.array(guess, float)
     n = grid.n
+    prev = np.inf
     for _ in range(max_iter):
         res, jac = _residual_and_jacobian(grid, U, v)
         lu = lu_factor(jac, check_finite=False)
@@ -226,8 +227,11 @@ def solve_at_volume(v, grid=None, guess=None, tol=1e-11, max_iter=30):
         while np.any(U[:2 * n] + step * dU[:2 * n] <= 0.05) and step > 1e-4:
             step *= 0.5
         U = U + step * dU
-        if step == 1.0 and np.max(np.abs(dU)) < tol * max(1.0, np.max(np.abs(U))):
+        size, scale = np.max(np.abs(dU)), max(1.0, np.max(np.abs(U)))
+        # converged, or stalled at round-off (a tolerance below what doubles resolve)
+        if step == 1.0 and (size < tol * scale or (size < 1e-12 * scale and size > 0.5 * prev)):
             break
+        prev = size
     else:
         raise ConvergenceError(
             f"skin solver did not converge at v={v:.6g} after {max_iter} Newton "

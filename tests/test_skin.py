@@ -1,0 +1,78 @@
+"""Skin equilibrium: spectral convergence, a second method, the small-deflection limit."""
+import numpy as np
+import pytest
+
+from blistercli import energymin, skin
+from blistercli.errors import ConvergenceError
+from foppl import hencky_constant
+
+
+def _p(v, nodes, tol=1e-12):
+    grid = skin.Grid.build(nodes)
+    return skin.continuation(np.geomspace(1e-3, v, 40), grid, tol)[-1]
+
+
+def test_chebyshev_nodes_differentiate_and_integrate_polynomials():
+    x, D = skin.chebyshev_nodes(12)
+    np.testing.assert_allclose(D @ x**5, 5 * x**4, atol=1e-11)
+    w = skin.clenshaw_curtis_weights(12)
+    assert w @ x**6 == pytest.approx(1 / 7, rel=1e-13)
+
+
+@pytest.mark.parametrize("v", [0.3, 2.0, 50.0])
+def test_spectral_convergence_in_nodes(v):
+    """Error falls geometrically with N: log(error) against N has a negative slope."""
+    ref = _p(v, 80).p
+    nodes = [10, 14, 18, 22]
+    err = np.array([abs(_p(v, n).p / ref - 1) for n in nodes])
+    slope = np.polyfit(nodes, np.log(err), 1)[0]
+    assert slope < -0.5            # at least a factor e every 2 nodes
+    assert err[-1] < 1e-6
+
+
+@pytest.mark.parametrize("v", [0.3, 1.0, 4.0])
+def test_energy_minimisation_agrees_at_second_order(v):
+    """Energy minimisation at fixed volume (P = dE/dV) converges to the collocation solution."""
+    exact = _p(v, 40).p
+    elements = [16, 32, 64]
+    err = np.array([abs(energymin.minimise_at_volume(v, m)[0] / exact - 1) for m in elements])
+    order = np.polyfit(np.log(elements), np.log(err), 1)[0]
+    assert -2.3 < order < -1.7       # second-order method, observed
+    assert err[-1] < 5e-4
+    # Richardson extrapolation of the two finest meshes closes most of the gap
+    p32, p64 = (energymin.minimise_at_volume(v, m)[0] for m in (32, 64))
+    assert abs((4 * p64 - p32) / 3 / exact - 1) < err[-1] / 20
+
+
+def test_foppl_reference_reproduces_hencky():
+    # Hencky's constant for nu = 0.3 (0.653 after the classical correction; 0.662 in
+    # Timoshenko's approximate treatment): the reference solver is right to ~1.5 %.
+    assert hencky_constant(0.3) == pytest.approx(0.658, rel=0.015)
+
+
+def test_small_deflection_limit_is_hencky():
+    """w0/R -> K(1/2) (P R/(E H))^(1/3), with a correction that falls like v^2."""
+    K = hencky_constant(0.5)
+    grid = skin.Grid.build(40)
+    vs = np.array([1e-3, 1e-2, 3e-2])
+    dev = []
+    for s in skin.continuation(vs, grid):
+        _, z = s.profile()
+        dev.append(z[0] / (s.p / 3.0) ** (1 / 3) / K - 1)   # E = 3 mu
+    dev = np.abs(dev)
+    assert dev[0] < 1e-6
+    assert np.polyfit(np.log(vs), np.log(dev), 1)[0] == pytest.approx(2.0, abs=0.1)
+
+
+def test_volume_constraint_and_boundary_conditions_hold():
+    s = _p(5.0, 40)
+    assert skin.volume(s.grid, s.a, s.b, s.psi) == pytest.approx(5.0, rel=1e-12)
+    assert s.b[-1] == pytest.approx(1.0, abs=1e-12)
+    assert s.psi[0] == pytest.approx(0.0, abs=1e-12)
+    r, z = s.profile()
+    assert r[-1] == pytest.approx(1.0) and z[-1] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_non_convergence_is_reported():
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        skin.solve_at_volume(50.0, skin.Grid.build(20), max_iter=2)
