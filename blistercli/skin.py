@@ -63,9 +63,19 @@ def clenshaw_curtis_weights(n):
 
 @dataclass
 class Grid:
+    """Collocation nodes and the operators built from them once."""
+
     x: np.ndarray
     D: np.ndarray
     w: np.ndarray
+
+    def __post_init__(self):
+        n = self.x.size
+        self.xD = self.x[:, None] * self.D
+        self.volume_weights = np.pi * self.w * self.x**2
+        size = 3 * n + 1
+        k = np.arange(n)
+        self.diag = [[(i * n + k) * size + j * n + k for j in range(3)] for i in range(3)]
 
     @classmethod
     def build(cls, n=DEFAULT_NODES):
@@ -130,7 +140,7 @@ def volume(grid, a, b, psi):
 
 def _residual_and_jacobian(grid, U, v_target):
     n = grid.n
-    x, D, w = grid.x, grid.D, grid.w
+    x, D, xD, w = grid.x, grid.D, grid.xD, grid.w
     a, b, psi, p = U[:n], U[n:2 * n], U[2 * n:3 * n], U[-1]
     t_s, t_phi = nominal_tensions(a, b)
     dts_da, dts_db, dtp_da, dtp_db = tension_jacobian(a, b)
@@ -147,22 +157,27 @@ def _residual_and_jacobian(grid, U, v_target):
 
     jac = np.zeros((3 * n + 1, 3 * n + 1))
     A, B, P = slice(0, n), slice(n, 2 * n), slice(2 * n, 3 * n)
-    xD = x[:, None] * D
-    jac[A, A] = xD * dts_da + np.diag(dts_da - dtp_da * c)
-    jac[A, B] = xD * dts_db + np.diag(dts_db - dtp_db * c)
-    jac[A, P] = np.diag(t_phi * s)
-    jac[B, A] = -np.diag(c)
-    jac[B, B] = xD + np.eye(n)
-    jac[B, P] = np.diag(a * s)
-    jac[P, A] = np.diag(x * dts_da * dpsi + dtp_da * s - x * b * p)
-    jac[P, B] = np.diag(x * dts_db * dpsi + dtp_db * s - x * a * p)
-    jac[P, P] = xD * t_s[:, None] + np.diag(t_phi * c)
+    jac[A, A] = xD * dts_da
+    jac[A, B] = xD * dts_db
+    jac[B, B] = xD
+    jac[P, P] = xD * t_s[:, None]
+    diag = grid.diag            # flat indices of the diagonal of block (i, j)
+    flat = jac.reshape(-1)
+    flat[diag[0][0]] += dts_da - dtp_da * c
+    flat[diag[0][1]] += dts_db - dtp_db * c
+    flat[diag[0][2]] = t_phi * s
+    flat[diag[1][0]] = -c
+    flat[diag[1][1]] += 1.0
+    flat[diag[1][2]] = a * s
+    flat[diag[2][0]] = x * dts_da * dpsi + dtp_da * s - x * b * p
+    flat[diag[2][1]] = x * dts_db * dpsi + dtp_db * s - x * a * p
+    flat[diag[2][2]] += t_phi * c
     jac[P, -1] = -x * a * b
-    jac[-1, n - 1 + n] = 1.0
+    jac[-1, 2 * n - 1] = 1.0
 
     # Pole rows: the volume constraint takes the (redundant) tangential row,
     # regularity gives b(0) = a(0) and psi(0) = 0.
-    q = np.pi * w * x**2
+    q = grid.volume_weights
     res[0] = np.dot(q, b**2 * a * s) - v_target
     jac[0, :] = 0.0
     jac[0, A] = q * b**2 * s
@@ -228,8 +243,13 @@ def solve_at_volume(v, grid=None, guess=None, tol=1e-11, max_iter=30):
             step *= 0.5
         U = U + step * dU
         size, scale = np.max(np.abs(dU)), max(1.0, np.max(np.abs(U)))
-        # converged, or stalled at round-off (a tolerance below what doubles resolve)
-        if step == 1.0 and (size < tol * scale or (size < 1e-12 * scale and size > 0.5 * prev)):
+        # Converged; or stalled at round-off (a tolerance below what doubles
+        # resolve); or quadratically convergent with a next correction ~ size^2
+        # already below tol, which saves the confirming iteration.
+        if step == 1.0 and (size < tol * scale
+                            or (size < 1e-12 * scale and size > 0.5 * prev)
+                            or (size < 1e-7 * scale and size < 0.1 * prev
+                                and size**2 / prev < tol * scale)):
             break
         prev = size
     else:
