@@ -16,7 +16,7 @@ venv: $(STAMP)
 
 ## run: the main job on the default config
 run: $(STAMP)
-	$(BIN)/blister pv-table
+	$(BIN)/blister ensemble configs/default.yaml
 
 ## test: the whole test suite (what CI runs)
 test: $(STAMP)

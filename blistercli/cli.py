@@ -76,6 +76,35 @@ def pv_table(out, config_path, R0_m, H_m, E_Pa, rho_rel, T_K, G0, nodes, v_max, 
     click.echo(f"{path}{' (cached)' if cached else ''}")
 
 
+@cli.command("ensemble")
+@click.argument("config_path", metavar="CONFIG.yaml", type=click.Path())
+@click.option("--out", type=click.Path(), help="Output folder (default runs/<name>/).")
+@click.option("--n-jobs", type=int, help="Parallel workers (overrides n_jobs in the config).")
+@click.option("--force", is_flag=True, help="Replace results of a different config in the folder.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar, only warnings and errors.")
+@click.pass_context
+def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet):
+    """Run seeded lattice ensembles; write summary.csv and results.h5."""
+    from .ensemble import load_config, run_ensemble
+
+    if quiet:
+        _configure_logging(False, True)
+    quiet = quiet or ctx.obj["quiet"]
+    cfg = load_config(config_path)
+    folder = Path(out) if out else Path("runs") / cfg["name"]
+    try:
+        rows = run_ensemble(cfg, folder, n_jobs=n_jobs, force=force,
+                            progress=not quiet)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "
+                   f"run the same command again to resume", err=True)
+        raise SystemExit(130)
+    for row in rows:
+        log.info("%s: n = %.4g +- %.2g /mm^2", row["case"], row["density_mean_per_mm2"],
+                 row["density_std_per_mm2"])
+    click.echo(str(folder / "summary.csv"))
+
+
 def main(argv=None):
     """Console-script entry point: click in non-standalone mode, one-line errors."""
     try:
@@ -101,6 +130,8 @@ def main(argv=None):
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
         return 130
+    except SystemExit as exc:
+        return exc.code
     return 0
 
 

@@ -1,0 +1,365 @@
+"""Seeded lattice ensembles: cases x replicates, in parallel, resumable.
+
+A *case* is one (rho, T) pair (Darcy influx from the gel) or one alpha value
+(prescribed influx). Replicate k of case c draws its defect radii from
+``SeedSequence(seed, spawn_key=(c, k))``, so its numbers do not depend on how
+many workers run or in what order. Every finished replicate is written at
+once (atomically) to ``parts/``; a re-run computes only what is missing.
+"""
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import delamination, gel, io, lattice, pvtable
+from .config import Field, load_yaml, validate
+from .constants import (DEFECT_RADIUS, G0_PAPER, GAS_CONSTANT, RHO0, SKIN_THICKNESS,
+                        T_PREPARATION, T_RANGE_K)
+from .errors import InputError
+
+log = logging.getLogger("blistercli")
+
+LATTICE_SCHEMA = {
+    "sites": Field(int, default=20, low=2, high=400, help="N, for an N x N lattice"),
+    "spacing_m": Field(float, default=500e-6, low=1e-7, high=1.0, help="defect spacing l [m]"),
+    "diagonal": Field(str, default="paper", choices=("paper", "geometric"),
+                      help="diagonal neighbours at l (paper) or sqrt(2) l (geometric)"),
+    "defect_spread": Field(float, default=0.1, low=0.0, high=0.3, help="std of R/R0"),
+}
+SKIN_SCHEMA = {
+    "R0_m": Field(float, default=DEFECT_RADIUS, low=1e-7, high=0.1, help="mean defect radius [m]"),
+    "H_m": Field(float, default=SKIN_THICKNESS, low=1e-8, high=0.01, help="skin thickness [m]"),
+    "G0_J_per_m2": Field(float, default=G0_PAPER, low=0.0, high=float("inf"),
+                         help="adhesion energy [J/m^2]"),
+    "E_Pa": Field(float, optional=True, low=1.0, high=1e12,
+                  help="skin modulus [Pa]; default 3 rho R T of the case (Sec. 3.3)"),
+}
+GEL_SCHEMA = {
+    "chi_model": Field(str, default="cai-suo", choices=tuple(gel.CHI_MODELS)),
+    "elastic_prefactor": Field(str, default="flory", choices=tuple(gel.ELASTIC_PREFACTORS)),
+    "T_ref_K": Field(float, default=T_PREPARATION, low=T_RANGE_K[0], high=T_RANGE_K[1]),
+    "gel_volume_per_site_Vc": Field(float, default=1.0e3, low=1.0, high=1e12,
+                                    help="swollen gel volume feeding one site, in V_c"),
+    "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3,
+                       help="l / l_c of eq. 9; default l / V_c^(1/3)"),
+}
+INTEGRATOR_SCHEMA = {
+    "method": Field(str, default="backward-euler", choices=("backward-euler",)),
+    "rtol": Field(float, default=1e-3, low=1e-8, high=0.1),
+    "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6,
+                                       help="alpha cases stop at this injected volume per site"),
+    "stall_fraction": Field(float, default=1e-3, low=1e-9, high=0.5,
+                            help="rho-T cases stop when the gel influx falls below this fraction of its peak"),
+}
+ALPHA_REF_SCHEMA = {
+    "rho_rel": Field(float, default=1.0, low=0.01, high=100.0),
+    "T_K": Field(float, default=320.0, low=T_RANGE_K[0], high=T_RANGE_K[1]),
+}
+CASE_SCHEMA = {
+    "rho_rel": Field(float, low=0.01, high=100.0, help="rho / rho0"),
+    "T_K": Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], help="bath temperature [K]"),
+}
+SCHEMA = {
+    "name": Field(str, default="default"),
+    "seed": Field(int, default=12345, low=0, high=2**63 - 1),
+    "replicates": Field(int, default=20, low=1, high=100000),
+    "n_jobs": Field(int, default=1, low=-1, high=1024),
+    "lattice": Field(dict, default={}, items=LATTICE_SCHEMA),
+    "cases": Field(list, default=[], items=CASE_SCHEMA),
+    "alpha": Field(list, default=[], items=Field(float, low=1e-4, high=1e4)),
+    "alpha_reference": Field(dict, default={}, items=ALPHA_REF_SCHEMA),
+    "skin": Field(dict, default={}, items=SKIN_SCHEMA),
+    "gel": Field(dict, default={}, items=GEL_SCHEMA),
+    "integrator": Field(dict, default={}, items=INTEGRATOR_SCHEMA),
+}
+
+
+def resolve_config(raw):
+    """Validated config with every default filled in (what ``config.yaml`` records)."""
+    cfg = validate(raw, SCHEMA)
+    for key in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
+        cfg[key] = validate(cfg[key], SCHEMA[key].items, key)
+    if not cfg["cases"] and not cfg["alpha"]:
+        raise InputError("cases", "no cases and no alpha values", "add cases: [...] or alpha: [...]")
+    return cfg
+
+
+def load_config(path):
+    return resolve_config(load_yaml(path, "config"))
+
+
+@dataclass(frozen=True)
+class CaseSetup:
+    """Everything one case's replicates share (computed once per case)."""
+
+    label: str
+    kind: str               # "rho-T" or "alpha"
+    rho_rel: float
+    T_K: float
+    alpha: float
+    v_c: float              # critical V/R0^3 of the mean defect
+    p_c: float              # critical P R0/(mu H)
+    v_d: float
+    V_c_m3: float
+    P_c_Pa: float
+    k: float                # l / l_c
+    vc_over_vs: float
+    J_s: float
+    t_end: float
+
+
+def case_setups(cfg, curve):
+    sk, lat, g = cfg["skin"], cfg["lattice"], cfg["gel"]
+    out = []
+
+    def skin_scale(rho_rel, T):
+        E = sk["E_Pa"] if sk["E_Pa"] is not None else 3.0 * rho_rel * RHO0 * GAS_CONSTANT * T
+        mu = E / 3.0
+        g0 = sk["G0_J_per_m2"] / (mu * sk["H_m"])
+        v_d = delamination.onset_volume(curve, g0)
+        v_c, p_c = delamination.critical_point(curve, g0)
+        return v_c, p_c, v_d, v_c * sk["R0_m"] ** 3, p_c * mu * sk["H_m"] / sk["R0_m"]
+
+    for i, case in enumerate(cfg["cases"]):
+        v_c, p_c, v_d, V_c, P_c = skin_scale(case["rho_rel"], case["T_K"])
+        k = g["l_over_lc"] if g["l_over_lc"] is not None else lat["spacing_m"] / np.cbrt(V_c)
+        model = gel.chi_model(g["chi_model"])
+        J_s = gel.swelling_equilibrium(g["T_ref_K"], case["rho_rel"] * RHO0, model,
+                                       gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
+        out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case["rho_rel"], case["T_K"], np.nan,
+                             v_c, p_c, v_d, V_c, P_c, k, 1.0 / g["gel_volume_per_site_Vc"], J_s,
+                             np.inf))
+    ref = cfg["alpha_reference"]
+    v_c, p_c, v_d, V_c, P_c = skin_scale(ref["rho_rel"], ref["T_K"])
+    stop = cfg["integrator"]["stop_injected_per_site_Vc"]
+    for i, a in enumerate(cfg["alpha"]):
+        out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
+                             1.0, 0.0, np.nan, stop / a))
+    return out
+
+
+def gel_pressure_function(cfg, setup):
+    """p_G(V*) and its slope in units of the case's P_c (eq. 1 at J = J_s (1 - V*))."""
+    g = cfg["gel"]
+    model = gel.chi_model(g["chi_model"])
+    c = gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]]
+    rho, T, J_s, P_c = setup.rho_rel * RHO0, setup.T_K, setup.J_s, setup.P_c_Pa
+
+    def pg(V_star):
+        # Newton iterates may overshoot the dry state; keep J inside the domain
+        J = max(J_s * (1.0 - V_star), 1.0 + 1e-6)
+        h = min(1e-7 * J, 0.5 * (J - 1.0))
+        P = gel.gel_pressure(J, T, rho, model, c)
+        dP = (gel.gel_pressure(J + h, T, rho, model, c) - gel.gel_pressure(J - h, T, rho, model, c)) / (2 * h)
+        return float(P) / P_c, float(-dP * J_s) / P_c
+    return pg
+
+
+def can_inflate(cfg, setup, radii):
+    """False if no defect can pass its critical point (single-blister beta < 1 for all).
+
+    A site's pressure never exceeds the gel's, which falls as the gel gives
+    water; when site I reaches its critical volume r_I^3 V_c the gel has given
+    at least that, so it needs p_G(r_I^3 V_c / V_s) >= 1/r_I.
+    """
+    if setup.kind == "alpha":
+        return True
+    pg = gel_pressure_function(cfg, setup)
+    return any(pg(min(r**3 * setup.vc_over_vs, 1.0))[0] >= 1.0 / r for r in radii)
+
+
+def run_replicate(cfg, setup, curve, seed_seq):
+    """One replicate: a plain function of its inputs (no global state)."""
+    rng = np.random.default_rng(seed_seq)
+    lat = cfg["lattice"]
+    n_sites = lat["sites"] ** 2
+    radii = lattice.draw_radii(rng, n_sites, lat["defect_spread"])
+    base = {"radii": radii}
+    if not can_inflate(cfg, setup, radii):
+        return dict(base, v=np.zeros(n_sites), neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
+                    skipped=True, t=0.0, steps=0, given=0.0,
+                    history=np.zeros((1, 3)))
+    K = lattice.neighbour_matrix(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
+    model = lattice.SiteModel(curve, setup.v_c, setup.p_c, setup.v_d, radii)
+    if setup.kind == "alpha":
+        feed = lattice.Feed(alpha=setup.alpha)
+    else:
+        feed = lattice.Feed(k=setup.k, vc_over_vs=setup.vc_over_vs,
+                            gel_pressure=gel_pressure_function(cfg, setup))
+    it = cfg["integrator"]
+    res = lattice.integrate(model, K, feed, t_end=setup.t_end, rtol=it["rtol"],
+                            stall_fraction=it["stall_fraction"])
+    h = res.history
+    if setup.kind == "alpha":
+        v_star = h["injected"] / (n_sites * it["stop_injected_per_site_Vc"])
+    else:
+        v_star = h["V_star"]
+    return dict(base, v=res.v, neck=res.neck, inflated=res.v > model.critical_volume(),
+                skipped=False, t=res.t, steps=res.steps, given=res.given,
+                history=np.column_stack([h["t"], v_star, h["n_inflated"]]))
+
+
+# --------------------------------------------------------------------------- runner
+
+def seed_for(cfg, case_index, replicate):
+    """Independent stream for (case, replicate), whatever the worker layout."""
+    return np.random.SeedSequence(cfg["seed"], spawn_key=(case_index, replicate))
+
+
+def _part_path(folder, setup, rep):
+    return Path(folder) / "parts" / f"{setup.label}_r{rep:05d}.npz"
+
+
+def _save_part(path, result, cfg_hash):
+    with io.atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, config_hash=cfg_hash, **{k: np.asarray(v) for k, v in result.items()})
+
+
+def _load_part(path, cfg_hash):
+    try:
+        with np.load(path) as z:
+            if str(z["config_hash"]) != cfg_hash:
+                return None
+            return {k: z[k] for k in z.files if k != "config_hash"}
+    except (OSError, ValueError, KeyError, EOFError):
+        return None          # unreadable part: recompute it
+
+
+def _task(cfg, setup, curve, case_index, rep, path, cfg_hash):
+    result = run_replicate(cfg, setup, curve, seed_for(cfg, case_index, rep))
+    _save_part(path, result, cfg_hash)
+    return case_index, rep
+
+
+def prepare_folder(folder, cfg, force=False):
+    """Create ``folder``; refuse one that holds a different config unless ``force``."""
+    import shutil
+
+    import yaml
+    folder = Path(folder)
+    io.check_writable(folder / "config.yaml", "--out")
+    cfg_hash = io.config_hash(cfg)
+    existing = folder / "config.yaml"
+    if existing.exists():
+        try:
+            old = yaml.safe_load(existing.read_text())
+        except (yaml.YAMLError, OSError, UnicodeDecodeError):
+            old = None
+        if old != cfg:
+            if not force:
+                raise InputError("--out", f"{folder} holds results of a different config",
+                                 "choose another name/--out, or pass --force to replace them")
+            shutil.rmtree(folder / "parts", ignore_errors=True)
+    (folder / "parts").mkdir(parents=True, exist_ok=True)
+    io.write_text_atomic(folder / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
+    return cfg_hash
+
+
+def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None):
+    """Run every missing replicate, then write results.h5 and summary.csv.
+
+    Returns the list of per-case summary rows.
+    """
+    from joblib import Parallel, delayed
+
+    folder = Path(folder)
+    cfg_hash = prepare_folder(folder, cfg, force)
+    curve = curve or pvtable.load_or_build_master()
+    setups = case_setups(cfg, curve)
+    todo = [(c, r) for c, s in enumerate(setups) for r in range(cfg["replicates"])
+            if _load_part(_part_path(folder, s, r), cfg_hash) is None]
+    total = len(setups) * cfg["replicates"]
+    log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
+             total - len(todo))
+    n_jobs = cfg["n_jobs"] if n_jobs is None else n_jobs
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+        bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
+    try:
+        jobs = (delayed(_task)(cfg, setups[c], curve, c, r, _part_path(folder, setups[c], r), cfg_hash)
+                for c, r in todo)
+        if n_jobs == 1 or len(todo) <= 1:
+            for job in jobs:
+                job[0](*job[1], **job[2])
+                if bar:
+                    bar.update()
+        else:
+            try:
+                runner = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
+            except ValueError:          # older joblib
+                runner = Parallel(n_jobs=n_jobs, return_as="generator")
+            for _ in runner(jobs):
+                if bar:
+                    bar.update()
+    finally:
+        if bar:
+            bar.close()
+    return write_outputs(cfg, folder, setups, cfg_hash)
+
+
+def summarise(cfg, setup, parts):
+    lat = cfg["lattice"]
+    area_mm2 = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
+    counts = np.array([p["inflated"].sum() for p in parts], float)
+    dens = counts / area_mm2
+    vols = np.concatenate([p["v"][p["inflated"]] for p in parts]) * setup.V_c_m3 * 1e9
+    return {
+        "case": setup.label,
+        "rho_rel": setup.rho_rel if setup.kind == "rho-T" else None,
+        "T_K": setup.T_K if setup.kind == "rho-T" else None,
+        "alpha": setup.alpha if setup.kind == "alpha" else None,
+        "replicates": len(parts),
+        "density_mean_per_mm2": float(dens.mean()),
+        "density_std_per_mm2": float(dens.std(ddof=1)) if len(parts) > 1 else 0.0,
+        "mean_volume_mm3": float(vols.mean()) if vols.size else None,
+        "inflated_fraction": float(counts.mean() / lat["sites"] ** 2),
+        "skipped_replicates": int(sum(bool(p["skipped"]) for p in parts)),
+    }
+
+
+SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
+                   "density_std_per_mm2", "mean_volume_mm3", "inflated_fraction",
+                   "skipped_replicates"]
+
+
+def write_outputs(cfg, folder, setups, cfg_hash):
+    import h5py  # noqa: F401  (atomic_h5 uses it)
+    rows = []
+    with io.atomic_h5(folder / "results.h5", cfg, "ensemble") as f:
+        f.attrs["config_hash"] = cfg_hash
+        f.attrs["seed"] = cfg["seed"]
+        for c, s in enumerate(setups):
+            parts = [_load_part(_part_path(folder, s, r), cfg_hash) for r in range(cfg["replicates"])]
+            if any(p is None for p in parts):
+                raise RuntimeError(f"replicate of {s.label} missing after the run")
+            g = f.create_group(f"cases/{s.label}")
+            for key in ("kind",):
+                g.attrs[key] = s.kind
+            for key in ("rho_rel", "T_K", "alpha", "V_c_m3", "P_c_Pa", "v_c", "p_c", "k", "J_s"):
+                g.attrs[key] = getattr(s, key)
+            row = summarise(cfg, s, parts)
+            for key, value in row.items():
+                g.attrs[f"summary_{key}"] = np.nan if value is None else value
+            rows.append(row)
+            for r, p in enumerate(parts):
+                rg = g.create_group(f"replicates/{r:05d}")
+                rg.attrs["seed_spawn_key"] = (c, r)
+                rg.attrs["skipped"] = bool(p["skipped"])
+                rg.attrs["steps"] = int(p["steps"])
+                io.add_dataset(rg, "volume", p["v"] * s.V_c_m3, "m^3", "final blister volumes")
+                io.add_dataset(rg, "defect_radius", p["radii"] * cfg["skin"]["R0_m"], "m", "defect radii")
+                io.add_dataset(rg, "neck_radius", p["neck"] * p["radii"] * cfg["skin"]["R0_m"], "m",
+                               "final neck radii")
+                io.add_dataset(rg, "inflated", p["inflated"].astype(float), "1",
+                               "1 where the site is past its own critical volume")
+                io.add_dataset(rg, "history", p["history"], "tau, 1, 1",
+                               "columns: time [l V_c/(kappa P_c)], V*, number inflated")
+    lines = [",".join(SUMMARY_COLUMNS)]
+    for row in rows:
+        lines.append(",".join("" if row[k] is None else (f"{row[k]:.10g}" if isinstance(row[k], float)
+                                                          else str(row[k])) for k in SUMMARY_COLUMNS))
+    io.write_text_atomic(folder / "summary.csv", "\n".join(lines) + "\n")
+    return rows

@@ -1,0 +1,271 @@
+"""N x N periodic lattice of interacting blisters (eqs. 7-11, Figs. 7-9).
+
+Units (so that eq. 8's alpha is the only rate parameter): volumes in the mean
+defect's critical volume V_c = v_c R0^3, pressures in its critical pressure
+P_c (the peak of the curve actually used, NOTES note 11), time in
+tau = l V_c / (kappa P_c). Then eq. 7 reads
+
+    dv_I/dt = sum_J w_IJ (p_J - p_I) + q_I
+
+with w_IJ = 1 for the 4 edge neighbours and w_diag for the 4 diagonal ones
+(1 as in the paper, or 1/sqrt(2) for the geometric distance sqrt(2) l), and
+q_I = alpha (prescribed influx, eq. 8) or q_I = (l/l_c)(p_G(V*) - p_I) (Darcy
+influx from the gel, eq. 9). Site I has radius r_I R0 and its own neck ratio
+n_I (irreversible, NOTES note 9); its pressure is the master curve scaled by
+its radius: p_I = p_master(v_I v_c / (r_I n_I)^3) / (r_I n_I p_c).
+
+The kernels touch no global state: the radii come in, the random generator
+stays with the caller.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from .errors import ConvergenceError
+
+SQRT2 = np.sqrt(2.0)
+
+
+def neighbour_matrix(n_side, diagonal_weight=1.0):
+    """Sparse symmetric weighted Laplacian K, (K p)_I = sum_J w_IJ (p_J - p_I).
+
+    Periodic N x N lattice, 8 neighbours. Rows sum to zero, so the network
+    conserves water exactly. For N = 2 a neighbour appears twice across the
+    periodic boundary; the weights then add up, as the two paths do.
+    """
+    idx = np.arange(n_side * n_side).reshape(n_side, n_side)
+    rows, cols, vals = [], [], []
+    for di, dj, w in ((0, 1, 1.0), (1, 0, 1.0), (0, -1, 1.0), (-1, 0, 1.0),
+                      (1, 1, diagonal_weight), (1, -1, diagonal_weight),
+                      (-1, 1, diagonal_weight), (-1, -1, diagonal_weight)):
+        rows.append(idx.ravel())
+        cols.append(np.roll(np.roll(idx, -di, 0), -dj, 1).ravel())
+        vals.append(np.full(idx.size, w))
+    rows, cols, vals = map(np.concatenate, (rows, cols, vals))
+    K = sp.csr_matrix((vals, (rows, cols)), shape=(idx.size, idx.size))
+    K = K - sp.diags(np.asarray(K.sum(axis=1)).ravel())
+    return K.tocsc()
+
+
+def draw_radii(rng, n_sites, spread):
+    """Defect radii r = R/R0 ~ Normal(1, spread), truncated to stay positive.
+
+    Truncation by redrawing: values below 0.05 are drawn again, so the
+    distribution is the normal conditioned on r > 0.05.
+    """
+    r = 1.0 + spread * rng.standard_normal(n_sites)
+    bad = r < 0.05
+    while np.any(bad):
+        r[bad] = 1.0 + spread * rng.standard_normal(int(bad.sum()))
+        bad = r < 0.05
+    return r
+
+
+@dataclass
+class SiteModel:
+    """Per-site pressure from the master curve (vectorised over sites)."""
+
+    curve: object          # MasterCurve
+    v_c: float             # critical V/R0^3 of the mean defect
+    p_c: float             # critical P R0/(mu H) of the mean defect
+    v_d: float             # delamination onset V/R^3 (inf: none)
+    radii: np.ndarray      # r_I = R_I / R0
+
+    def __post_init__(self):
+        self.r3 = self.radii**3
+
+    def pressure(self, v, neck):
+        """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``."""
+        v = np.maximum(v, 0.0)
+        v0 = v * self.v_c / self.r3                       # V / R_I^3
+        grown = np.cbrt(v0 / self.v_d) if np.isfinite(self.v_d) else np.ones_like(v0)
+        n = np.maximum(neck, grown)
+        arg = v0 / n**3
+        scale = 1.0 / (self.radii * n * self.p_c)
+        p = self.curve.pressure(arg) * scale
+        slope = self.curve.pressure_slope(arg) * scale * self.v_c / (self.r3 * n**3)
+        growing = grown > neck
+        # while the neck grows, V/R^3 = v_d is frozen: p ~ v^(-1/3)
+        slope = np.where(growing, -p / (3.0 * np.maximum(v, 1e-300)), slope)
+        return p, slope, n
+
+    def critical_volume(self):
+        """Each site's own critical volume [V_c]: v_c r_I^3."""
+        return self.r3
+
+
+@dataclass
+class Feed:
+    """How the gel feeds the sites.
+
+    ``alpha`` set: q_I = alpha. Otherwise Darcy (eq. 9): q_I = k (p_G(V*) - p_I),
+    k = l/l_c, V* = sum(v) * vc_over_vs, with ``gel_pressure(V*)`` returning
+    (p_G, dp_G/dV*) in units of P_c.
+    """
+
+    alpha: float = None
+    k: float = 1.0
+    vc_over_vs: float = 0.0
+    gel_pressure: object = None
+
+    def influx(self, v, p, dp):
+        """(q, dq/dv diagonal, rank-one coefficient s: dq_I/dv_J += s for all J)."""
+        if self.alpha is not None:
+            return np.full_like(v, self.alpha), np.zeros_like(v), 0.0
+        V_star = v.sum() * self.vc_over_vs
+        pg, dpg = self.gel_pressure(V_star)
+        return self.k * (pg - p), -self.k * dp, self.k * dpg * self.vc_over_vs
+
+    def reduced_volume(self, v):
+        return v.sum() * self.vc_over_vs
+
+
+@dataclass
+class Result:
+    v: np.ndarray                 # final volumes [V_c]
+    neck: np.ndarray              # final neck ratios R/R0
+    t: float                      # final time [tau]
+    steps: int
+    rejected: int
+    newton_iterations: int
+    factorisations: int
+    given: float                  # total water the gel gave [V_c]
+    history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected
+
+
+class _Jacobian:
+    """I - dt (K diag(dp) + diag(dq)) assembled straight into K's sparsity pattern."""
+
+    def __init__(self, K):
+        self.K = K.tocsc()
+        self.K.sort_indices()
+        counts = np.diff(self.K.indptr)
+        self.col = np.repeat(np.arange(K.shape[0]), counts)      # column of each entry
+        self.diag = np.nonzero(self.K.indices == self.col)[0]      # positions of K_ii
+        assert self.diag.size == K.shape[0], "K must store its diagonal"
+        self.lu = None
+        self.dt = None
+
+    def factor(self, dt, dp, dq):
+        data = -dt * self.K.data * dp[self.col]
+        data[self.diag] += 1.0 - dt * dq
+        J = sp.csc_matrix((data, self.K.indices, self.K.indptr), shape=self.K.shape)
+        self.lu = splu(J, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+        self.dt = dt
+        return self.lu
+
+
+def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=1e-6, dt0=None,
+              stall_fraction=1e-3, max_steps=200000, newton_tol=1e-9,
+              fixed_dt=None, v0=None, record_every=1):
+    """Backward Euler with a chord-Newton iteration on the sparse Jacobian.
+
+    The factorisation is kept across iterations and steps while Newton
+    contracts fast (rate < 0.3) and the step has not changed by more than
+    30 %; otherwise it is rebuilt. The local error of a step is estimated as
+    dt/2 |f(v_new) - f(v_old)| (the first-order term of backward Euler) and
+    held below rtol |v| + atol; ``fixed_dt`` turns adaptivity off (stability
+    tests). A step whose Newton iteration fails is cut and retried, never
+    accepted; with a fixed step it raises.
+
+    Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
+    below ``stall_fraction`` of its peak: the gel no longer drives flow.
+    """
+    n = K.shape[0]
+    v = np.zeros(n) if v0 is None else np.array(v0, float)
+    neck = np.ones(n)
+    crit = model.critical_volume()
+    jac = _Jacobian(K)
+
+    def rhs(v, neck):
+        p, dp, grown = model.pressure(v, neck)
+        q, dq, s = feed.influx(v, p, dp)
+        return K @ p + q, p, dp, dq, s, grown
+
+    f_old, *_ = rhs(v, neck)
+    scale_q = max(np.max(np.abs(f_old)), 1e-12)
+    dt = fixed_dt or dt0 or min(0.1 / scale_q, t_end)
+    t, steps, rejected, newton_total, factorisations, given = 0.0, 0, 0, 0, 0, 0.0
+    peak_flow = 0.0
+    hist = {"t": [0.0], "V_star": [0.0], "n_inflated": [0], "injected": [0.0]}
+
+    while t < t_end * (1 - 1e-12) and steps < max_steps:
+        dt = min(dt, t_end - t)
+        v_new = np.maximum(v + dt * f_old, 0.0)
+        ok, prev = False, np.inf
+        for it in range(30):
+            f, p, dp, dq, s, grown = rhs(v_new, neck)
+            F = v_new - v - dt * f
+            stale = jac.lu is None or abs(dt / jac.dt - 1.0) > 0.3
+            if stale or it == 8:
+                try:
+                    jac.factor(dt, dp, dq)
+                    factorisations += 1
+                except RuntimeError:      # singular: the step is too long
+                    break
+            dv = -jac.lu.solve(F)
+            if s != 0.0:                  # rank-one gel coupling, Sherman-Morrison
+                u = jac.lu.solve(np.full(n, -jac.dt * s))
+                dv -= u * dv.sum() / (1.0 + u.sum())
+            v_new = v_new + dv
+            newton_total += 1
+            size = np.max(np.abs(dv))
+            if not np.isfinite(size):
+                break
+            if size <= newton_tol * (1.0 + np.max(np.abs(v_new))):
+                ok = True
+                break
+            if size > 0.3 * prev:         # slow contraction: refresh the Jacobian
+                try:
+                    jac.factor(dt, *rhs(v_new, neck)[2:4])
+                    factorisations += 1
+                except RuntimeError:
+                    break
+            prev = size
+        if ok and np.min(v_new) < -1e-9 * (1.0 + np.max(v_new)):
+            ok = False                    # a negative volume: step too long
+        if not ok:
+            if fixed_dt:
+                raise ConvergenceError(f"backward Euler: Newton failed at t={t:.4g} with the "
+                                       f"fixed step {fixed_dt:g}; use an adaptive step")
+            rejected += 1
+            dt *= 0.25
+            jac.lu = None
+            if dt < 1e-14 * max(t, 1.0):
+                raise ConvergenceError(f"backward Euler: step size underflow at t={t:.6g}")
+            continue
+        v_new = np.maximum(v_new, 0.0)
+        f_new, p, dp, dq, s, grown = rhs(v_new, neck)
+        if not fixed_dt:
+            err = 0.5 * dt * np.max(np.abs(f_new - f_old) / (rtol * np.abs(v_new) + atol))
+            if err > 1.0:
+                rejected += 1
+                dt *= max(0.2, 0.9 / np.sqrt(err))
+                continue
+            factor = min(5.0, max(0.2, 0.9 / np.sqrt(max(err, 1e-10))))
+        q_total = float(np.sum(f_new - K @ p))  # what the gel gives now
+        given += dt * q_total
+        t += dt
+        steps += 1
+        v, f_old = v_new, f_new
+        neck = grown
+        if steps % record_every == 0:
+            hist["t"].append(t)
+            hist["V_star"].append(feed.reduced_volume(v) if feed.alpha is None else np.nan)
+            hist["n_inflated"].append(int(np.sum(v > crit)))
+            hist["injected"].append(float(v.sum()))
+        if feed.alpha is None:
+            peak_flow = max(peak_flow, abs(q_total))
+            if abs(q_total) < stall_fraction * peak_flow:
+                break
+        if not fixed_dt:
+            dt *= factor
+    else:
+        if steps >= max_steps:
+            raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
+                                   f"(t={t:.4g} of {t_end:.4g})")
+    return Result(v, neck, t, steps, rejected, newton_total, factorisations, given,
+                  {k: np.asarray(x) for k, x in hist.items()})

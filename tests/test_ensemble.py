@@ -1,0 +1,105 @@
+"""Ensembles through the real console script: reproducible, resumable, careful with folders."""
+import csv
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from blistercli import ensemble
+from clihelp import assert_one_line_error, run
+
+SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6},
+         "alpha": [0.5, 4.0], "integrator": {"stop_injected_per_site_Vc": 8.0}}
+
+
+def _write(tmp_path, cfg, name="c.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(cfg))
+    return p
+
+
+def _summary(folder):
+    with open(folder / "summary.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_same_numbers_with_one_or_two_workers(tmp_path):
+    cfg = _write(tmp_path, SMALL)
+    run("ensemble", cfg, "--out", tmp_path / "a", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
+    run("ensemble", cfg, "--out", tmp_path / "b", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
+    assert _summary(tmp_path / "a") == _summary(tmp_path / "b")
+    with h5py.File(tmp_path / "a/results.h5") as fa, h5py.File(tmp_path / "b/results.h5") as fb:
+        for case in fa["cases"]:
+            for rep in fa[f"cases/{case}/replicates"]:
+                a = fa[f"cases/{case}/replicates/{rep}/volume"][()]
+                assert np.array_equal(a, fb[f"cases/{case}/replicates/{rep}/volume"][()])
+        assert fa.attrs["config_hash"] and fa.attrs["seed"] == 7 and fa.attrs["package_version"]
+    rows = _summary(tmp_path / "a")
+    assert {"case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
+            "density_std_per_mm2", "mean_volume_mm3"} <= set(rows[0])
+    lo, hi = (float(r["density_mean_per_mm2"]) for r in rows)
+    assert hi > lo
+    assert float(rows[1]["mean_volume_mm3"]) < float(rows[0]["mean_volume_mm3"])
+
+
+def test_resume_recomputes_only_what_is_missing(tmp_path):
+    cfg = _write(tmp_path, SMALL)
+    out = tmp_path / "r"
+    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    before = _summary(out)
+    parts = sorted((out / "parts").glob("*.npz"))
+    kept = {p: p.stat().st_mtime_ns for p in parts[::2]}
+    for p in parts[1::2]:
+        p.unlink()
+    proc = run("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    assert f"{len(parts) - len(kept)} of {len(parts)} replicates to run" in proc.stderr
+    assert all(p.stat().st_mtime_ns == m for p, m in kept.items())
+    assert _summary(out) == before
+
+
+def test_a_folder_with_another_config_is_refused(tmp_path):
+    out = tmp_path / "o"
+    run("ensemble", _write(tmp_path, SMALL), "--out", out, "-q", cwd=tmp_path, check=True)
+    other = dict(SMALL, seed=8)
+    proc = run("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, cwd=tmp_path)
+    assert_one_line_error(proc, "--out", "--force")
+    run("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, "--force", "-q",
+        cwd=tmp_path, check=True)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("seed: 1\nalpha: [1]\nreplicate: 3\n", ["replicate", "replicates"]),
+    ("alpha: [1]\nlattice: {sites: 1}\n", ["lattice.sites", "[2, 400]"]),
+    ("alpha: [1]\nlattice: {sites: 2.5}\n", ["lattice.sites", "whole number"]),
+    ("alpha: [0]\n", ["alpha[0]"]),
+    ("alpha: [1\n", ["line"]),
+    ("cases: [{rho_rel: 1.0}]\n", ["cases[0].T_K", "required"]),
+    ("seed: 1\n", ["cases"]),
+])
+def test_bad_config_is_one_line_exit_2(tmp_path, text, words):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(text)
+    proc = run("ensemble", cfg, "--out", tmp_path / "o", cwd=tmp_path)
+    assert_one_line_error(proc, *words)
+    assert not (tmp_path / "o" / "results.h5").exists()
+
+
+def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
+    cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+                                   "lattice": {"sites": 4},
+                                   "skin": {"E_Pa": 1e11, "G0_J_per_m2": float("inf")}})  # stiff, never peels
+    (setup,) = ensemble.case_setups(cfg, curve)
+    out = ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(1))
+    assert out["skipped"] and out["inflated"].sum() == 0 and out["steps"] == 0
+
+
+def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
+    cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+                                   "lattice": {"sites": 5}, "gel": {"gel_volume_per_site_Vc": 50.0}})
+    (setup,) = ensemble.case_setups(cfg, curve)
+    out = ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(2))
+    assert not out["skipped"]
+    assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9)
+    # the gel is close to its hot equilibrium when it stops driving flow
+    assert out["history"][-1, 1] == pytest.approx(0.978, abs=0.01)

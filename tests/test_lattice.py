@@ -1,0 +1,85 @@
+"""Lattice kernel: network symmetry, conservation, stability of backward Euler."""
+import numpy as np
+import pytest
+
+from blistercli import delamination, lattice
+from blistercli.errors import ConvergenceError
+
+
+@pytest.fixture(scope="module")
+def site_setup(curve):
+    g0 = 0.0091
+    v_d = delamination.onset_volume(curve, g0)
+    v_c, p_c = delamination.critical_point(curve, g0)
+    return curve, v_c, p_c, v_d
+
+
+def _model(site_setup, n_side, spread=0.1, seed=0):
+    curve, v_c, p_c, v_d = site_setup
+    r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, spread)
+    return lattice.SiteModel(curve, v_c, p_c, v_d, r)
+
+
+@pytest.mark.parametrize("n_side, w", [(2, 1.0), (5, 1.0), (6, 1 / np.sqrt(2))])
+def test_network_is_symmetric_and_conservative(n_side, w):
+    K = lattice.neighbour_matrix(n_side, w)
+    assert abs(K - K.T).max() == 0
+    np.testing.assert_allclose(np.asarray(K.sum(axis=0)).ravel(), 0, atol=1e-14)
+    assert K.diagonal() == pytest.approx(np.full(n_side**2, -(4 + 4 * w)))
+
+
+def test_radii_are_positive_with_the_requested_spread():
+    r = lattice.draw_radii(np.random.default_rng(3), 20000, 0.1)
+    assert r.min() > 0 and r.mean() == pytest.approx(1.0, abs=0.005)
+    assert r.std() == pytest.approx(0.1, rel=0.03)
+    assert np.all(lattice.draw_radii(np.random.default_rng(3), 50, 0.0) == 1.0)
+
+
+def test_unit_critical_point_of_the_mean_defect(site_setup):
+    model = _model(site_setup, 1, spread=0.0)
+    p, dp, _ = model.pressure(np.array([1.0]), np.ones(1))
+    assert p[0] == pytest.approx(1.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("alpha", [0.3, 3.0])
+def test_water_is_conserved_to_round_off(site_setup, alpha):
+    model = _model(site_setup, 8)
+    K = lattice.neighbour_matrix(8)
+    res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=10 / alpha)
+    total = 64 * 10.0
+    assert res.v.sum() == pytest.approx(total, rel=1e-12)
+    assert res.given == pytest.approx(total, rel=1e-12)
+    assert np.all(res.v >= 0) and np.all(np.diff(res.history["injected"]) > 0)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 0.1, 10.0])
+def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
+    """Fixed steps up to ~1000x the explicit limit: no blow-up, no negative volume."""
+    model = _model(site_setup, 6)
+    K = lattice.neighbour_matrix(6)
+    t_end = 2.0
+    try:
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt)
+    except ConvergenceError as exc:        # allowed only as a clear failure, never silent
+        assert "fixed step" in str(exc)
+        return
+    assert np.all(np.isfinite(res.v)) and np.all(res.v >= 0)
+    assert res.v.sum() == pytest.approx(36 * t_end, rel=1e-10)
+
+
+def test_inflated_count_does_not_depend_on_the_tolerance(site_setup):
+    model = _model(site_setup, 10, seed=5)
+    K = lattice.neighbour_matrix(10)
+    counts = []
+    for rtol in (1e-3, 1e-4):
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=20.0, rtol=rtol)
+        counts.append(int(np.sum(res.v > model.critical_volume())))
+    assert abs(counts[0] - counts[1]) <= 2, counts
+
+
+def test_more_alpha_more_blisters(site_setup):
+    model = _model(site_setup, 10, seed=2)
+    K = lattice.neighbour_matrix(10)
+    n = [int(np.sum(lattice.integrate(model, K, lattice.Feed(alpha=a), t_end=20 / a).v
+                    > model.critical_volume())) for a in (0.2, 1.0, 5.0)]
+    assert n[0] < n[1] < n[2] and n[2] >= 95
