@@ -125,7 +125,44 @@ def machine_lines():
             f"- run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}", ""]
 
 
-SECTIONS = {"master": bench_master}
+def bench_lattice(lines):
+    from blistercli import delamination, lattice, pvtable
+    curve = pvtable.load_or_build_master()
+    g0 = 0.0091
+    v_d = delamination.onset_volume(curve, g0)
+    v_c, p_c = delamination.critical_point(curve, g0)
+
+    def replicate(n_side, alpha, rtol, seed=0):
+        r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
+        model = lattice.SiteModel(curve, v_c, p_c, v_d, r)
+        K = lattice.neighbour_matrix(n_side)
+        res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=20.0 / alpha, rtol=rtol)
+        return res, int(np.sum(res.v > model.critical_volume()))
+
+    lines += ["## One lattice replicate (backward Euler, chord Newton, sparse LU)", "",
+              "20 x 20 sites, alpha = 1, stop at 20 V_c injected per site. Error: final volumes "
+              "(max relative, over sites holding more than 0.1 V_c) and inflated count against "
+              "the same integrator at rtol = 1e-6.", "",
+              "| rtol | time [s] | steps | factorisations | max rel. error in V | inflated | ref. inflated |",
+              "|---:|---:|---:|---:|---:|---:|---:|"]
+    ref, n_ref = replicate(20, 1.0, 1e-6)
+    mask = ref.v > 0.1
+    for rtol in (1e-2, 3e-3, 1e-3, 1e-4):
+        t, (res, n) = timed(lambda: replicate(20, 1.0, rtol), repeats=3)
+        err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
+        lines.append(f"| {rtol:g} | {t:.3f} | {res.steps} | {res.factorisations} | {err:.2e} | {n} | {n_ref} |")
+    lines += ["", "Cost against lattice size (rtol = 1e-3, alpha = 1):", "",
+              "| N | sites | time [s] |", "|---:|---:|---:|"]
+    sizes, times = (10, 20, 40, 80), []
+    for n_side in sizes:
+        t, _ = timed(lambda: replicate(n_side, 1.0, 1e-3), repeats=1 if n_side > 40 else 3)
+        times.append(t)
+        lines.append(f"| {n_side} | {n_side**2} | {t:.3f} |")
+    slope = np.polyfit(np.log(np.array(sizes) ** 2), np.log(times), 1)[0]
+    lines += ["", f"Fitted exponent: time ~ sites^{slope:.2f} (N = 10 to 80; N = 200 not run here).", ""]
+
+
+SECTIONS = {"master": bench_master, "lattice": bench_lattice}
 
 
 def main(argv):
