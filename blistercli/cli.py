@@ -76,6 +76,33 @@ def pv_table(out, config_path, R0_m, H_m, E_Pa, rho_rel, T_K, G0, nodes, v_max, 
     click.echo(f"{path}{' (cached)' if cached else ''}")
 
 
+@cli.command("phase-diagram")
+@click.option("--out", type=click.Path(), default="runs/phase-diagram/phase-diagram.h5", show_default=True)
+@click.option("--config", "config_path", type=click.Path(), help="YAML with ranges and model parameters.")
+@click.option("--chi-model", type=click.Choice(["paper", "cai-suo"]))
+@click.option("--rho-points", type=int)
+@click.option("--T-points", "T_points", type=int)
+@click.option("--calibrate", is_flag=True, help="Fit V_g and the skin modulus factor to the paper's observations.")
+@click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
+@click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs.")
+def phase_diagram(out, config_path, chi_model, rho_points, T_points, calibrate, plot, force):
+    """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
+    from . import phasecmd
+
+    raw = load_yaml(config_path, "--config") if config_path else {}
+    for key, value in (("chi_model", chi_model), ("rho_points", rho_points), ("T_points", T_points)):
+        if value is not None:
+            raw[key] = value
+    cfg = phasecmd.resolve(raw)
+    path, params, summary = phasecmd.run(cfg, out, calibrate=calibrate, plot=plot, force=force)
+    if summary:
+        b0, b1, b2 = summary["beta"]
+        log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, summary["rms"])
+        for T, r in summary["boundary"].items():
+            log.info("boundary at %g K: rho_c = %.4g rho0", T, r)
+    click.echo(str(path))
+
+
 @cli.command("ensemble")
 @click.argument("config_path", metavar="CONFIG.yaml", type=click.Path())
 @click.option("--out", type=click.Path(), help="Output folder (default runs/<name>/).")

@@ -14,8 +14,7 @@ import numpy as np
 
 from . import delamination, gel, io, lattice, pvtable
 from .config import Field, load_yaml, validate
-from .constants import (DEFECT_RADIUS, G0_PAPER, GAS_CONSTANT, RHO0, SKIN_THICKNESS,
-                        T_PREPARATION, T_RANGE_K)
+from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS, T_RANGE_K
 from .errors import InputError
 
 log = logging.getLogger("blistercli")
@@ -27,20 +26,25 @@ LATTICE_SCHEMA = {
                       help="diagonal neighbours at l (paper) or sqrt(2) l (geometric)"),
     "defect_spread": Field(float, default=0.1, low=0.0, high=0.3, help="std of R/R0"),
 }
+# Defaults are the single-blister calibration (constants.CALIBRATED), so that the
+# lattice and `blister phase-diagram` describe the same gel and skin.
 SKIN_SCHEMA = {
-    "R0_m": Field(float, default=DEFECT_RADIUS, low=1e-7, high=0.1, help="mean defect radius [m]"),
+    "R0_m": Field(float, default=CALIBRATED["R0_m"], low=1e-7, high=0.1, help="mean defect radius [m]"),
     "H_m": Field(float, default=SKIN_THICKNESS, low=1e-8, high=0.01, help="skin thickness [m]"),
-    "G0_J_per_m2": Field(float, default=G0_PAPER, low=0.0, high=float("inf"),
-                         help="adhesion energy [J/m^2]"),
+    "G0_J_per_m2": Field(float, default=CALIBRATED["G0_J_per_m2"], low=0.0, high=float("inf"),
+                         help="adhesion energy [J/m^2]; .inf: no delamination"),
+    "modulus_factor": Field(float, default=CALIBRATED["skin_modulus_factor"], low=1e-3, high=1e6,
+                            help="skin E = modulus_factor x 3 rho R T of the case (Sec. 3.3)"),
     "E_Pa": Field(float, optional=True, low=1.0, high=1e12,
-                  help="skin modulus [Pa]; default 3 rho R T of the case (Sec. 3.3)"),
+                  help="skin modulus [Pa]; overrides modulus_factor"),
 }
 GEL_SCHEMA = {
-    "chi_model": Field(str, default="cai-suo", choices=tuple(gel.CHI_MODELS)),
-    "elastic_prefactor": Field(str, default="flory", choices=tuple(gel.ELASTIC_PREFACTORS)),
-    "T_ref_K": Field(float, default=T_PREPARATION, low=T_RANGE_K[0], high=T_RANGE_K[1]),
-    "gel_volume_per_site_Vc": Field(float, default=1.0e3, low=1.0, high=1e12,
-                                    help="swollen gel volume feeding one site, in V_c"),
+    "chi_model": Field(str, default=CALIBRATED["chi_model"], choices=tuple(gel.CHI_MODELS)),
+    "elastic_prefactor": Field(str, default=CALIBRATED["elastic_prefactor"],
+                               choices=tuple(gel.ELASTIC_PREFACTORS)),
+    "T_ref_K": Field(float, default=CALIBRATED["T_ref_K"], low=T_RANGE_K[0], high=T_RANGE_K[1]),
+    "gel_volume_per_site_m3": Field(float, default=CALIBRATED["gel_volume_m3"], low=1e-20, high=1.0,
+                                    help="swollen gel volume V_g feeding one site [m^3]"),
     "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3,
                        help="l / l_c of eq. 9; default l / V_c^(1/3)"),
 }
@@ -114,7 +118,8 @@ def case_setups(cfg, curve):
     out = []
 
     def skin_scale(rho_rel, T):
-        E = sk["E_Pa"] if sk["E_Pa"] is not None else 3.0 * rho_rel * RHO0 * GAS_CONSTANT * T
+        E = sk["E_Pa"] if sk["E_Pa"] is not None else (
+            sk["modulus_factor"] * 3.0 * rho_rel * RHO0 * GAS_CONSTANT * T)
         mu = E / 3.0
         g0 = sk["G0_J_per_m2"] / (mu * sk["H_m"])
         v_d = delamination.onset_volume(curve, g0)
@@ -128,7 +133,9 @@ def case_setups(cfg, curve):
         J_s = gel.swelling_equilibrium(g["T_ref_K"], case["rho_rel"] * RHO0, model,
                                        gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
         out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case["rho_rel"], case["T_K"], np.nan,
-                             v_c, p_c, v_d, V_c, P_c, k, 1.0 / g["gel_volume_per_site_Vc"], J_s,
+                             # V* = sum(V_I) / V_s with V_s = N^2 V_g: all sites share the gel
+                             v_c, p_c, v_d, V_c, P_c, k,
+                             V_c / (g["gel_volume_per_site_m3"] * lat["sites"] ** 2), J_s,
                              np.inf))
     ref = cfg["alpha_reference"]
     v_c, p_c, v_d, V_c, P_c = skin_scale(ref["rho_rel"], ref["T_K"])
@@ -157,16 +164,21 @@ def gel_pressure_function(cfg, setup):
 
 
 def can_inflate(cfg, setup, radii):
-    """False if no defect can pass its critical point (single-blister beta < 1 for all).
+    """False if no defect can pass its critical point, so the answer is n = 0.
 
-    A site's pressure never exceeds the gel's, which falls as the gel gives
-    water; when site I reaches its critical volume r_I^3 V_c the gel has given
-    at least that, so it needs p_G(r_I^3 V_c / V_s) >= 1/r_I.
+    While every site is on the rising branch of its P-V curve, no site's
+    pressure exceeds the largest gel pressure seen so far (a maximum
+    principle of eqs. 7 and 9). The first site to pass its peak needs
+    p = 1/r_I, so if max over V* of p_G stays below 1/r_max, none ever does.
+    (The gel's pressure may rise as it shrinks, so the maximum is over all V*.)
     """
     if setup.kind == "alpha":
         return True
     pg = gel_pressure_function(cfg, setup)
-    return any(pg(min(r**3 * setup.vc_over_vs, 1.0))[0] >= 1.0 / r for r in radii)
+    v_max = 1.0 - 1.0 / setup.J_s
+    samples = np.linspace(0.0, v_max * (1 - 1e-9), 2001)
+    peak = max(pg(v)[0] for v in samples)
+    return peak * (1 + 1e-6) >= 1.0 / np.max(radii)
 
 
 def run_replicate(cfg, setup, curve, seed_seq):
@@ -188,8 +200,11 @@ def run_replicate(cfg, setup, curve, seed_seq):
         feed = lattice.Feed(k=setup.k, vc_over_vs=setup.vc_over_vs,
                             gel_pressure=gel_pressure_function(cfg, setup))
     it = cfg["integrator"]
+    # the gel term is nonlinear in V*: a tighter Newton tolerance keeps water
+    # conserved to round-off (the alpha feed conserves it exactly at any tolerance)
     res = lattice.integrate(model, K, feed, t_end=setup.t_end, rtol=it["rtol"],
-                            stall_fraction=it["stall_fraction"])
+                            stall_fraction=it["stall_fraction"],
+                            newton_tol=1e-9 if setup.kind == "alpha" else 1e-13)
     h = res.history
     if setup.kind == "alpha":
         v_star = h["injected"] / (n_sites * it["stop_injected_per_site_Vc"])

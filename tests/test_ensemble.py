@@ -96,10 +96,13 @@ def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
 
 def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
-                                   "lattice": {"sites": 5}, "gel": {"gel_volume_per_site_Vc": 50.0}})
+                                   "lattice": {"sites": 5}, "skin": {"modulus_factor": 1.0}})
     (setup,) = ensemble.case_setups(cfg, curve)
     out = ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(2))
     assert not out["skipped"]
     assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9)
     # the gel is close to its hot equilibrium when it stops driving flow
-    assert out["history"][-1, 1] == pytest.approx(0.978, abs=0.01)
+    from blistercli import gel
+    from blistercli.constants import RHO0
+    J_eq = gel.swelling_equilibrium(320.0, RHO0, gel.chi_model("paper"), 3.0)
+    assert out["history"][-1, 1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)

@@ -1,0 +1,285 @@
+"""Single-blister equilibrium, beta(rho, T) and the inflation boundary (eqs. 5-6, Figs. 5-6).
+
+A blister over one defect is fed by a gel volume V_g. Its water comes from the
+gel, so at blister volume V the gel has lost V* = V / V_g of its swollen
+volume, J = J_s (1 - V*), and pushes with the forcing pressure
+P_g(J_s (1 - V*)) (eq. 1). The skin resists with P(V) from the master curve
+with delamination. The critical point (V_c, P_c) is the peak of the resisting
+curve; beta = P_g(V_c / V_g) / P_c (Sec. 3.2): beta > 1 and the blister goes
+through its instability and inflates. Everything here is vectorised over
+(rho, T), with one master curve for the whole grid: no ODE solve per point.
+"""
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+from scipy.optimize import brentq
+
+from . import gel
+from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class PhaseParams:
+    """Parameters of the single-blister problem (SI units).
+
+    skin_modulus_factor m: the skin's Young's modulus is E = m 3 rho R T (the
+    paper's E = 3 rho k_B T has m = 1; the skin is a collapsed, denser layer).
+    gel_volume_m3: V_g, the gel that feeds one defect (NOTES note 8).
+    """
+
+    chi_model: str = CALIBRATED["chi_model"]
+    elastic_prefactor: str = CALIBRATED["elastic_prefactor"]
+    T_ref_K: float = CALIBRATED["T_ref_K"]
+    R0_m: float = CALIBRATED["R0_m"]
+    H_m: float = SKIN_THICKNESS
+    G0_J_per_m2: float = CALIBRATED["G0_J_per_m2"]
+    skin_modulus_factor: float = CALIBRATED["skin_modulus_factor"]
+    gel_volume_m3: float = CALIBRATED["gel_volume_m3"]
+    reference_swelling: str = "per-rho"    # J_s of each rho, or "rho0": one J_s for all
+
+    @property
+    def model(self):
+        return gel.chi_model(self.chi_model)
+
+    @property
+    def prefactor(self):
+        return gel.ELASTIC_PREFACTORS[self.elastic_prefactor]
+
+
+def swelling_reference(params, rho):
+    """J_s [-] at the preparation temperature, per crosslink density (vectorised)."""
+    rho = np.atleast_1d(np.asarray(rho, float))
+    if params.reference_swelling == "rho0":
+        rho = np.full_like(rho, RHO0)
+    uniq, inv = np.unique(rho, return_inverse=True)
+    js = np.array([gel.swelling_equilibrium(params.T_ref_K, r, params.model, params.prefactor)
+                   for r in uniq])
+    return js[inv].reshape(rho.shape)
+
+
+class OnsetInverse:
+    """v_d(g0) for many g0 at once: the inverse of the monotone g(v) of the master curve."""
+
+    def __init__(self, curve):
+        self.curve = curve
+        self._inv = PchipInterpolator(np.log(curve.g), np.log(curve.v))
+        self.g_max = float(curve.g[-1])
+
+    def __call__(self, g0):
+        g0 = np.asarray(g0, float)
+        lg = np.log(np.clip(g0, self.curve.g[0], self.g_max))
+        v = np.exp(self._inv(lg))
+        v = np.where(g0 < self.curve.g[0], self.curve.v[0] * (np.maximum(g0, 0) / self.curve.g[0]) ** 0.25, v)
+        return np.where(g0 >= self.g_max, np.inf, v)
+
+
+def critical_point(params, curve, rho, T, onset=None):
+    """(V_c [m^3], P_c [Pa], v_d [-], mu [Pa]) of the resisting curve, vectorised over rho, T."""
+    onset = onset or OnsetInverse(curve)
+    mu = params.skin_modulus_factor * rho * GAS_CONSTANT * T     # E/3
+    g0 = params.G0_J_per_m2 / (mu * params.H_m)
+    v_d = onset(g0)
+    early = v_d < curve.v_at_max
+    v_c = np.where(early, v_d, curve.v_at_max)
+    p_c = np.where(early, curve.pressure(np.where(early, v_d, 1.0)), curve.p_max)
+    return v_c * params.R0_m**3, p_c * mu * params.H_m / params.R0_m, v_d, mu
+
+
+def resisting_pressure(params, curve, V, rho, T, onset=None):
+    """P(V) [Pa] along monotone inflation, with delamination (vectorised)."""
+    _, _, v_d, mu = critical_point(params, curve, rho, T, onset)
+    v0 = np.maximum(V, 0.0) / params.R0_m**3
+    n = np.maximum(1.0, np.cbrt(v0 / v_d))
+    return curve.pressure(v0 / n**3) / n * mu * params.H_m / params.R0_m
+
+
+def forcing_pressure(params, V_star, rho, T, J_s):
+    """P_g [Pa] at reduced volume V* = V/V_g (eq. 1 at J = J_s (1 - V*))."""
+    J = np.maximum(J_s * (1.0 - V_star), 1.0 + 1e-12)
+    return gel.gel_pressure(J, T, rho, params.model, params.prefactor)
+
+
+def beta(params, curve, rho, T, J_s=None, onset=None):
+    """beta = P_g(V_c/V_g) / P_c (Sec. 3.2), with V_c, P_c; vectorised."""
+    J_s = swelling_reference(params, rho) if J_s is None else J_s
+    V_c, P_c, _, _ = critical_point(params, curve, rho, T, onset)
+    V_star_c = V_c / params.gel_volume_m3
+    P_gc = np.where(V_star_c < 1.0 - 1.0 / J_s, forcing_pressure(params, V_star_c, rho, T, J_s), -np.inf)
+    return P_gc / P_c, V_c, P_c
+
+
+def _volume_samples(vs_max, n):
+    """Sample points in (0, vs_max], dense near 0 where P ~ V^3 rises fast."""
+    u = np.concatenate([np.geomspace(1e-6, 1e-2, n // 4, endpoint=False), np.linspace(1e-2, 1.0, n - n // 4)])
+    return u[:, None] * np.ravel(vs_max)[None, :]
+
+
+def _difference(params, curve, vs, rho, T, J_s, onset):
+    return (forcing_pressure(params, vs, rho, T, J_s)
+            - resisting_pressure(params, curve, vs * params.gel_volume_m3, rho, T, onset))
+
+
+def reached_equilibrium(params, curve, rho, T, J_s=None, onset=None, samples=400, iterations=50):
+    """V* where a blister inflated quasi-statically from zero comes to rest (vectorised).
+
+    The first zero of D = P_g - P from V* = 0 (sampled, then bisection, all
+    grid points at once). Returns (V*_eq, inflated) with inflated = V*_eq past
+    the critical volume V*_c: the blister went through its instability.
+    """
+    rho, T = np.broadcast_arrays(np.asarray(rho, float), np.asarray(T, float))
+    shape = rho.shape
+    rho, T = rho.ravel(), T.ravel()
+    J_s = (swelling_reference(params, rho) if J_s is None else np.broadcast_to(J_s, shape)).ravel()
+    onset = onset or OnsetInverse(curve)
+    vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
+    V_c = critical_point(params, curve, rho, T, onset)[0]
+    grid = _volume_samples(vs_max, samples)                       # [samples, points]
+    d = _difference(params, curve, grid, rho, T, J_s, onset)
+    first = np.argmax(d <= 0, axis=0)                            # first non-positive sample
+    never = ~np.any(d <= 0, axis=0)
+    first = np.where(never, samples - 1, first)
+    cols = np.arange(rho.size)
+    hi = grid[first, cols]
+    lo = np.where(first > 0, grid[np.maximum(first - 1, 0), cols], 0.0)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        pos = _difference(params, curve, mid, rho, T, J_s, onset) > 0
+        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+    v_eq = 0.5 * (lo + hi)
+    return v_eq.reshape(shape), (v_eq > V_c / params.gel_volume_m3).reshape(shape)
+
+
+def inflation_ratio(params, curve, rho, T, J_s=None, onset=None, samples=400):
+    """gamma = min over V* <= V*_c of P_g / P: > 1 iff quasi-static inflation passes V*_c.
+
+    Equal to the paper's beta when P_g falls and P rises with V* (then the
+    minimum sits at V*_c); it differs where the gel's pressure rises as it
+    shrinks (inside the spinodal of the Cai-Suo model).
+    """
+    rho, T = np.broadcast_arrays(np.asarray(rho, float), np.asarray(T, float))
+    shape = rho.shape
+    rho, T = rho.ravel(), T.ravel()
+    J_s = (swelling_reference(params, rho) if J_s is None else np.broadcast_to(J_s, shape)).ravel()
+    onset = onset or OnsetInverse(curve)
+    V_c = critical_point(params, curve, rho, T, onset)[0]
+    vs_c = V_c / params.gel_volume_m3
+    feasible = vs_c < 1.0 - 1.0 / J_s
+    grid = _volume_samples(np.minimum(vs_c, (1.0 - 1.0 / J_s) * (1 - 1e-9)), samples)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = forcing_pressure(params, grid, rho, T, J_s) / resisting_pressure(
+            params, curve, grid * params.gel_volume_m3, rho, T, onset)
+    gamma = np.where(feasible, np.min(ratio, axis=0), -np.inf)
+    return gamma.reshape(shape)
+
+
+def equilibria(params, curve, rho, T, samples=4000):
+    """Every equilibrium of one blister: list of (V*, stable) (Fig. 5a).
+
+    Stable where d(P_g - P)/dV* < 0: a small extra volume is pushed back.
+    """
+    J_s = float(swelling_reference(params, rho)[0]) if np.ndim(rho) == 0 else None
+    vs_max = 1.0 - 1.0 / J_s
+    grid = np.concatenate([np.geomspace(1e-8, 1e-2, samples // 4) * vs_max,
+                           np.linspace(1e-2, 1 - 1e-9, samples) * vs_max])
+    grid = np.unique(grid)
+
+    def D(vs):
+        return (forcing_pressure(params, vs, rho, T, J_s)
+                - resisting_pressure(params, curve, vs * params.gel_volume_m3, rho, T))
+    d = D(grid)
+    out = []
+    for i in np.nonzero(np.sign(d[:-1]) != np.sign(d[1:]))[0]:
+        root = brentq(lambda x: float(D(x)), grid[i], grid[i + 1], xtol=1e-14)
+        out.append((root, bool(d[i] > d[i + 1])))
+    return out
+
+
+def fit_eq5(rho, T, b):
+    """Least-squares beta0, beta1 [mol/m^3], beta2 [mol/(m^3 K)] of eq. 5 and the RMS residual."""
+    rho, T, b = (np.ravel(x) for x in np.broadcast_arrays(rho, T, b))
+    ok = np.isfinite(b)
+    A = np.column_stack([np.ones(ok.sum()), 1.0 / rho[ok], T[ok] / rho[ok]])
+    coef, *_ = np.linalg.lstsq(A, b[ok], rcond=None)
+    resid = b[ok] - A @ coef
+    return coef, float(np.sqrt(np.mean(resid**2))), float(np.max(np.abs(resid)))
+
+
+def boundary(params, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), onset=None,
+             criterion="gamma"):
+    """rho_c(T) [mol/m^3] where the criterion (gamma or beta) = 1; nan where it does not cross."""
+    onset = onset or OnsetInverse(curve)
+    out = []
+    for T in np.atleast_1d(T_values):
+        if criterion == "beta":
+            f = lambda lr: float(np.ravel(beta(params, curve, np.exp(lr), T, onset=onset)[0])[0]) - 1.0
+        else:
+            f = lambda lr: float(np.ravel(inflation_ratio(params, curve, np.exp(lr), T, onset=onset))[0]) - 1.0
+        a, b = np.log(rho_range[0]), np.log(rho_range[1])
+        fa, fb = f(a), f(b)
+        out.append(np.exp(brentq(f, a, b, xtol=1e-12)) if np.sign(fa) != np.sign(fb) else np.nan)
+    return np.array(out)
+
+
+def phase_grid(params, curve, rho_rel, T_K):
+    """beta and reached V* on the grid [len(rho_rel), len(T_K)]."""
+    R, TT = np.meshgrid(np.asarray(rho_rel, float) * RHO0, np.asarray(T_K, float), indexing="ij")
+    J_s = swelling_reference(params, R)
+    onset = OnsetInverse(curve)
+    b = beta(params, curve, R, TT, J_s, onset)[0]
+    V_eq, inflated = reached_equilibrium(params, curve, R, TT, J_s, onset)
+    gamma = inflation_ratio(params, curve, R, TT, J_s, onset)
+    return b, V_eq, inflated, gamma
+
+
+# Observations from the paper's experiments and Fig. 5a (rho_rel, T, inflated)
+PAPER_OBSERVATIONS = tuple([(2.23, T, False) for T in (310.0, 320.0, 330.0)]
+                           + [(r, T, True) for r in (0.54, 1.0, 1.58) for T in (320.0, 330.0)]
+                           + [(1.0, 310.0, False)])
+
+
+def margins(params, curve, observations=PAPER_OBSERVATIONS):
+    """Signed log-margins: > 0 where the model agrees with an observation."""
+    rho = np.array([o[0] for o in observations]) * RHO0
+    T = np.array([o[1] for o in observations])
+    want = np.array([o[2] for o in observations])
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        b = inflation_ratio(params, curve, rho, T)
+        lb = np.clip(np.log(np.where(b > 0, b, 1e-300)), -5.0, 5.0)   # beyond e^5 is just "sure"
+    return np.where(want, lb, -lb)
+
+
+# Physically sensible search box for calibration (log-uniform)
+# (R0 >= 5 H keeps the skin thin against the defect: a membrane)
+CALIBRATION_BOUNDS = {"gel_volume_m3": (1e-13, 1e-5), "skin_modulus_factor": (0.1, 1e3),
+                      "R0_m": (1e-4, 5e-3)}
+
+
+def calibrate(params, curve, observations=PAPER_OBSERVATIONS, fit=("gel_volume_m3", "skin_modulus_factor")):
+    """Fit the named parameters (log-scale) to maximise the worst margin.
+
+    A coarse grid search then Nelder-Mead on -min(margins). Returns the new
+    params and the margins; all margins > 0 means every observation is met.
+    """
+    from scipy.optimize import minimize
+    x0 = np.log([getattr(params, k) for k in fit])
+
+    def make(x):
+        return replace(params, **{k: float(np.exp(v)) for k, v in zip(fit, x)})
+
+    lo = np.log([CALIBRATION_BOUNDS[k][0] for k in fit])
+    hi = np.log([CALIBRATION_BOUNDS[k][1] for k in fit])
+
+    def cost(x):
+        if np.any(x < lo) or np.any(x > hi):
+            return 1e3
+        m = margins(make(x), curve, observations)
+        return -np.min(m) if np.all(np.isfinite(m)) else 1e3
+
+    spans = [np.linspace(a, b, 25 if len(fit) < 3 else 13) for a, b in zip(lo, hi)]
+    grid = np.array(np.meshgrid(*spans, indexing="ij")).reshape(len(fit), -1).T
+    best = min(grid, key=cost)
+    res = minimize(cost, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
+    out = make(res.x)
+    return out, margins(out, curve, observations)

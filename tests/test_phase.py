@@ -1,0 +1,124 @@
+"""Single-blister equilibrium, beta, the calibrated defaults and the boundary (eqs. 5-6)."""
+from dataclasses import replace
+
+import h5py
+import numpy as np
+import pytest
+
+from blistercli import gel, phase
+from blistercli.constants import RHO0
+from clihelp import assert_one_line_error, run
+
+DEFAULT = phase.PhaseParams()
+
+
+@pytest.mark.parametrize("rho_rel, T, inflated", phase.PAPER_OBSERVATIONS)
+def test_calibrated_defaults_meet_the_observations(curve, rho_rel, T, inflated):
+    _, got = phase.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
+    assert bool(got[0]) is inflated
+
+
+def test_fig5a_statements(curve):
+    """310 K: small V*, flat; 320 K: inflated to near the gel's hot equilibrium."""
+    v310, i310 = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
+    v320, i320 = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([320.0]))
+    assert not i310[0] and v310[0] < 0.3
+    hot = gel.equilibrium_reduced_volume(320.0, RHO0, DEFAULT.model, DEFAULT.prefactor, DEFAULT.T_ref_K)
+    assert i320[0] and v320[0] == pytest.approx(hot, abs=0.06)
+
+
+def test_equilibria_alternate_stable_unstable_and_reached_is_first(curve):
+    eqs = phase.equilibria(DEFAULT, curve, RHO0, 310.0)
+    assert len(eqs) == 3 and [s for _, s in eqs] == [True, False, True]
+    v, _ = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
+    assert v[0] == pytest.approx(eqs[0][0], rel=1e-6)
+    # at each equilibrium forcing equals resisting pressure
+    J_s = float(phase.swelling_reference(DEFAULT, RHO0)[0])
+    for vs, _ in eqs:
+        Pg = phase.forcing_pressure(DEFAULT, vs, RHO0, 310.0, J_s)
+        P = phase.resisting_pressure(DEFAULT, curve, vs * DEFAULT.gel_volume_m3, RHO0, 310.0)
+        assert Pg == pytest.approx(P, rel=1e-8)
+
+
+def test_gamma_equals_beta_where_forcing_falls_and_resisting_rises(curve):
+    # large V_g: V*_c small, P_g nearly constant and falling on [0, V*_c]
+    p = replace(DEFAULT, gel_volume_m3=DEFAULT.gel_volume_m3 * 1e4, skin_modulus_factor=1.0)
+    rho, T = np.array([RHO0, 2 * RHO0]), np.array([320.0, 330.0])
+    b = phase.beta(p, curve, rho, T)[0]
+    g = phase.inflation_ratio(p, curve, rho, T, samples=2000)
+    np.testing.assert_allclose(g, b, rtol=1e-6)
+
+
+def test_beta_falls_with_rho_and_rises_with_T(curve):
+    rho_rel = np.linspace(0.5, 2.3, 25)
+    T = np.linspace(310.0, 335.0, 26)
+    b, _, _, gamma = phase.phase_grid(DEFAULT, curve, rho_rel, T)
+    assert np.all(np.diff(b, axis=0) < 0) and np.all(np.diff(b, axis=1) > 0)
+
+
+def test_paper_model_beta_is_exactly_linear_in_1_over_rho_and_T_over_rho(curve):
+    """With J_c and f fixed (one J_s, no delamination), eq. 5 holds to round-off."""
+    p = replace(DEFAULT, chi_model="paper", reference_swelling="rho0", G0_J_per_m2=np.inf)
+    rho_rel, T = np.linspace(0.5, 2.3, 15), np.linspace(305.0, 335.0, 13)
+    R, TT = np.meshgrid(rho_rel * RHO0, T, indexing="ij")
+    b = phase.beta(p, curve, R, TT)[0]
+    coef, rms, worst = phase.fit_eq5(R, TT, b)
+    assert worst < 1e-9 * np.max(np.abs(b))
+    # boundary beta = 1 against eq. 6
+    Ts = np.array([312.0, 320.0, 330.0])
+    rho_c = phase.boundary(p, curve, Ts, criterion="beta")
+    eq6 = (coef[1] + coef[2] * Ts) / (1.0 - coef[0])
+    ok = np.isfinite(rho_c)
+    assert ok.any()
+    np.testing.assert_allclose(rho_c[ok], eq6[ok], rtol=1e-8)
+
+
+@pytest.mark.parametrize("chi_model", ["paper", "cai-suo"])
+def test_linearity_needs_one_swelling_reference(curve, chi_model):
+    """chi linear in T keeps eq. 5 exact at fixed J_c (both models); a J_s that
+    depends on rho (the default, each gel swells to its own J_s) breaks it."""
+    R, TT = np.meshgrid(np.linspace(0.5, 2.3, 10) * RHO0, np.linspace(310.0, 335.0, 10), indexing="ij")
+    fixed = replace(DEFAULT, chi_model=chi_model, reference_swelling="rho0")
+    b = phase.beta(fixed, curve, R, TT)[0]
+    assert phase.fit_eq5(R, TT, b)[2] < 1e-9 * np.max(np.abs(b))
+    b = phase.beta(replace(fixed, reference_swelling="per-rho"), curve, R, TT)[0]
+    assert phase.fit_eq5(R, TT, b)[1] > 1e-3 * np.max(np.abs(b))
+
+
+def test_calibration_recovers_a_feasible_set_from_a_perturbed_start(curve):
+    start = replace(DEFAULT, gel_volume_m3=DEFAULT.gel_volume_m3 * 1.5, skin_modulus_factor=300.0)
+    assert phase.margins(start, curve).min() < 0
+    fitted, m = phase.calibrate(start, curve, fit=("gel_volume_m3", "skin_modulus_factor"))
+    assert m.min() > 0
+
+
+def test_phase_diagram_command(tmp_path):
+    out = tmp_path / "pd.h5"
+    run("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
+        cwd=tmp_path, check=True)
+    with h5py.File(out) as f:
+        assert f["grid/beta"].shape == (20, 16)
+        assert f["grid/V_eq_star"].shape == (20, 16)
+        assert f["grid/rho_rel"][0] == pytest.approx(0.5) and f["grid/T_K"][-1] == pytest.approx(335.0)
+        for k in ("beta0", "beta1", "beta2"):
+            assert np.isfinite(f.attrs[k]) and f.attrs[f"{k}_units"]
+        assert list(f["boundary/T_K"][()]) == [310.0, 320.0, 330.0]
+        rho_c = f["boundary/rho_rel"][()]
+        assert np.isnan(rho_c[0]) and 1.58 < rho_c[1] < 2.23 and 1.58 < rho_c[2] < 2.23
+    assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
+    for fig in ("fig5a", "fig6a", "fig6bc"):
+        assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("yaml_text, words", [
+    ("rho_rel_min: 3\nrho_rel_max: 2\n", ["rho_rel_min", "rho_rel_max"]),
+    ("T_min_K: 200\n", ["T_min_K", "273.15"]),
+    ("chi_model: paperr\n", ["chi_model", "paper"]),
+    ("gel_volume_m3: -1\n", ["gel_volume_m3"]),
+])
+def test_phase_diagram_bad_input(tmp_path, yaml_text, words):
+    cfg = tmp_path / "p.yaml"
+    cfg.write_text(yaml_text)
+    out = tmp_path / "pd.h5"
+    assert_one_line_error(run("phase-diagram", "--config", cfg, "--out", out, cwd=tmp_path), *words)
+    assert not out.exists()
