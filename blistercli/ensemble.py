@@ -49,7 +49,8 @@ GEL_SCHEMA = {
                        help="l / l_c of eq. 9; default l / V_c^(1/3)"),
 }
 INTEGRATOR_SCHEMA = {
-    "method": Field(str, default="backward-euler", choices=("backward-euler",)),
+    "method": Field(str, default="tr-bdf2", choices=lattice.METHODS,
+                    help="tr-bdf2 (2nd order, L-stable; default: faster at equal error) or backward-euler (the paper's)"),
     "rtol": Field(float, default=1e-3, low=1e-8, high=0.1),
     "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6,
                                        help="alpha cases stop at this injected volume per site"),
@@ -204,7 +205,8 @@ def run_replicate(cfg, setup, curve, seed_seq):
     # conserved to round-off (the alpha feed conserves it exactly at any tolerance)
     res = lattice.integrate(model, K, feed, t_end=setup.t_end, rtol=it["rtol"],
                             stall_fraction=it["stall_fraction"],
-                            newton_tol=1e-9 if setup.kind == "alpha" else 1e-13)
+                            newton_tol=None if setup.kind == "alpha" else 1e-13,
+                            method=it["method"])
     h = res.history
     if setup.kind == "alpha":
         v_star = h["injected"] / (n_sites * it["stop_injected_per_site_Vc"])

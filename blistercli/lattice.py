@@ -84,8 +84,9 @@ class SiteModel:
         n = np.maximum(neck, grown)
         arg = v0 / n**3
         scale = 1.0 / (self.radii * n * self.p_c)
-        p = self.curve.pressure(arg) * scale
-        slope = self.curve.pressure_slope(arg) * scale * self.v_c / (self.r3 * n**3)
+        p_m, dp_m = self.curve.pressure_and_slope(arg)
+        p = p_m * scale
+        slope = dp_m * scale * self.v_c / (self.r3 * n**3)
         growing = grown > neck
         # while the neck grows, V/R^3 = v_d is frozen: p ~ v^(-1/3)
         slope = np.where(growing, -p / (3.0 * np.maximum(v, 1e-300)), slope)
@@ -158,96 +159,163 @@ class _Jacobian:
         return self.lu
 
 
-def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=1e-6, dt0=None,
-              stall_fraction=1e-3, max_steps=200000, newton_tol=1e-9,
-              fixed_dt=None, v0=None, record_every=1):
-    """Backward Euler with a chord-Newton iteration on the sparse Jacobian.
+class _StageSolver:
+    """Newton for one implicit stage, v - c f(v) = rhs, with a kept factorisation.
 
-    The factorisation is kept across iterations and steps while Newton
-    contracts fast (rate < 0.3) and the step has not changed by more than
-    30 %; otherwise it is rebuilt. The local error of a step is estimated as
-    dt/2 |f(v_new) - f(v_old)| (the first-order term of backward Euler) and
-    held below rtol |v| + atol; ``fixed_dt`` turns adaptivity off (stability
-    tests). A step whose Newton iteration fails is cut and retried, never
-    accepted; with a fixed step it raises.
+    The factorisation of I - c (K diag(p') + diag(q')) is reused across
+    iterations and stages while Newton contracts fast (rate < 0.3) and c has
+    not changed by more than 30 %; otherwise rebuilt (chord Newton).
+    """
+
+    def __init__(self, K, rhs, newton_tol, max_iter=30):
+        self.jac = _Jacobian(K)
+        self.rhs, self.tol, self.max_iter = rhs, newton_tol, max_iter
+        self.n = K.shape[0]
+        self.iterations = self.factorisations = 0
+
+    def refactor(self, c, v, neck):
+        _, _, dp, dq, _, _ = self.rhs(v, neck)
+        self.jac.factor(c, dp, dq)
+        self.factorisations += 1
+
+    def solve_linear(self, r, s):
+        """(I - c J)^-1 r with the kept factorisation and the rank-one gel coupling."""
+        x = self.jac.lu.solve(r)
+        if s != 0.0:
+            u = self.jac.lu.solve(np.full(self.n, -self.jac.dt * s))
+            x -= u * x.sum() / (1.0 + u.sum())
+        return x
+
+    def __call__(self, c, base, guess, neck):
+        """Solve v - c f(v) = base; returns (v, f(v), s), or None if Newton fails."""
+        v = guess
+        prev = np.inf
+        for it in range(self.max_iter):
+            f, p, dp, dq, s, _ = self.rhs(v, neck)
+            F = v - c * f - base
+            if self.jac.lu is None or abs(c / self.jac.dt - 1.0) > 0.3 or it == 8:
+                try:
+                    self.jac.factor(c, dp, dq)
+                    self.factorisations += 1
+                except RuntimeError:       # singular: the step is too long
+                    return None
+            dv = -self.solve_linear(F, s)
+            v = v + dv
+            self.iterations += 1
+            size = np.max(np.abs(dv))
+            if not np.isfinite(size):
+                return None
+            if size <= self.tol * (1.0 + np.max(np.abs(v))):
+                f, _, _, _, s, _ = self.rhs(v, neck)
+                return v, f, s
+            if size > 0.3 * prev:
+                try:
+                    self.refactor(c, v, neck)
+                except RuntimeError:
+                    return None
+            prev = size
+        return None
+
+
+TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
+METHODS = ("tr-bdf2", "backward-euler")
+
+
+def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
+              stall_fraction=1e-3, max_steps=200000, newton_tol=None,
+              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2"):
+    """Integrate the lattice from ``v0`` (default empty) with an implicit method.
+
+    ``method``:
+      * ``"backward-euler"`` (the paper's scheme, first order): local error
+        estimated as dt/2 |f(v_new) - f(v_old)|;
+      * ``"tr-bdf2"`` (second order, L-stable; Hosea & Shampine 1996): a
+        trapezoidal stage to t + gamma dt and a BDF2 stage to t + dt, both with
+        the matrix I - (gamma/2) dt J; the error estimate from the second
+        divided difference of f is filtered through that matrix, so stiff
+        components are not over-estimated.
+    Both keep the error below rtol |v| + atol per step (``fixed_dt`` turns
+    adaptivity off, for the stability tests). A step whose Newton iteration
+    fails, or that makes a volume negative, is cut and retried, never accepted.
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
     below ``stall_fraction`` of its peak: the gel no longer drives flow.
     """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}")
+    atol = 0.1 * rtol if atol is None else atol              # volumes are O(1) in V_c
+    newton_tol = 0.01 * rtol if newton_tol is None else newton_tol
     n = K.shape[0]
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
     crit = model.critical_volume()
-    jac = _Jacobian(K)
 
     def rhs(v, neck):
         p, dp, grown = model.pressure(v, neck)
         q, dq, s = feed.influx(v, p, dp)
         return K @ p + q, p, dp, dq, s, grown
 
+    solver = _StageSolver(K, rhs, newton_tol)
+    g = TRBDF2_GAMMA
+    d = g / 2.0
+    order = 1 if method == "backward-euler" else 2
+    err_const = abs(-3 * g**2 + 4 * g - 2) / (6 * (2 - g))   # 2|C|, C the TR-BDF2 error constant
+
     f_old, *_ = rhs(v, neck)
     scale_q = max(np.max(np.abs(f_old)), 1e-12)
     dt = fixed_dt or dt0 or min(0.1 / scale_q, t_end)
-    t, steps, rejected, newton_total, factorisations, given = 0.0, 0, 0, 0, 0, 0.0
+    t, steps, rejected, given = 0.0, 0, 0, 0.0
     peak_flow = 0.0
     hist = {"t": [0.0], "V_star": [0.0], "n_inflated": [0], "injected": [0.0]}
 
     while t < t_end * (1 - 1e-12) and steps < max_steps:
         dt = min(dt, t_end - t)
-        v_new = np.maximum(v + dt * f_old, 0.0)
-        ok, prev = False, np.inf
-        for it in range(30):
-            f, p, dp, dq, s, grown = rhs(v_new, neck)
-            F = v_new - v - dt * f
-            stale = jac.lu is None or abs(dt / jac.dt - 1.0) > 0.3
-            if stale or it == 8:
-                try:
-                    jac.factor(dt, dp, dq)
-                    factorisations += 1
-                except RuntimeError:      # singular: the step is too long
-                    break
-            dv = -jac.lu.solve(F)
-            if s != 0.0:                  # rank-one gel coupling, Sherman-Morrison
-                u = jac.lu.solve(np.full(n, -jac.dt * s))
-                dv -= u * dv.sum() / (1.0 + u.sum())
-            v_new = v_new + dv
-            newton_total += 1
-            size = np.max(np.abs(dv))
-            if not np.isfinite(size):
-                break
-            if size <= newton_tol * (1.0 + np.max(np.abs(v_new))):
-                ok = True
-                break
-            if size > 0.3 * prev:         # slow contraction: refresh the Jacobian
-                try:
-                    jac.factor(dt, *rhs(v_new, neck)[2:4])
-                    factorisations += 1
-                except RuntimeError:
-                    break
-            prev = size
-        if ok and np.min(v_new) < -1e-9 * (1.0 + np.max(v_new)):
-            ok = False                    # a negative volume: step too long
-        if not ok:
+        out = None
+        if method == "backward-euler":
+            out = solver(dt, v, np.maximum(v + dt * f_old, 0.0), neck)
+        else:
+            z = solver(d * dt, v + d * dt * f_old, np.maximum(v + g * dt * f_old, 0.0), neck)
+            if z is not None:
+                vz, fz, _ = z
+                base = (vz - (1 - g) ** 2 * v) / (g * (2 - g))
+                out = solver(d * dt, base, np.maximum(vz + (1 - g) * dt * fz, 0.0), neck)
+        if out is not None and np.min(out[0]) < -1e-9 * (1.0 + np.max(out[0])):
+            out = None                    # a negative volume: the step is too long
+        if out is None:
             if fixed_dt:
-                raise ConvergenceError(f"backward Euler: Newton failed at t={t:.4g} with the "
+                raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the "
                                        f"fixed step {fixed_dt:g}; use an adaptive step")
             rejected += 1
             dt *= 0.25
-            jac.lu = None
+            solver.jac.lu = None
             if dt < 1e-14 * max(t, 1.0):
-                raise ConvergenceError(f"backward Euler: step size underflow at t={t:.6g}")
+                raise ConvergenceError(f"{method}: step size underflow at t={t:.6g}")
             continue
-        v_new = np.maximum(v_new, 0.0)
-        f_new, p, dp, dq, s, grown = rhs(v_new, neck)
+        v_new, f_new, s = out
+        # water the gel gave in this step, by the method's own quadrature of
+        # sum(f) (= the gel's total influx, since K conserves water)
+        if method == "backward-euler":
+            gave = dt * f_new.sum()
+        else:
+            w = 1.0 / (2.0 * (2.0 - g))
+            gave = dt * (w * (f_old.sum() + fz.sum()) + d * f_new.sum())
         if not fixed_dt:
-            err = 0.5 * dt * np.max(np.abs(f_new - f_old) / (rtol * np.abs(v_new) + atol))
+            if method == "backward-euler":
+                est = 0.5 * dt * (f_new - f_old)
+            else:
+                # second divided difference of f on (t, t + gamma dt, t + dt), times dt
+                dd = (f_new - fz) / (1 - g) - (fz - f_old) / g
+                est = solver.solve_linear(err_const * dt * dd, s)
+            err = np.max(np.abs(est) / (rtol * np.abs(v_new) + atol))
             if err > 1.0:
                 rejected += 1
-                dt *= max(0.2, 0.9 / np.sqrt(err))
+                dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
                 continue
-            factor = min(5.0, max(0.2, 0.9 / np.sqrt(max(err, 1e-10))))
+            factor = min(5.0, max(0.2, 0.9 * max(err, 1e-10) ** (-1.0 / (order + 1))))
+        v_new = np.maximum(v_new, 0.0)
+        f_new, p, dp, dq, s, grown = rhs(v_new, neck)
         q_total = float(np.sum(f_new - K @ p))  # what the gel gives now
-        given += dt * q_total
+        given += gave
         t += dt
         steps += 1
         v, f_old = v_new, f_new
@@ -267,5 +335,5 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=1e-6, dt0=None,
         if steps >= max_steps:
             raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
                                    f"(t={t:.4g} of {t_end:.4g})")
-    return Result(v, neck, t, steps, rejected, newton_total, factorisations, given,
+    return Result(v, neck, t, steps, rejected, solver.iterations, solver.factorisations, given,
                   {k: np.asarray(x) for k, x in hist.items()})

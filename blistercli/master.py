@@ -58,6 +58,7 @@ class MasterCurve:
     nodes: int
     _spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
     _g_spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+    _fast: tuple = field(init=False, repr=False, default=None)
 
     def __post_init__(self):
         lv = np.log(self.v)
@@ -90,6 +91,42 @@ class MasterCurve:
         out = np.where(lo, 3.0 * self.p[0] * np.maximum(v, 0) ** 2 / self.v[0] ** 3, out)
         out = np.where(hi, self._k_hi * self.pressure(v) / np.maximum(v, 1e-300), out)
         return out
+
+    def pressure_and_slope(self, v):
+        """(p, dp/dv) at once from a uniform table in log v: the lattice's hot path.
+
+        Cubic Hermite on 4096 uniform nodes of log v, sampled from the exact
+        spline (agrees with :meth:`pressure` to ~1e-10); the same power laws
+        past the table. About ten array operations per call.
+        """
+        if self._fast is None:
+            self._build_fast()
+        s0, h, y, m, n = self._fast
+        v = np.asarray(v, float)
+        vv = np.maximum(v, 1e-300)
+        s = np.log(vv)
+        u = np.clip((s - s0) / h, 0.0, n - 1 - 1e-9)
+        i = u.astype(np.intp)
+        t = u - i
+        y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
+        t2 = t * t
+        a = 2 * y0 - 2 * y1 + m0 + m1            # cubic in Horner form: y0 + t(m0 + t(b + t a))
+        b = -3 * y0 + 3 * y1 - 2 * m0 - m1
+        logp = y0 + t * (m0 + t * (b + t * a))
+        dlog = (m0 + t * (2 * b + 3 * t * a)) / h
+        lo, hi = s < s0, s > s0 + h * (n - 1)
+        if lo.any():
+            logp = np.where(lo, y[0] + 3.0 * (s - s0), logp)
+            dlog = np.where(lo, 3.0, dlog)
+        if hi.any():
+            logp = np.where(hi, y[-1] + self._k_hi * (s - s0 - h * (n - 1)), logp)
+            dlog = np.where(hi, self._k_hi, dlog)
+        p = np.exp(logp)
+        return p, p / vv * dlog
+
+    def _build_fast(self, n=4096):
+        s = np.linspace(np.log(self.v[0]), np.log(self.v[-1]), n)
+        self._fast = (s[0], s[1] - s[0], self._spline(s), self._spline(s, 1), n)
 
     def energy_release_rate(self, v):
         """g = G / (mu H) at v (interpolated; zero-clamped below the table)."""

@@ -41,11 +41,12 @@ def test_unit_critical_point_of_the_mean_defect(site_setup):
     assert p[0] == pytest.approx(1.0, rel=1e-9)
 
 
+@pytest.mark.parametrize("method", lattice.METHODS)
 @pytest.mark.parametrize("alpha", [0.3, 3.0])
-def test_water_is_conserved_to_round_off(site_setup, alpha):
+def test_water_is_conserved_to_round_off(site_setup, alpha, method):
     model = _model(site_setup, 8)
     K = lattice.neighbour_matrix(8)
-    res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=10 / alpha)
+    res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=10 / alpha, method=method)
     total = 64 * 10.0
     assert res.v.sum() == pytest.approx(total, rel=1e-12)
     assert res.given == pytest.approx(total, rel=1e-12)
@@ -59,7 +60,8 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
     K = lattice.neighbour_matrix(6)
     t_end = 2.0
     try:
-        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt)
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt,
+                                method="backward-euler")
     except ConvergenceError as exc:        # allowed only as a clear failure, never silent
         assert "fixed step" in str(exc)
         return
@@ -67,14 +69,38 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
     assert res.v.sum() == pytest.approx(36 * t_end, rel=1e-10)
 
 
-def test_inflated_count_does_not_depend_on_the_tolerance(site_setup):
+@pytest.mark.parametrize("method", lattice.METHODS)
+def test_inflated_count_does_not_depend_on_the_tolerance(site_setup, method):
     model = _model(site_setup, 10, seed=5)
     K = lattice.neighbour_matrix(10)
     counts = []
-    for rtol in (1e-3, 1e-4):
-        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=20.0, rtol=rtol)
+    for rtol in (1e-2, 1e-3, 1e-4):
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=20.0, rtol=rtol, method=method)
         counts.append(int(np.sum(res.v > model.critical_volume())))
-    assert abs(counts[0] - counts[1]) <= 2, counts
+    assert max(counts) - min(counts) <= 2, counts
+
+
+def _self_convergence(site_setup, method, rtols):
+    model = _model(site_setup, 8, seed=4)
+    K = lattice.neighbour_matrix(8)
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-8,
+                            method="tr-bdf2", newton_tol=1e-12)
+    mask = ref.v > 0.1
+    out = []
+    for rtol in rtols:
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=rtol, method=method)
+        out.append((res.steps, np.max(np.abs(res.v[mask] / ref.v[mask] - 1))))
+    return np.array(out)
+
+
+def test_tr_bdf2_converges_at_second_order_and_beats_backward_euler(site_setup):
+    """Error against steps: slope ~ -2 for TR-BDF2, ~ -1 for backward Euler (observed)."""
+    tr = _self_convergence(site_setup, "tr-bdf2", [1e-3, 1e-4, 1e-5])
+    be = _self_convergence(site_setup, "backward-euler", [1e-3, 1e-4, 1e-5])
+    k_tr = np.polyfit(np.log(tr[:, 0]), np.log(tr[:, 1]), 1)[0]
+    k_be = np.polyfit(np.log(be[:, 0]), np.log(be[:, 1]), 1)[0]
+    assert k_tr < -1.5 and -1.5 < k_be < -0.5, (k_tr, k_be)
+    assert tr[-1, 1] < be[-1, 1] / 10
 
 
 def test_more_alpha_more_blisters(site_setup):
