@@ -109,8 +109,11 @@ def phase_diagram(out, config_path, chi_model, rho_points, T_points, calibrate, 
 @click.option("--n-jobs", type=int, help="Parallel workers (overrides n_jobs in the config).")
 @click.option("--force", is_flag=True, help="Replace results of a different config in the folder.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar, only warnings and errors.")
+@click.option("--backend", type=click.Choice(["joblib", "dask"]), default="joblib", show_default=True,
+              help="Local processes (joblib) or a Dask cluster.")
+@click.option("--scheduler", help="Dask scheduler address (default: start a local cluster).")
 @click.pass_context
-def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet):
+def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet, backend, scheduler):
     """Run seeded lattice ensembles; write summary.csv and results.h5."""
     from .ensemble import load_config, run_ensemble
 
@@ -120,8 +123,8 @@ def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet):
     cfg = load_config(config_path)
     folder = Path(out) if out else Path("runs") / cfg["name"]
     try:
-        rows = run_ensemble(cfg, folder, n_jobs=n_jobs, force=force,
-                            progress=not quiet)
+        rows = run_ensemble(cfg, folder, n_jobs=n_jobs, force=force, progress=not quiet,
+                            backend=backend, scheduler=scheduler)
     except KeyboardInterrupt:
         click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "
                    f"run the same command again to resume", err=True)

@@ -274,11 +274,44 @@ def prepare_folder(folder, cfg, force=False):
     return cfg_hash
 
 
-def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None):
+def _dask_context(scheduler, n_jobs):
+    """A joblib backend on a Dask cluster: at ``scheduler``, or a local one."""
+    import contextlib
+
+    import joblib
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("--backend", "dask is not installed",
+                         "pip install 'blistercli[dask]' or use --backend joblib") from None
+    stack = contextlib.ExitStack()
+    if scheduler:
+        try:
+            client = stack.enter_context(Client(scheduler, timeout="5s"))
+        except (OSError, TimeoutError) as exc:
+            stack.close()
+            raise InputError("--scheduler", f"cannot reach {scheduler}: {exc}",
+                             "check the address, or omit it for a local cluster") from None
+    else:
+        workers = max(1, n_jobs if n_jobs and n_jobs > 0 else (__import__("os").cpu_count() or 1))
+        cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1,
+                                                   processes=True, dashboard_address=None))
+        client = stack.enter_context(Client(cluster))
+    log.info("dask backend: %s", client.dashboard_link if scheduler is None else scheduler)
+    stack.enter_context(joblib.parallel_config(backend="dask"))
+    return stack
+
+
+def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
+                 backend="joblib", scheduler=None):
     """Run every missing replicate, then write results.h5 and summary.csv.
 
+    ``backend``: "joblib" (local processes) or "dask" (a Dask cluster at
+    ``scheduler``, or a local one; workers must see the output folder).
     Returns the list of per-case summary rows.
     """
+    import contextlib
+
     from joblib import Parallel, delayed
 
     folder = Path(folder)
@@ -288,9 +321,11 @@ def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=No
     todo = [(c, r) for c, s in enumerate(setups) for r in range(cfg["replicates"])
             if _load_part(_part_path(folder, s, r), cfg_hash) is None]
     total = len(setups) * cfg["replicates"]
+    n_jobs = cfg["n_jobs"] if n_jobs is None else n_jobs
+    # connect first: a bad scheduler address is an input error, reported before any work
+    context = _dask_context(scheduler, n_jobs) if backend == "dask" and todo else contextlib.nullcontext()
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
              total - len(todo))
-    n_jobs = cfg["n_jobs"] if n_jobs is None else n_jobs
     bar = None
     if progress and todo:
         from tqdm import tqdm
@@ -298,19 +333,18 @@ def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=No
     try:
         jobs = (delayed(_task)(cfg, setups[c], curve, c, r, _part_path(folder, setups[c], r), cfg_hash)
                 for c, r in todo)
-        if n_jobs == 1 or len(todo) <= 1:
+        if backend == "joblib" and (n_jobs == 1 or len(todo) <= 1):
             for job in jobs:
                 job[0](*job[1], **job[2])
                 if bar:
                     bar.update()
         else:
-            try:
-                runner = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
-            except ValueError:          # older joblib
-                runner = Parallel(n_jobs=n_jobs, return_as="generator")
-            for _ in runner(jobs):
-                if bar:
-                    bar.update()
+            with context:
+                runner = Parallel(n_jobs=n_jobs if backend == "joblib" else -1,
+                                  return_as="generator_unordered")
+                for _ in runner(jobs):
+                    if bar:
+                        bar.update()
     finally:
         if bar:
             bar.close()
@@ -340,6 +374,23 @@ def summarise(cfg, setup, parts):
 SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
                    "density_std_per_mm2", "mean_volume_mm3", "inflated_fraction",
                    "skipped_replicates"]
+
+
+def alpha_fit(rows, saturation=0.8):
+    """n = S alpha through the origin, over the cases before saturation.
+
+    Cases whose inflated fraction exceeds ``saturation`` are left out (every
+    site inflated: n no longer grows with alpha). Returns (S [/mm^2], R^2, used).
+    """
+    pts = [(r["alpha"], r["density_mean_per_mm2"]) for r in rows
+           if r["alpha"] is not None and r["inflated_fraction"] <= saturation]
+    if len(pts) < 2:
+        return None
+    a, n = np.array(pts).T
+    S = float(a @ n / (a @ a))
+    ss_res = float(np.sum((n - S * a) ** 2))
+    ss_tot = float(np.sum((n - n.mean()) ** 2))
+    return S, (1.0 - ss_res / ss_tot) if ss_tot > 0 else 1.0, len(pts)
 
 
 def write_outputs(cfg, folder, setups, cfg_hash):
@@ -374,6 +425,10 @@ def write_outputs(cfg, folder, setups, cfg_hash):
                                "1 where the site is past its own critical volume")
                 io.add_dataset(rg, "history", p["history"], "tau, 1, 1",
                                "columns: time [l V_c/(kappa P_c)], V*, number inflated")
+        fit = alpha_fit(rows)
+        if fit:
+            f.attrs["alpha_fit_S_per_mm2"], f.attrs["alpha_fit_R2"], f.attrs["alpha_fit_cases"] = fit
+            log.info("n = S alpha before saturation: S = %.4g /mm^2, R^2 = %.4f (%d cases)", *fit)
     lines = [",".join(SUMMARY_COLUMNS)]
     for row in rows:
         lines.append(",".join("" if row[k] is None else (f"{row[k]:.10g}" if isinstance(row[k], float)

@@ -106,3 +106,19 @@ def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     from blistercli.constants import RHO0
     J_eq = gel.swelling_equilibrium(320.0, RHO0, gel.chi_model("paper"), 3.0)
     assert out["history"][-1, 1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)
+
+
+def test_dask_local_cluster_gives_the_same_numbers(tmp_path):
+    pytest.importorskip("dask.distributed")
+    cfg = _write(tmp_path, SMALL)
+    run("ensemble", cfg, "--out", tmp_path / "j", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
+    run("ensemble", cfg, "--out", tmp_path / "d", "--backend", "dask", "--n-jobs", "2", "-q",
+        cwd=tmp_path, check=True)
+    assert _summary(tmp_path / "j") == _summary(tmp_path / "d")
+
+
+def test_unreachable_scheduler_is_a_clear_error(tmp_path):
+    pytest.importorskip("dask.distributed")
+    proc = run("ensemble", _write(tmp_path, SMALL), "--out", tmp_path / "x", "--backend", "dask",
+               "--scheduler", "tcp://127.0.0.1:9", cwd=tmp_path)
+    assert_one_line_error(proc, "--scheduler")
