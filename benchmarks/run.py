@@ -125,44 +125,120 @@ def machine_lines():
             f"- run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}", ""]
 
 
-def bench_lattice(lines):
-    from blistercli import delamination, lattice, pvtable
+def _lattice_setup(n_side, seed=0):
+    from blistercli import lattice, pvtable
     curve = pvtable.load_or_build_master()
-    g0 = 0.0091
-    v_d = delamination.onset_volume(curve, g0)
-    v_c, p_c = delamination.critical_point(curve, g0)
+    r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
+    # the calibrated defaults have no delamination: a plain ODE system, fair to solve_ivp
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
+    return model, lattice.neighbour_matrix(n_side)
 
-    def replicate(n_side, alpha, rtol, seed=0):
-        r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
-        model = lattice.SiteModel(curve, v_c, p_c, v_d, r)
-        K = lattice.neighbour_matrix(n_side)
-        res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=20.0 / alpha, rtol=rtol)
-        return res, int(np.sum(res.v > model.critical_volume()))
 
-    lines += ["## One lattice replicate (backward Euler, chord Newton, sparse LU)", "",
-              "20 x 20 sites, alpha = 1, stop at 20 V_c injected per site. Error: final volumes "
-              "(max relative, over sites holding more than 0.1 V_c) and inflated count against "
-              "the same integrator at rtol = 1e-6.", "",
-              "| rtol | time [s] | steps | factorisations | max rel. error in V | inflated | ref. inflated |",
-              "|---:|---:|---:|---:|---:|---:|---:|"]
-    ref, n_ref = replicate(20, 1.0, 1e-6)
+def _solve_ivp_lattice(model, K, alpha, t_end, method, rtol):
+    import scipy.sparse as sp
+    from scipy.integrate import solve_ivp
+    neck = np.ones(K.shape[0])
+
+    def f(t, v):
+        return K @ model.pressure(v, neck)[0] + alpha
+
+    def jac(t, v):
+        return (K @ sp.diags(model.pressure(v, neck)[1])).tocsc()
+    sol = solve_ivp(f, (0.0, t_end), np.zeros(K.shape[0]), method=method, jac=jac,
+                    rtol=rtol, atol=rtol * 0.1)
+    return sol.y[:, -1], sol.nfev
+
+
+def bench_lattice(lines):
+    from blistercli import lattice
+    alpha, t_end = 1.0, 20.0
+    model, K = _lattice_setup(20)
+    crit = model.critical_volume()
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
+                            newton_tol=1e-12)
     mask = ref.v > 0.1
-    for rtol in (1e-2, 3e-3, 1e-3, 1e-4):
-        t, (res, n) = timed(lambda: replicate(20, 1.0, rtol), repeats=3)
-        err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
-        lines.append(f"| {rtol:g} | {t:.3f} | {res.steps} | {res.factorisations} | {err:.2e} | {n} | {n_ref} |")
-    lines += ["", "Cost against lattice size (rtol = 1e-3, alpha = 1):", "",
-              "| N | sites | time [s] |", "|---:|---:|---:|"]
-    sizes, times = (10, 20, 40, 80), []
+    n_ref = int(np.sum(ref.v > crit))
+    rows = {}
+    for method in lattice.METHODS:
+        pts = []
+        for rtol in (1e-2, 1e-3, 1e-4):
+            t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
+                                                     rtol=rtol, method=method), repeats=3)
+            err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
+            pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit))))
+        rows[method] = pts
+    for method in ("BDF", "Radau"):
+        pts = []
+        for rtol in (1e-2, 1e-3, 1e-4):
+            t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
+            err = np.max(np.abs(v[mask] / ref.v[mask] - 1))
+            pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit))))
+        rows[method] = pts
+    lines += ["## One lattice replicate", "",
+              f"20 x 20 sites, alpha = {alpha:g}, calibrated skin (no delamination), 20 V_c injected per "
+              "site. Error: max relative error of the final volumes (sites above 0.1 V_c) against "
+              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}.", "",
+              "| method | time [s] | steps (or f-evals) | max rel. error in V | inflated |",
+              "|---|---:|---:|---:|---:|"]
+    for pts in rows.values():
+        for t, e, label, steps, n in pts:
+            lines.append(f"| {label} | {t:.3f} | {steps} | {e:.2e} | {n} |")
+    ours = [p[:3] for p in rows["tr-bdf2"] + rows["backward-euler"]]
+    lines += ["", "Speed-up at matched error (baseline time / our cheapest run at least as accurate):", "",
+              "| baseline | its error | its time [s] | ours [s] | ratio |", "|---|---:|---:|---:|---:|"]
+    for label, e, t_o, t_u, r in matched_ratios(ours, [p[:3] for p in rows["BDF"] + rows["Radau"]
+                                                       + rows["backward-euler"]]):
+        lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
+    _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
+             {k: [p[:3] for p in v] for k, v in rows.items()}, "max relative error in final volumes")
+    lines += ["", "![work-precision, lattice](img/wp-lattice.png)", "",
+              "Cost against lattice size (TR-BDF2, rtol = 1e-3):", "", "| N | sites | time [s] |",
+              "|---:|---:|---:|"]
+    sizes, times = (10, 20, 40, 80, 160), []
     for n_side in sizes:
-        t, _ = timed(lambda: replicate(n_side, 1.0, 1e-3), repeats=1 if n_side > 40 else 3)
+        m, k = _lattice_setup(n_side)
+        t, _ = timed(lambda: lattice.integrate(m, k, lattice.Feed(alpha=alpha), t_end=t_end),
+                     repeats=1 if n_side > 40 else 3)
         times.append(t)
         lines.append(f"| {n_side} | {n_side**2} | {t:.3f} |")
-    slope = np.polyfit(np.log(np.array(sizes) ** 2), np.log(times), 1)[0]
-    lines += ["", f"Fitted exponent: time ~ sites^{slope:.2f} (N = 10 to 80; N = 200 not run here).", ""]
+    slope = np.polyfit(np.log(np.array(sizes[1:]) ** 2), np.log(times[1:]), 1)[0]
+    lines += ["", f"Fitted exponent (N = 20 to 160): time ~ sites^{slope:.2f}.", ""]
 
 
-SECTIONS = {"master": bench_master, "lattice": bench_lattice}
+def bench_phase(lines):
+    from blistercli import phase, pvtable
+    curve = pvtable.load_or_build_master()
+    p = phase.PhaseParams()
+    lines += ["## Phase diagram", "", "| grid | time [s] |", "|---|---:|"]
+    for n in (50, 200):
+        t, _ = timed(lambda: phase.phase_grid(p, curve, np.linspace(0.5, 2.3, n), np.linspace(305, 335, n)),
+                     repeats=3 if n < 200 else 1)
+        lines.append(f"| {n} x {n} | {t:.3f} |")
+    lines.append("")
+
+
+def bench_pipelines(lines):
+    import shutil
+    import subprocess
+    import tempfile
+    blister = str(Path(sys.executable).with_name("blister"))
+    lines += ["## Whole pipelines (2 workers)", "", "| config | cold [s] | warm [s] |", "|---|---:|---:|"]
+    for cfg in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
+        with tempfile.TemporaryDirectory() as d:
+            out = Path(d) / "run"
+            times = []
+            for _ in range(2):
+                t = time.perf_counter()
+                subprocess.run([blister, "ensemble", str(ROOT / cfg), "--out", str(out), "--n-jobs", "2",
+                                "-q"], check=True, cwd=ROOT)
+                times.append(time.perf_counter() - t)
+            shutil.rmtree(out, ignore_errors=True)
+        lines.append(f"| {cfg} | {times[0]:.1f} | {times[1]:.2f} |")
+    lines.append("")
+
+
+SECTIONS = {"master": bench_master, "lattice": bench_lattice, "phase": bench_phase,
+            "pipelines": bench_pipelines}
 
 
 def main(argv):

@@ -80,6 +80,20 @@ def gel_pressure(J, T, rho, model, prefactor=1.0):
     return elastic_pressure(J, T, rho, prefactor) + osmotic_pressure(J, T, model)
 
 
+def pressure_coefficients(J, rho, model, prefactor=1.0):
+    """(X, Y) with P_g = X T + Y T^2 [Pa/K, Pa/K^2] at fixed J.
+
+    chi is linear in T for both models, so at fixed J the gel pressure is a
+    quadratic in T with no constant term; grids over T reuse one evaluation.
+    """
+    J = np.asarray(J, float)
+    phi = 1.0 / J
+    A = (np.log1p(-phi) + phi + (model.a0 + model.a1 * phi) * phi**2 - model.a1 * (1.0 - phi) * phi**2)
+    B = (model.b0 + model.b1 * phi) * phi**2 - model.b1 * (1.0 - phi) * phi**2
+    X = GAS_CONSTANT * (prefactor * rho * (J ** (-1.0 / 3.0) - phi) + A / WATER_MOLAR_VOLUME)
+    return X, GAS_CONSTANT * B / WATER_MOLAR_VOLUME
+
+
 def free_energy(J, T, rho, model, prefactor=1.0):
     """f = f_el + f_mix per unit dry volume [J/m^3]; its J-derivative is P_g."""
     J = np.asarray(J, float)

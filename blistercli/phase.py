@@ -92,7 +92,7 @@ def resisting_pressure(params, curve, V, rho, T, onset=None):
     _, _, v_d, mu = critical_point(params, curve, rho, T, onset)
     v0 = np.maximum(V, 0.0) / params.R0_m**3
     n = np.maximum(1.0, np.cbrt(v0 / v_d))
-    return curve.pressure(v0 / n**3) / n * mu * params.H_m / params.R0_m
+    return curve.pressure_and_slope(v0 / n**3)[0] / n * mu * params.H_m / params.R0_m
 
 
 def forcing_pressure(params, V_star, rho, T, J_s):
@@ -222,15 +222,69 @@ def boundary(params, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), onset=
     return np.array(out)
 
 
-def phase_grid(params, curve, rho_rel, T_K):
-    """beta and reached V* on the grid [len(rho_rel), len(T_K)]."""
+def _sampled_pressures(params, curve, rho_rel, T_K, rho, T, J_s, onset, samples):
+    """P_g and P on V* samples, shape [samples, points].
+
+    Without delamination the resisting curve is mu(rho, T) times one curve of
+    V*, and P_g = X(rho, J) T + Y(J) T^2: one evaluation per rho and per V*
+    sample serves every temperature (the 200 x 200 grid in well under 1 s).
+    Otherwise every point is evaluated on its own samples.
+    """
+    vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
+    mu = params.skin_modulus_factor * rho * GAS_CONSTANT * T
+    no_peel = not np.any(np.isfinite(onset(params.G0_J_per_m2 / (mu * params.H_m))))
+    if not no_peel:
+        grid = _volume_samples(vs_max, samples)
+        return grid, forcing_pressure(params, grid, rho, T, J_s), resisting_pressure(
+            params, curve, grid * params.gel_volume_m3, rho, T, onset)
+    n_r, n_t = len(rho_rel), len(T_K)
+    vs = _volume_samples(np.array([vs_max.max()]), samples)[:, 0]            # [S]
+    js = J_s.reshape(n_r, n_t)[:, 0]                                          # [n_r]
+    J = np.maximum(js[:, None] * (1.0 - vs[None, :]), 1.0 + 1e-12)           # [n_r, S]
+    X, Y = gel.pressure_coefficients(J, np.asarray(rho_rel, float)[:, None] * RHO0,
+                                     params.model, params.prefactor)
+    t = np.asarray(T_K, float)
+    Pg = X[:, None, :] * t[None, :, None] + Y[:, None, :] * t[None, :, None] ** 2   # [n_r, n_t, S]
+    shape_p = curve.pressure_and_slope(vs * params.gel_volume_m3 / params.R0_m**3)[0]
+    P = (mu.reshape(n_r, n_t)[:, :, None] * (params.H_m / params.R0_m)) * shape_p[None, None, :]
+    beyond = vs[None, None, :] >= vs_max.reshape(n_r, n_t)[:, :, None]
+    Pg = np.where(beyond, -np.inf, Pg)                                        # past the dry state
+    grid = np.broadcast_to(vs[:, None], (samples, rho.size))
+    return grid, Pg.reshape(-1, samples).T, P.reshape(-1, samples).T
+
+
+def phase_grid(params, curve, rho_rel, T_K, samples=160, iterations=36):
+    """beta, reached V*, inflated and gamma on the grid [len(rho_rel), len(T_K)].
+
+    One sampling of P_g and P in V* serves both the first zero of P_g - P
+    (then bisection inside its bracket) and gamma = min P_g/P up to V*_c.
+    """
     R, TT = np.meshgrid(np.asarray(rho_rel, float) * RHO0, np.asarray(T_K, float), indexing="ij")
-    J_s = swelling_reference(params, R)
+    shape = R.shape
+    rho, T = R.ravel(), TT.ravel()
+    J_s = swelling_reference(params, rho)
     onset = OnsetInverse(curve)
-    b = beta(params, curve, R, TT, J_s, onset)[0]
-    V_eq, inflated = reached_equilibrium(params, curve, R, TT, J_s, onset)
-    gamma = inflation_ratio(params, curve, R, TT, J_s, onset)
-    return b, V_eq, inflated, gamma
+    b, V_c, _ = beta(params, curve, rho, T, J_s, onset)
+    vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
+    vs_c = V_c / params.gel_volume_m3
+    grid, Pg, P = _sampled_pressures(params, curve, rho_rel, T_K, rho, T, J_s, onset, samples)
+    d = Pg - P
+    cols = np.arange(rho.size)
+    first = np.argmax(d <= 0, axis=0)
+    first = np.where(np.any(d <= 0, axis=0), first, samples - 1)
+    hi = grid[first, cols]
+    lo = np.where(first > 0, grid[np.maximum(first - 1, 0), cols], 0.0)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        pos = _difference(params, curve, mid, rho, T, J_s, onset) > 0
+        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+    v_eq = 0.5 * (lo + hi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where((grid <= vs_c) & (grid < vs_max), Pg / P, np.inf)
+    at_c = forcing_pressure(params, np.minimum(vs_c, vs_max), rho, T, J_s) / resisting_pressure(
+        params, curve, np.minimum(vs_c, vs_max) * params.gel_volume_m3, rho, T, onset)
+    gamma = np.where(vs_c < vs_max, np.minimum(np.min(ratio, axis=0), at_c), -np.inf)
+    return (b.reshape(shape), v_eq.reshape(shape), (v_eq > vs_c).reshape(shape), gamma.reshape(shape))
 
 
 # Observations from the paper's experiments and Fig. 5a (rho_rel, T, inflated)
