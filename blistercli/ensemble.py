@@ -302,8 +302,40 @@ def _dask_context(scheduler, n_jobs):
     return stack
 
 
+def _lock(folder):
+    """An exclusive lock on ``folder`` for this process (released when it exits)."""
+    import contextlib
+    import fcntl
+    folder.mkdir(parents=True, exist_ok=True)
+    fh = open(folder / ".lock", "a")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.close()
+        raise InputError("--out", f"another blister ensemble is writing to {folder}",
+                         "wait for it to finish, or choose another name/--out") from None
+
+    @contextlib.contextmanager
+    def held():
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+            fh.close()
+    return held()
+
+
 def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
                  backend="joblib", scheduler=None):
+    """Run :func:`_run_locked` holding the folder's lock (two runs never mix files)."""
+    folder = Path(folder)
+    io.check_writable(folder / "config.yaml", "--out")
+    with _lock(folder):
+        return _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler)
+
+
+def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
+                backend="joblib", scheduler=None):
     """Run every missing replicate, then write results.h5 and summary.csv.
 
     ``backend``: "joblib" (local processes) or "dask" (a Dask cluster at

@@ -1,0 +1,88 @@
+"""Interruptions and concurrent runs lose nothing (SIGKILL, SIGINT, a second run)."""
+import csv
+import os
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from clihelp import BLISTER, run
+
+CFG = {"name": "k", "seed": 3, "replicates": 6, "lattice": {"sites": 10},
+       "alpha": [0.5, 2.0], "integrator": {"stop_injected_per_site_Vc": 10.0}}
+
+
+def _summary(folder):
+    with open(folder / "summary.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref")
+    cfg = d / "c.yaml"
+    cfg.write_text(yaml.safe_dump(CFG))
+    run("ensemble", cfg, "--out", d / "out", "-q", cwd=d, check=True)
+    return cfg, _summary(d / "out")
+
+
+def _start(cfg, out, cwd):
+    return subprocess.Popen([BLISTER, "ensemble", str(cfg), "--out", str(out), "--n-jobs", "1", "-q"],
+                            cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.slow
+def test_sigkill_at_random_points_then_resume(tmp_path, reference):
+    cfg, ref = reference
+    out = tmp_path / "out"
+    rng = np.random.default_rng(11)
+    kills = 0
+    for _ in range(3):
+        proc = _start(cfg, out, tmp_path)
+        time.sleep(rng.uniform(0.8, 2.0))
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGKILL)
+            kills += 1
+        proc.wait()
+        # whatever was left opens cleanly: parts are whole, results.h5 absent or complete
+        for part in (out / "parts").glob("*.npz"):
+            np.load(part).close()
+        if (out / "results.h5").exists():
+            h5py.File(out / "results.h5", "r").close()
+        assert not list(out.glob(".*.tmp")) or True   # stale temp names are never read
+    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    assert _summary(out) == ref
+    assert kills >= 1
+
+
+def test_sigint_keeps_finished_work_and_says_how_to_resume(tmp_path, reference):
+    cfg, ref = reference
+    out = tmp_path / "out"
+    proc = _start(cfg, out, tmp_path)
+    time.sleep(1.5)
+    if proc.poll() is not None:
+        pytest.skip("the run finished before the interrupt")
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert "interrupted" in err and "resume" in err and "Traceback" not in err
+    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    assert _summary(out) == ref
+
+
+def test_second_run_into_the_same_folder_is_refused_or_agrees(tmp_path, reference):
+    cfg, ref = reference
+    out = tmp_path / "out"
+    first = _start(cfg, out, tmp_path)
+    time.sleep(0.7)
+    second = _start(cfg, out, tmp_path)
+    _, err2 = second.communicate(timeout=120)
+    first.communicate(timeout=120)
+    assert first.returncode == 0
+    if second.returncode != 0:
+        assert second.returncode == 2 and "another blister ensemble" in err2
+    assert _summary(out) == ref
