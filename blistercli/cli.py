@@ -157,6 +157,11 @@ def main(argv=None):
     except BlisterError as exc:
         click.echo(f"error: {exc}", err=True)
         return 2
+    except OSError as exc:     # disk full, permission denied... while writing
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        click.echo(f"error: could not write{where}: {exc.strerror or exc}; earlier results "
+                   "are left as they were (outputs are replaced only when complete)", err=True)
+        return 1
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
         return 130

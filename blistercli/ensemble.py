@@ -229,18 +229,35 @@ def _part_path(folder, setup, rep):
 
 
 def _save_part(path, result, cfg_hash):
+    from . import __version__
     with io.atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
-            np.savez(fh, config_hash=cfg_hash, **{k: np.asarray(v) for k, v in result.items()})
+            np.savez(fh, config_hash=cfg_hash, package_version=__version__,
+                     **{k: np.asarray(v) for k, v in result.items()})
 
 
-def _load_part(path, cfg_hash):
+STAMP_KEYS = ("config_hash", "package_version")
+
+
+def _load_part(path, cfg_hash, stale=None):
+    """A finished replicate, or None if missing, unreadable or made otherwise.
+
+    A part from another config or package version is never reused; it is
+    counted in ``stale`` (a list) so the run can say so.
+    """
+    from . import __version__
+    if not path.exists():
+        return None
     try:
         with np.load(path) as z:
-            if str(z["config_hash"]) != cfg_hash:
+            if str(z["config_hash"]) != cfg_hash or str(z["package_version"]) != __version__:
+                if stale is not None:
+                    stale.append(path.name)
                 return None
-            return {k: z[k] for k in z.files if k != "config_hash"}
+            return {k: z[k] for k in z.files if k not in STAMP_KEYS}
     except (OSError, ValueError, KeyError, EOFError):
+        if stale is not None:
+            stale.append(path.name)
         return None          # unreadable part: recompute it
 
 
@@ -350,8 +367,12 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     cfg_hash = prepare_folder(folder, cfg, force)
     curve = curve or pvtable.load_or_build_master()
     setups = case_setups(cfg, curve)
+    stale = []
     todo = [(c, r) for c, s in enumerate(setups) for r in range(cfg["replicates"])
-            if _load_part(_part_path(folder, s, r), cfg_hash) is None]
+            if _load_part(_part_path(folder, s, r), cfg_hash, stale) is None]
+    if stale:
+        log.warning("%d stored replicate(s) were made by another version or config, or are "
+                    "unreadable; they are recomputed (e.g. %s)", len(stale), stale[0])
     total = len(setups) * cfg["replicates"]
     n_jobs = cfg["n_jobs"] if n_jobs is None else n_jobs
     # connect first: a bad scheduler address is an input error, reported before any work

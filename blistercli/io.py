@@ -107,3 +107,18 @@ def stamp_matches(path, inputs, kind):
                     and f.attrs.get("input_hash") == config_hash(inputs))
     except (OSError, KeyError):
         return False
+
+
+def describe_stamp(path, inputs, kind):
+    """Why ``path`` does not match: another kind, version or input hash."""
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("kind") != kind:
+                return f"is not a {kind} file"
+            if f.attrs.get("package_version") != __version__:
+                return f"was made by version {f.attrs.get('package_version')} (this is {__version__})"
+            if f.attrs.get("input_hash") != config_hash(inputs):
+                return f"was made from other inputs (hash {f.attrs.get('input_hash')})"
+            return "does not match"
+    except OSError:
+        return "is not a readable HDF5 file"

@@ -132,6 +132,8 @@ def write_table(path, inputs, force=False):
         log.info("%s is up to date (input hash %s); use --force to rebuild",
                  path, io.config_hash(inputs))
         return path, True
+    if path.exists() and not force:
+        log.warning("%s exists but %s; it is rebuilt", path, io.describe_stamp(path, inputs, KIND))
     curve = load_or_build_master(master_inputs(**{k: inputs[k] for k in MASTER_SCHEMA}))
     with io.atomic_h5(path, inputs, KIND) as f:
         write_master(f.create_group("master"), curve)
