@@ -26,9 +26,19 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
+## paper: every figure of the paper into runs/paper/figures, and docs/paper-comparison.md
+paper: $(STAMP)
+	$(BIN)/blister paper --out runs/paper
+	cp runs/paper/paper-comparison.md docs/paper-comparison.md
+
 clean:
 	rm -rf runs/* .pytest_cache
 	touch runs/.gitkeep
 
-distclean: clean
+dist## paper: every figure of the paper into runs/paper/figures, and docs/paper-comparison.md
+paper: $(STAMP)
+	$(BIN)/blister paper --out runs/paper
+	cp runs/paper/paper-comparison.md docs/paper-comparison.md
+
+clean: clean
 	rm -rf $(VENV) *.egg-info

@@ -135,6 +135,31 @@ def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet, backend, scheduler
     click.echo(str(folder / "summary.csv"))
 
 
+@cli.command("plot")
+@click.argument("run_path", metavar="RUN", type=click.Path())
+@click.option("--out", help="Stem of the PNG files (default beside the input).")
+def plot_cmd(run_path, out):
+    """Standard figures of an output: an ensemble folder, a phase diagram or a P-V table."""
+    from pathlib import Path as _P
+
+    from .errors import InputError
+    from .plots import plot_run
+    if not _P(run_path).exists():
+        raise InputError("RUN", f"{run_path} does not exist", "give an ensemble folder or an .h5 output")
+    for p in plot_run(run_path, out):
+        click.echo(str(p))
+
+
+@cli.command("paper")
+@click.option("--out", default="runs/paper", show_default=True, help="Output folder.")
+@click.option("--quick", is_flag=True, help="Small lattices and few seeds (a smoke test).")
+def paper_cmd(out, quick):
+    """Reproduce the paper's figures and the side-by-side table of quoted numbers."""
+    from .paper import make_paper
+    for p in make_paper(out, quick=quick):
+        click.echo(str(p))
+
+
 def main(argv=None):
     """Console-script entry point: click in non-standalone mode, one-line errors."""
     try:

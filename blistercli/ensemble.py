@@ -401,6 +401,11 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     finally:
         if bar:
             bar.close()
+    if not todo and io.stamp_matches(folder / "results.h5", cfg, "ensemble") \
+            and (folder / "summary.csv").exists():
+        log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
+        return [summarise(cfg, s, [_load_part(_part_path(folder, s, r), cfg_hash)
+                                   for r in range(cfg["replicates"])]) for s in setups]
     return write_outputs(cfg, folder, setups, cfg_hash)
 
 

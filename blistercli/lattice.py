@@ -49,6 +49,11 @@ def neighbour_matrix(n_side, diagonal_weight=1.0):
     return K.tocsc()
 
 
+def pair_matrix(weight=1.0):
+    """Two neighbouring blisters (Fig. 7): the same network, two sites, one segment."""
+    return sp.csc_matrix(np.array([[-weight, weight], [weight, -weight]]))
+
+
 def draw_radii(rng, n_sites, spread):
     """Defect radii r = R/R0 ~ Normal(1, spread), truncated to stay positive.
 

@@ -1,0 +1,19 @@
+# Fig. 9a-b: blister density against crosslink density at three temperatures (eq. 9).
+name: paper-fig9
+seed: 9
+replicates: 6
+n_jobs: 2
+lattice: {sites: 20}
+cases:
+  - {rho_rel: 0.54, T_K: 310}
+  - {rho_rel: 1.0, T_K: 310}
+  - {rho_rel: 1.58, T_K: 310}
+  - {rho_rel: 2.23, T_K: 310}
+  - {rho_rel: 0.54, T_K: 320}
+  - {rho_rel: 1.0, T_K: 320}
+  - {rho_rel: 1.58, T_K: 320}
+  - {rho_rel: 2.23, T_K: 320}
+  - {rho_rel: 0.54, T_K: 330}
+  - {rho_rel: 1.0, T_K: 330}
+  - {rho_rel: 1.58, T_K: 330}
+  - {rho_rel: 2.23, T_K: 330}
