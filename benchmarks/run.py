@@ -217,6 +217,30 @@ def bench_phase(lines):
     lines.append("")
 
 
+def bench_scaling(lines):
+    """Ensemble wall time against replicates and workers (same seeds: same numbers)."""
+    import tempfile
+
+    from blistercli import ensemble
+    lines += ["## Ensemble wall time against replicates and workers", "",
+              "alpha = 1, 20 x 20 sites, one case; joblib processes.", "",
+              "| replicates | 1 worker [s] | 2 workers [s] | speed-up |", "|---:|---:|---:|---:|"]
+    reps, t1s, t2s = (2, 4, 8, 16), [], []
+    for r in reps:
+        cfg = ensemble.resolve_config({"replicates": r, "alpha": [1.0], "lattice": {"sites": 20}})
+        row = []
+        for jobs in (1, 2):
+            with tempfile.TemporaryDirectory() as d:
+                t = time.perf_counter()
+                ensemble.run_ensemble(cfg, Path(d) / "run", n_jobs=jobs)
+                row.append(time.perf_counter() - t)
+        t1s.append(row[0])
+        t2s.append(row[1])
+        lines.append(f"| {r} | {row[0]:.2f} | {row[1]:.2f} | {row[0] / row[1]:.2f}x |")
+    k1 = np.polyfit(np.log(reps), np.log(t1s), 1)[0]
+    lines += ["", f"Fitted exponent against replicates (1 worker): time ~ replicates^{k1:.2f}.", ""]
+
+
 def bench_pipelines(lines):
     import shutil
     import subprocess
@@ -238,7 +262,7 @@ def bench_pipelines(lines):
 
 
 SECTIONS = {"master": bench_master, "lattice": bench_lattice, "phase": bench_phase,
-            "pipelines": bench_pipelines}
+            "scaling": bench_scaling, "pipelines": bench_pipelines}
 
 
 def main(argv):

@@ -120,7 +120,10 @@ def ensemble_cmd(ctx, config_path, out, n_jobs, force, quiet, backend, scheduler
     if quiet:
         _configure_logging(False, True)
     quiet = quiet or ctx.obj["quiet"]
+    from .ensemble import check_n_jobs
     cfg = load_config(config_path)
+    if n_jobs is not None:
+        check_n_jobs(n_jobs, "--n-jobs")
     folder = Path(out) if out else Path("runs") / cfg["name"]
     try:
         rows = run_ensemble(cfg, folder, n_jobs=n_jobs, force=force, progress=not quiet,

@@ -85,9 +85,17 @@ def resolve_config(raw):
     cfg = validate(raw, SCHEMA)
     for key in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
         cfg[key] = validate(cfg[key], SCHEMA[key].items, key)
+    check_n_jobs(cfg["n_jobs"], "n_jobs")
     if not cfg["cases"] and not cfg["alpha"]:
         raise InputError("cases", "no cases and no alpha values", "add cases: [...] or alpha: [...]")
     return cfg
+
+
+def check_n_jobs(n_jobs, field):
+    if n_jobs == 0 or n_jobs < -1:
+        raise InputError(field, f"{n_jobs} workers is not a number joblib can use",
+                         "give 1 or more, or -1 for all cores")
+    return n_jobs
 
 
 def load_config(path):
@@ -374,7 +382,7 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
         log.warning("%d stored replicate(s) were made by another version or config, or are "
                     "unreadable; they are recomputed (e.g. %s)", len(stale), stale[0])
     total = len(setups) * cfg["replicates"]
-    n_jobs = cfg["n_jobs"] if n_jobs is None else n_jobs
+    n_jobs = cfg["n_jobs"] if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     # connect first: a bad scheduler address is an input error, reported before any work
     context = _dask_context(scheduler, n_jobs) if backend == "dask" and todo else contextlib.nullcontext()
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,

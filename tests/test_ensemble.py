@@ -76,6 +76,7 @@ def test_a_folder_with_another_config_is_refused(tmp_path):
     ("alpha: [1\n", ["line"]),
     ("cases: [{rho_rel: 1.0}]\n", ["cases[0].T_K", "required"]),
     ("seed: 1\n", ["cases"]),
+    ("alpha: [1]\nn_jobs: 0\n", ["n_jobs", "-1"]),
 ])
 def test_bad_config_is_one_line_exit_2(tmp_path, text, words):
     cfg = tmp_path / "bad.yaml"
