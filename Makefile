@@ -4,12 +4,12 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: run test test-fast bench paper clean distclean
+.PHONY: venv run test bench paper clean distclean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test,plot]"
+	$(BIN)/python -m pip install --quiet -e ".[test,plot,dask]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -35,10 +35,5 @@ clean:
 	rm -rf runs/* .pytest_cache
 	touch runs/.gitkeep
 
-dist## paper: every figure of the paper into runs/paper/figures, and docs/paper-comparison.md
-paper: $(STAMP)
-	$(BIN)/blister paper --out runs/paper
-	cp runs/paper/paper-comparison.md docs/paper-comparison.md
-
-clean: clean
+distclean: clean
 	rm -rf $(VENV) *.egg-info

@@ -121,6 +121,25 @@ def _difference(params, curve, vs, rho, T, J_s, onset):
             - resisting_pressure(params, curve, vs * params.gel_volume_m3, rho, T, onset))
 
 
+def _first_zero(grid, d, difference, iterations):
+    """First zero of D along the samples (axis 0), refined by bisection in its bracket.
+
+    ``d`` holds D on ``grid`` [samples, points]; ``difference(vs)`` evaluates D
+    at one V* per point. Where D never falls to zero, the last sample is used.
+    """
+    samples = grid.shape[0]
+    cols = np.arange(grid.shape[1])
+    first = np.argmax(d <= 0, axis=0)
+    first = np.where(np.any(d <= 0, axis=0), first, samples - 1)
+    hi = grid[first, cols]
+    lo = np.where(first > 0, grid[np.maximum(first - 1, 0), cols], 0.0)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        pos = difference(mid) > 0
+        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+    return 0.5 * (lo + hi)
+
+
 def reached_equilibrium(params, curve, rho, T, J_s=None, onset=None, samples=400, iterations=50):
     """V* where a blister inflated quasi-statically from zero comes to rest (vectorised).
 
@@ -136,18 +155,8 @@ def reached_equilibrium(params, curve, rho, T, J_s=None, onset=None, samples=400
     vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
     V_c = critical_point(params, curve, rho, T, onset)[0]
     grid = _volume_samples(vs_max, samples)                       # [samples, points]
-    d = _difference(params, curve, grid, rho, T, J_s, onset)
-    first = np.argmax(d <= 0, axis=0)                            # first non-positive sample
-    never = ~np.any(d <= 0, axis=0)
-    first = np.where(never, samples - 1, first)
-    cols = np.arange(rho.size)
-    hi = grid[first, cols]
-    lo = np.where(first > 0, grid[np.maximum(first - 1, 0), cols], 0.0)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        pos = _difference(params, curve, mid, rho, T, J_s, onset) > 0
-        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
-    v_eq = 0.5 * (lo + hi)
+    v_eq = _first_zero(grid, _difference(params, curve, grid, rho, T, J_s, onset),
+                       lambda vs: _difference(params, curve, vs, rho, T, J_s, onset), iterations)
     return v_eq.reshape(shape), (v_eq > V_c / params.gel_volume_m3).reshape(shape)
 
 
@@ -268,17 +277,8 @@ def phase_grid(params, curve, rho_rel, T_K, samples=160, iterations=36):
     vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
     vs_c = V_c / params.gel_volume_m3
     grid, Pg, P = _sampled_pressures(params, curve, rho_rel, T_K, rho, T, J_s, onset, samples)
-    d = Pg - P
-    cols = np.arange(rho.size)
-    first = np.argmax(d <= 0, axis=0)
-    first = np.where(np.any(d <= 0, axis=0), first, samples - 1)
-    hi = grid[first, cols]
-    lo = np.where(first > 0, grid[np.maximum(first - 1, 0), cols], 0.0)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        pos = _difference(params, curve, mid, rho, T, J_s, onset) > 0
-        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
-    v_eq = 0.5 * (lo + hi)
+    v_eq = _first_zero(grid, Pg - P, lambda vs: _difference(params, curve, vs, rho, T, J_s, onset),
+                       iterations)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where((grid <= vs_c) & (grid < vs_max), Pg / P, np.inf)
     at_c = forcing_pressure(params, np.minimum(vs_c, vs_max), rho, T, J_s) / resisting_pressure(

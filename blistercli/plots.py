@@ -96,6 +96,15 @@ def _save(plt, fig, path):
     return path
 
 
+def _inset(ax, box, x, y, xlabel, ylabel):
+    inset = ax.inset_axes(box)
+    inset.plot(x, y, "k")
+    inset.set_xlabel(xlabel, fontsize=7)
+    inset.set_ylabel(ylabel, fontsize=7)
+    inset.tick_params(labelsize=6)
+    return inset
+
+
 # ---------------------------------------------------------------------------- gel (Fig. 2b)
 
 def gel_figure(path, chi_model="paper", prefactor="paper", T_ref=293.0, rho=RHO0,
@@ -117,12 +126,8 @@ def gel_figure(path, chi_model="paper", prefactor="paper", T_ref=293.0, rho=RHO0
     ax.set_ylabel("gel pressure P_g [kPa]")
     ax.set_title(f"Fig. 2b: gel pressure ({chi_model} chi, rho = {rho / RHO0:.2g} rho0)")
     ax.legend(title="T")
-    inset = ax.inset_axes([0.62, 0.62, 0.33, 0.3])
     T = np.linspace(290, 335, 50)
-    inset.plot(T, model.chi(T, 0.0), "k")
-    inset.set_xlabel("T [K]", fontsize=7)
-    inset.set_ylabel("chi (phi -> 0)", fontsize=7)
-    inset.tick_params(labelsize=6)
+    _inset(ax, [0.62, 0.62, 0.33, 0.3], T, model.chi(T, 0.0), "T [K]", "chi (phi -> 0)")
     return _save(plt, fig, path)
 
 
@@ -142,12 +147,8 @@ def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
     ax.set_ylabel("pressure P R0 / (mu H) [-]")
     ax.set_title("Fig. 3d: P-V at fixed neck radius (o: pressure maximum P_c)")
     ax.legend()
-    inset = ax.inset_axes([0.08, 0.55, 0.3, 0.35])
     n = np.linspace(0.6, 2.0, 50)
-    inset.plot(n, curve.p_max / n, "k")
-    inset.set_xlabel("R / R0", fontsize=7)
-    inset.set_ylabel("P_c", fontsize=7)
-    inset.tick_params(labelsize=6)
+    _inset(ax, [0.08, 0.55, 0.3, 0.35], n, curve.p_max / n, "R / R0", "P_c")
     return _save(plt, fig, path)
 
 
