@@ -29,7 +29,9 @@ def onset_volume(curve, g0):
     if g0 < 0:
         raise InputError("G0", f"must be >= 0, got {g0}", "give a non-negative adhesion energy")
     if g0 <= curve.g[0]:
-        return float(curve.v[0] * (max(g0, 0.0) / curve.g[0]) ** 0.25)
+        # g ~ v^4 at small v; no adhesion at all (g0 = 0) peels at once: a tiny positive
+        # onset keeps the neck growth law finite
+        return float(curve.v[0] * max(g0 / curve.g[0], 1e-40) ** 0.25)
     if g0 >= curve.g[-1]:
         return np.inf
     i = int(np.searchsorted(curve.g, g0))

@@ -30,9 +30,15 @@ def reference(tmp_path_factory):
     return cfg, _summary(d / "out")
 
 
+def _default_sigint():
+    # a non-interactive shell may start CI with SIGINT ignored; a user's terminal does not
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(cfg, out, cwd):
     return subprocess.Popen([BLISTER, "ensemble", str(cfg), "--out", str(out), "--n-jobs", "1", "-q"],
-                            cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint)
 
 
 @pytest.mark.slow
@@ -63,7 +69,10 @@ def test_sigint_keeps_finished_work_and_says_how_to_resume(tmp_path, reference):
     cfg, ref = reference
     out = tmp_path / "out"
     proc = _start(cfg, out, tmp_path)
-    time.sleep(1.5)
+    # interrupt only once the run is working (a busy machine can take seconds to start it)
+    deadline = time.monotonic() + 60
+    while proc.poll() is None and time.monotonic() < deadline and not list((out / "parts").glob("*.npz")):
+        time.sleep(0.05)
     if proc.poll() is not None:
         pytest.skip("the run finished before the interrupt")
     proc.send_signal(signal.SIGINT)
