@@ -139,6 +139,7 @@ class Result:
     factorisations: int
     given: float                  # total water the gel gave [V_c]
     history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected
+    rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
 
 
 class _Jacobian:
@@ -270,6 +271,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     scale_q = max(np.max(np.abs(f_old)), 1e-12)
     dt = fixed_dt or dt0 or min(0.1 / scale_q, t_end)
     t, steps, rejected, given = 0.0, 0, 0, 0.0
+    why = {"newton": 0, "negative": 0, "error": 0}     # why steps were rejected
+    err_prev, just_rejected = 1.0, False
     peak_flow = 0.0
     hist = {"t": [0.0], "V_star": [0.0], "n_inflated": [0], "injected": [0.0]}
 
@@ -284,8 +287,11 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
                 vz, fz, _ = z
                 base = (vz - (1 - g) ** 2 * v) / (g * (2 - g))
                 out = solver(d * dt, base, np.maximum(vz + (1 - g) * dt * fz, 0.0), neck)
-        if out is not None and np.min(out[0]) < -1e-9 * (1.0 + np.max(out[0])):
+        if out is None:
+            why["newton"] += 1
+        elif np.min(out[0]) < -1e-9 * (1.0 + np.max(out[0])):
             out = None                    # a negative volume: the step is too long
+            why["negative"] += 1
         if out is None:
             if fixed_dt:
                 raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the "
@@ -313,10 +319,17 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
                 est = solver.solve_linear(err_const * dt * dd, s)
             err = np.max(np.abs(est) / (rtol * np.abs(v_new) + atol))
             if err > 1.0:
+                why["error"] += 1
                 rejected += 1
+                just_rejected = True
                 dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
                 continue
-            factor = min(5.0, max(0.2, 0.9 * max(err, 1e-10) ** (-1.0 / (order + 1))))
+            # PI controller (Gustafsson): damps the oscillating step sizes that
+            # a plain controller produces around the instabilities
+            e = max(err, 1e-10)
+            factor = 0.9 * e ** (-0.7 / (order + 1)) * err_prev ** (0.4 / (order + 1))
+            factor = min(1.0 if just_rejected else 5.0, max(0.2, factor))
+            err_prev, just_rejected = e, False
         v_new = np.maximum(v_new, 0.0)
         f_new, p, dp, dq, s, grown = rhs(v_new, neck)
         q_total = float(np.sum(f_new - K @ p))  # what the gel gives now
@@ -341,4 +354,4 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
             raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
                                    f"(t={t:.4g} of {t_end:.4g})")
     return Result(v, neck, t, steps, rejected, solver.iterations, solver.factorisations, given,
-                  {k: np.asarray(x) for k, x in hist.items()})
+                  {k: np.asarray(x) for k, x in hist.items()}, why)
