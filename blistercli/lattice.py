@@ -80,10 +80,15 @@ class SiteModel:
 
     def __post_init__(self):
         self.r3 = self.radii**3
+        self._to_v0 = self.v_c / self.r3                  # v [V_c] -> V / R_I^3
+        self._p_scale = 1.0 / (self.radii * self.p_c)
 
     def pressure(self, v, neck):
         """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``."""
         v = np.maximum(v, 0.0)
+        if not np.isfinite(self.v_d):                     # no delamination: the neck never moves
+            p_m, dp_m = self.curve.pressure_and_slope(v * self._to_v0)
+            return p_m * self._p_scale, dp_m * self._p_scale * self._to_v0, neck
         v0 = v * self.v_c / self.r3                       # V / R_I^3
         grown = np.cbrt(v0 / self.v_d) if np.isfinite(self.v_d) else np.ones_like(v0)
         n = np.maximum(neck, grown)

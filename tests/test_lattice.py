@@ -109,3 +109,13 @@ def test_more_alpha_more_blisters(site_setup):
     n = [int(np.sum(lattice.integrate(model, K, lattice.Feed(alpha=a), t_end=20 / a).v
                     > model.critical_volume())) for a in (0.2, 1.0, 5.0)]
     assert n[0] < n[1] < n[2] and n[2] >= 95
+
+
+def test_no_delamination_fast_path_matches_the_general_path(curve):
+    r = lattice.draw_radii(np.random.default_rng(7), 36, 0.1)
+    K = lattice.neighbour_matrix(6)
+    fast = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
+    general = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, 1e300, r)   # onset never reached
+    a = lattice.integrate(fast, K, lattice.Feed(alpha=1.0), t_end=10.0)
+    b = lattice.integrate(general, K, lattice.Feed(alpha=1.0), t_end=10.0)
+    np.testing.assert_allclose(a.v, b.v, rtol=1e-9, atol=1e-11)
