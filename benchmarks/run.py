@@ -167,7 +167,7 @@ def bench_lattice(lines):
             err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
             pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit))))
         rows[method] = pts
-    for method in ("BDF", "Radau"):
+    for method in ("BDF", "Radau"):  # scipy solve_ivp
         pts = []
         for rtol in (1e-2, 1e-3, 1e-4):
             t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
@@ -189,8 +189,10 @@ def bench_lattice(lines):
     for label, e, t_o, t_u, r in matched_ratios(ours, [p[:3] for p in rows["BDF"] + rows["Radau"]
                                                        + rows["backward-euler"]]):
         lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
+    names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
+             "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
     _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
-             {k: [p[:3] for p in v] for k, v in rows.items()}, "max relative error in final volumes")
+             {names[k]: [p[:3] for p in v] for k, v in rows.items()}, "max relative error in final volumes")
     lines += ["", "![work-precision, lattice](img/wp-lattice.png)", "",
               "Cost against lattice size (TR-BDF2, rtol = 1e-3):", "", "| N | sites | time [s] |",
               "|---:|---:|---:|"]

@@ -74,3 +74,15 @@ def test_n_falls_with_rho_and_rises_with_T(curve):
     cold = _densities({"lattice": {"sites": 10}, "cases": [{"rho_rel": 1.0, "T_K": 310.0}]},
                       curve, reps=2)[0]
     assert cold["density_mean_per_mm2"] == 0.0
+
+
+def test_identical_defects_reproduce_the_single_blister_criterion(curve):
+    """With no spread in radii every site is the calibrated single blister: all inflate
+    at rho0 (320 K) and none at 2.23 rho0. The n > 0 that the default spread of 0.1
+    gives at 2.23 rho0 comes from the network letting larger defects take their
+    neighbours' water, not from the integrator."""
+    rows = _densities({"lattice": {"sites": 6, "defect_spread": 0.0},
+                       "cases": [{"rho_rel": 1.0, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]},
+                      curve, reps=1)
+    assert rows[0]["inflated_fraction"] == 1.0
+    assert rows[1]["density_mean_per_mm2"] == 0.0
