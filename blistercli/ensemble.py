@@ -172,6 +172,15 @@ def gel_pressure_function(cfg, setup):
     return pg
 
 
+def peak_gel_pressure(cfg, setup):
+    """max over V* of the gel pressure, in units of the case's P_c (one vectorised call)."""
+    g = cfg["gel"]
+    J = np.linspace(setup.J_s, 1.0 + 1e-9 * setup.J_s, 4001)[:-1]     # V* from 0 to the dry state
+    P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
+                         gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
+    return float(np.max(P)) / setup.P_c_Pa
+
+
 def can_inflate(cfg, setup, radii):
     """False if no defect can pass its critical point, so the answer is n = 0.
 
@@ -183,11 +192,7 @@ def can_inflate(cfg, setup, radii):
     """
     if setup.kind == "alpha":
         return True
-    pg = gel_pressure_function(cfg, setup)
-    v_max = 1.0 - 1.0 / setup.J_s
-    samples = np.linspace(0.0, v_max * (1 - 1e-9), 2001)
-    peak = max(pg(v)[0] for v in samples)
-    return peak * (1 + 1e-6) >= 1.0 / np.max(radii)
+    return peak_gel_pressure(cfg, setup) * (1 + 1e-6) >= 1.0 / np.max(radii)
 
 
 def run_replicate(cfg, setup, curve, seed_seq):
