@@ -71,33 +71,19 @@ class MasterCurve:
 
     def pressure(self, v):
         """p = P R / (mu H) at v = V / R^3 (vectorised; extended past the table)."""
-        v = np.asarray(v, float)
-        lv = np.log(np.maximum(v, 1e-300))
-        out = np.exp(self._spline(np.clip(lv, np.log(self.v[0]), np.log(self.v[-1]))))
-        lo, hi = v < self.v[0], v > self.v[-1]
-        if np.any(lo):
-            out = np.where(lo, self.p[0] * (np.maximum(v, 0) / self.v[0]) ** 3, out)
-        if np.any(hi):
-            out = np.where(hi, self.p[-1] * (v / self.v[-1]) ** self._k_hi, out)
-        return out
+        return self.pressure_and_slope(v)[0]
 
     def pressure_slope(self, v):
-        """dp/dv of :meth:`pressure` [-]."""
-        v = np.asarray(v, float)
-        lv = np.log(np.clip(v, self.v[0], self.v[-1]))
-        dlog = self._spline(lv, 1)
-        out = self.pressure(v) / np.maximum(v, 1e-300) * dlog
-        lo, hi = v < self.v[0], v > self.v[-1]
-        out = np.where(lo, 3.0 * self.p[0] * np.maximum(v, 0) ** 2 / self.v[0] ** 3, out)
-        out = np.where(hi, self._k_hi * self.pressure(v) / np.maximum(v, 1e-300), out)
-        return out
+        """dp/dv [-] at v."""
+        return self.pressure_and_slope(v)[1]
 
     def pressure_and_slope(self, v):
-        """(p, dp/dv) at once from a uniform table in log v: the lattice's hot path.
+        """(p, dp/dv) at once: the one evaluation path of the curve.
 
-        Cubic Hermite on 4096 uniform nodes of log v, sampled from the exact
-        spline (agrees with :meth:`pressure` to ~1e-10); the same power laws
-        past the table. About ten array operations per call.
+        Cubic Hermite on 4096 uniform nodes of log v, sampled from the Hermite
+        spline through the solved samples (the two agree to ~2e-11), with the
+        power laws of the module docstring past the table. Uniform nodes make
+        the lookup an index computation: about ten array operations a call.
         """
         if self._fast is None:
             self._build_fast()

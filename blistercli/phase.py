@@ -92,7 +92,7 @@ def resisting_pressure(params, curve, V, rho, T, onset=None):
     _, _, v_d, mu = critical_point(params, curve, rho, T, onset)
     v0 = np.maximum(V, 0.0) / params.R0_m**3
     n = np.maximum(1.0, np.cbrt(v0 / v_d))
-    return curve.pressure_and_slope(v0 / n**3)[0] / n * mu * params.H_m / params.R0_m
+    return curve.pressure(v0 / n**3) / n * mu * params.H_m / params.R0_m
 
 
 def forcing_pressure(params, V_star, rho, T, J_s):
