@@ -173,8 +173,7 @@ def main(argv=None):
         click.echo("interrupted", err=True)
         return 130
     except click.UsageError as exc:
-        opt = ""
-        click.echo(f"error: {opt}{exc.format_message()} (see 'blister --help')", err=True)
+        click.echo(f"error: {exc.format_message()} (see 'blister --help')", err=True)
         return 2
     except InputError as exc:
         click.echo(f"error: {exc}", err=True)

@@ -184,11 +184,6 @@ class _StageSolver:
         self.n = K.shape[0]
         self.iterations = self.factorisations = 0
 
-    def refactor(self, c, v, neck):
-        _, _, dp, dq, _, _ = self.rhs(v, neck)
-        self.jac.factor(c, dp, dq)
-        self.factorisations += 1
-
     def solve_linear(self, r, s):
         """(I - c J)^-1 r with the kept factorisation and the rank-one gel coupling."""
         x = self.jac.lu.solve(r)
@@ -198,13 +193,14 @@ class _StageSolver:
         return x
 
     def __call__(self, c, base, guess, neck):
-        """Solve v - c f(v) = base; returns (v, f(v), s), or None if Newton fails."""
+        """Solve v - c f(v) = base; returns (v, rhs(v)), or None if Newton fails."""
         v = guess
         prev = np.inf
+        refresh = False
         for it in range(self.max_iter):
             f, p, dp, dq, s, _ = self.rhs(v, neck)
             F = v - c * f - base
-            if self.jac.lu is None or abs(c / self.jac.dt - 1.0) > 0.3 or it == 8:
+            if refresh or self.jac.lu is None or abs(c / self.jac.dt - 1.0) > 0.3 or it == 8:
                 try:
                     self.jac.factor(c, dp, dq)
                     self.factorisations += 1
@@ -217,13 +213,8 @@ class _StageSolver:
             if not np.isfinite(size):
                 return None
             if size <= self.tol * (1.0 + np.max(np.abs(v))):
-                f, _, _, _, s, _ = self.rhs(v, neck)
-                return v, f, s
-            if size > 0.3 * prev:
-                try:
-                    self.refactor(c, v, neck)
-                except RuntimeError:
-                    return None
+                return v, self.rhs(v, neck)
+            refresh = size > 0.3 * prev       # slow contraction: a fresh Jacobian next time
             prev = size
         return None
 
@@ -289,7 +280,7 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
         else:
             z = solver(d * dt, v + d * dt * f_old, np.maximum(v + g * dt * f_old, 0.0), neck)
             if z is not None:
-                vz, fz, _ = z
+                vz, fz = z[0], z[1][0]
                 base = (vz - (1 - g) ** 2 * v) / (g * (2 - g))
                 out = solver(d * dt, base, np.maximum(vz + (1 - g) * dt * fz, 0.0), neck)
         if out is None:
@@ -307,7 +298,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
             if dt < 1e-14 * max(t, 1.0):
                 raise ConvergenceError(f"{method}: step size underflow at t={t:.6g}")
             continue
-        v_new, f_new, s = out
+        v_new, state = out
+        f_new, s = state[0], state[4]
         # water the gel gave in this step, by the method's own quadrature of
         # sum(f) (= the gel's total influx, since K conserves water)
         if method == "backward-euler":
@@ -335,8 +327,11 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
             factor = 0.9 * e ** (-0.7 / (order + 1)) * err_prev ** (0.4 / (order + 1))
             factor = min(1.0 if just_rejected else 5.0, max(0.2, factor))
             err_prev, just_rejected = e, False
-        v_new = np.maximum(v_new, 0.0)
-        f_new, p, dp, dq, s, grown = rhs(v_new, neck)
+        clipped = np.maximum(v_new, 0.0)
+        if np.any(clipped != v_new):          # round-off negatives: evaluate the clipped state
+            v_new = clipped
+            state = rhs(v_new, neck)
+        f_new, p, dp, dq, s, grown = state
         q_total = float(np.sum(f_new - K @ p))  # what the gel gives now
         given += gave
         t += dt

@@ -59,7 +59,6 @@ def test_sigkill_at_random_points_then_resume(tmp_path, reference):
             np.load(part).close()
         if (out / "results.h5").exists():
             h5py.File(out / "results.h5", "r").close()
-        assert not list(out.glob(".*.tmp")) or True   # stale temp names are never read
     run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     assert _summary(out) == ref
     assert kills >= 1

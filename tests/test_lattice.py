@@ -3,7 +3,6 @@ import numpy as np
 import pytest
 
 from blistercli import delamination, lattice
-from blistercli.errors import ConvergenceError
 
 
 @pytest.fixture(scope="module")
@@ -59,12 +58,8 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
     model = _model(site_setup, 6)
     K = lattice.neighbour_matrix(6)
     t_end = 2.0
-    try:
-        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt,
-                                method="backward-euler")
-    except ConvergenceError as exc:        # allowed only as a clear failure, never silent
-        assert "fixed step" in str(exc)
-        return
+    res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt,
+                            method="backward-euler")
     assert np.all(np.isfinite(res.v)) and np.all(res.v >= 0)
     assert res.v.sum() == pytest.approx(36 * t_end, rel=1e-10)
 
