@@ -12,19 +12,22 @@ T_PREPARATION = 293.0               # swollen reference temperature [K] (Sec. 2.
 T_RANGE_K = (273.15, 373.15)        # liquid water
 RHO_REL_RANGE = (0.01, 100.0)       # rho / rho0
 
-# Single-blister parameters calibrated (`blister phase-diagram --calibrate`, criterion
-# gamma = min P_g/P before the critical volume) so that no blister inflates at 2.23 rho0
-# for 310-330 K, blisters inflate at 0.54-1.58 rho0 at 320 and 330 K, and at rho0 the
-# blister stays small at 310 K (V* = 0.25, uninflated) and inflates to V* = 0.90 at 320 K
-# (Fig. 5a). Worst margin: a factor e^0.275 = 1.32. Of the 16 model variants tried
-# (chi model x elastic prefactor x T_ref x delamination) with R0 >= 5 H, only this one
-# meets every observation; see docs/model.md.
+# Parameters calibrated (`blister phase-diagram --calibrate`) on the lattice's
+# criterion (phase.lattice_inflation_ratio: does quasi-static filling take the
+# largest of 400 defects through its peak?) so that no blister appears at
+# 2.23 rho0 for 310-330 K (even for the 99.9 % largest defect), blisters appear
+# at 0.54 and 1.0 rho0 at 320 and 330 K and at 1.58 rho0 at 330 K, and none at
+# rho0 and 310 K (Fig. 5a). Only the skin modulus factor is fitted; R0 is the
+# paper's 1 mm and V_g = 1.5 V_c is a stated choice. Worst margin: a factor
+# e^0.126 = 1.13. The single blister meets the same observations (worst factor
+# e^0.037). (1.58 rho0, 320 K) is not met (phase.UNMET_OBSERVATIONS); see docs/model.md.
 CALIBRATED = {
     "chi_model": "paper",              # chi = chi0 + chi1 T (Sec. 2.1)
     "elastic_prefactor": "paper",      # P_e = 3 rho R T (...), eq. 1 as printed
     "T_ref_K": 293.0,                  # swollen state at 293 K (Sec. 2.1)
     "G0_J_per_m2": float("inf"),       # no delamination: P_c = 3 rho k_B T f, f constant (Sec. 3.3)
-    "R0_m": 1.88e-3,                   # defect radius [m] ("around a millimeter")
-    "skin_modulus_factor": 540.0,      # skin E = 540 x 3 rho R T: a collapsed, glassy layer
-    "gel_volume_m3": 2.15e-8,          # V_g, the gel feeding one defect [m^3]
+    "R0_m": 1.0e-3,                    # defect radius [m] ("around a millimeter", Sec. 3.1)
+    "skin_modulus_factor": 277.0,      # skin E = 277 x 3 rho R T: a collapsed, glassy layer
+    "gel_volume_m3": 4.2e-9,           # V_g = 1.5 V_c: the gel feeding one defect [m^3]
+    "reference_swelling": "rho0",      # one as-prepared swelling J_s for every rho
 }

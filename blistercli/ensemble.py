@@ -45,6 +45,8 @@ GEL_SCHEMA = {
     "T_ref_K": Field(float, default=CALIBRATED["T_ref_K"], low=T_RANGE_K[0], high=T_RANGE_K[1]),
     "gel_volume_per_site_m3": Field(float, default=CALIBRATED["gel_volume_m3"], low=1e-20, high=1.0,
                                     help="swollen gel volume V_g feeding one site [m^3]"),
+    "reference_swelling": Field(str, default=CALIBRATED["reference_swelling"], choices=("per-rho", "rho0"),
+                                help="swollen state J_s: each rho's own equilibrium at T_ref, or rho0's for all"),
     "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3,
                        help="l / l_c of eq. 9; default l / V_c^(1/3)"),
 }
@@ -139,7 +141,8 @@ def case_setups(cfg, curve):
         v_c, p_c, v_d, V_c, P_c = skin_scale(case["rho_rel"], case["T_K"])
         k = g["l_over_lc"] if g["l_over_lc"] is not None else lat["spacing_m"] / np.cbrt(V_c)
         model = gel.chi_model(g["chi_model"])
-        J_s = gel.swelling_equilibrium(g["T_ref_K"], case["rho_rel"] * RHO0, model,
+        rho_ref = RHO0 if g["reference_swelling"] == "rho0" else case["rho_rel"] * RHO0
+        J_s = gel.swelling_equilibrium(g["T_ref_K"], rho_ref, model,
                                        gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
         out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case["rho_rel"], case["T_K"], np.nan,
                              # V* = sum(V_I) / V_s with V_s = N^2 V_g: all sites share the gel

@@ -158,10 +158,12 @@ def comparison(curve, params, runs):
     for m in ("paper", "cai-suo"):
         p = replace(params, chi_model=m)
         v, inf = phase.reached_equilibrium(p, curve, np.array([RHO0, RHO0]), np.array([310.0, 320.0]))
-        margins = phase.margins(p, curve)
-        single[m] = (v, inf, int(np.sum(margins > 0)), margins.size)
-    bnd = {m: phase.boundary(replace(params, chi_model=m), curve, [310.0, 320.0, 330.0]) / RHO0
-           for m in ("paper", "cai-suo")}
+        single_m = phase.margins(p, curve, criterion="gamma")
+        lattice_m = phase.margins(p, curve, criterion="lattice")
+        single[m] = (v, inf, int(np.sum(single_m > 0)), single_m.size, int(np.sum(lattice_m > 0)))
+    bnd = {(m, c): phase.boundary(replace(params, chi_model=m), curve, [310.0, 320.0, 330.0],
+                                  criterion=c) / RHO0
+           for m in ("paper", "cai-suo") for c in ("gamma", "lattice")}
     rows8 = _summary_rows(runs["fig8"][1])
     fit8 = ensemble.alpha_fit([dict(r, alpha=float(r["alpha"]), density_mean_per_mm2=float(r["density_mean_per_mm2"]),
                                     inflated_fraction=float(r["inflated_fraction"])) for r in rows8])
@@ -185,11 +187,17 @@ def comparison(curve, params, runs):
 
     def yes(b):
         return "yes" if b else "no"
+
+    def fmt(xs):
+        return " / ".join(f"{x:.2f}" for x in xs)
     P, C = "paper", "cai-suo"
+    n223 = [n9[P].get((2.23, T), np.nan) for T in (310.0, 320.0, 330.0)]
+    none_at_223 = all(x == 0.0 for x in n223)
     lines = [
         "# The paper's quoted numbers against blistercli", "",
-        "Written by `blister paper` (`make paper`). Defaults: the single-blister calibration "
-        "(docs/model.md); T_ref = 293 K, eq. 1 as printed (E = 3 rho R T). Columns: the "
+        "Written by `blister paper` (`make paper`). Defaults: the calibration of docs/model.md "
+        "(on the lattice's criterion); T_ref = 293 K, eq. 1 as printed (E = 3 rho R T), one "
+        "as-prepared J_s for every rho. Columns: the "
         "paper's first-order chi (`paper`, the calibrated default) and Cai & Suo's chi(T, phi) "
         "(`cai-suo`, everything else unchanged). Lattice numbers are seeded ensemble means "
         f"({cfg9['replicates']} replicates, {cfg9['lattice']['sites']} x {cfg9['lattice']['sites']} sites).", "",
@@ -206,20 +214,24 @@ def comparison(curve, params, runs):
         f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T; onset v = {__import__('blistercli').delamination.onset_volume(curve, 0.0091):.3f}, p = 0.078 (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
         f"| Fig. 5a | single blister V* at 310 K (uninflated) | 0.07, no | {single[P][0][0]:.3f}, {yes(single[P][1][0])} | {single[C][0][0]:.3f}, {yes(single[C][1][0])} | the calibration is for the paper chi; Cai-Suo with the same skin does not meet it |",
         f"| Fig. 5a | single blister V* at 320 K (inflated) | 0.93, yes | {single[P][0][1]:.3f}, {yes(single[P][1][1])} | {single[C][0][1]:.3f}, {yes(single[C][1][1])} | |",
-        f"| Sec. 2.1, Sec. 3.3 | observations met by the single-blister criterion (of 10) | 10 | {single[P][2]} | {single[C][2]} | 2.23 rho0 never; 0.54-1.58 at 320/330 K; rho0 flat at 310 K |",
-        f"| Fig. 6a | boundary rho_c at 310 / 320 / 330 K (rho0) | not quoted | {' / '.join(f'{x:.2f}' for x in bnd[P])} | {' / '.join(f'{x:.2f}' for x in bnd[C])} | nan: no crossing in [0.05, 20] rho0 |",
+        f"| Sec. 2.1, Sec. 3.3 | observations met by the single blister, gamma (of {single[P][3]}) | {single[P][3]} | {single[P][2]} | {single[C][2]} | none at 2.23 rho0; some at 0.54, 1.0 rho0 at 320/330 K and 1.58 rho0 at 330 K; rho0 flat at 310 K |",
+        f"| Sec. 2.1, Sec. 3.3 | observations met by the lattice's largest defect, gamma_L (of {single[P][3]}) | {single[P][3]} | {single[P][4]} | {single[C][4]} | the calibration target (docs/model.md); blisters at 1.58 rho0, 320 K are not met by any parameter set |",
+        f"| Fig. 6a | boundary rho_c at 310 / 320 / 330 K (rho0), one blister | not quoted | {fmt(bnd[P, 'gamma'])} | {fmt(bnd[C, 'gamma'])} | nan: no crossing in [0.05, 20] rho0 |",
+        f"| Fig. 6a, Sec. 4 | boundary rho_c at 310 / 320 / 330 K (rho0), lattice's median largest defect | not quoted | {fmt(bnd[P, 'lattice'])} | {fmt(bnd[C, 'lattice'])} | 'the critical crosslink density can be found from the phase diagram' |",
         f"| Fig. 8d | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} | (alpha cases do not involve the gel) | density depends on the spacing convention (NOTES 7): 20 x 500 um sites give at most 4 /mm^2 |" if fit8 else "| Fig. 8d | n = S alpha | 0.13 /mm^2 | too few cases | | |",
         f"| Sec. 4 | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | | |" if frac3 else "",
         f"| Sec. 4 | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | | |",
         f"| Fig. 9a | n at 310 K, rho = 0.54 / 1.0 / 1.58 / 2.23 rho0 [/mm^2] | rises with T, falls with rho | {trend(n9[P], 310.0)} | {trend(n9[C], 310.0)} | |",
         f"| Fig. 9a | n at 320 K [/mm^2] | | {trend(n9[P], 320.0)} | {trend(n9[C], 320.0)} | |",
         f"| Fig. 9a | n at 330 K [/mm^2] | | {trend(n9[P], 330.0)} | {trend(n9[C], 330.0)} | |",
-        f"| Sec. 2.1 | no blisters at 2.23 rho0 | n = 0 at 310-330 K | {n9[P].get((2.23, 310.0), np.nan):.2f} / {n9[P].get((2.23, 320.0), np.nan):.2f} / {n9[P].get((2.23, 330.0), np.nan):.2f} | {n9[C].get((2.23, 310.0), np.nan):.2f} / {n9[C].get((2.23, 320.0), np.nan):.2f} / {n9[C].get((2.23, 330.0), np.nan):.2f} | not reproduced by the lattice above 310 K: a large defect draws water from its neighbours' gel through the network, which the single-blister criterion does not allow |",
-        f"| Sec. 4 | l / l_c that fits the experiments | 0.79 | {l_over_lc:.2f} (l = 500 um, l_c = V_c^(1/3)) | | the calibrated defect is larger than the paper's |",
+        f"| Sec. 2.1 | no blisters at 2.23 rho0 | n = 0 at 310-330 K | {n9[P].get((2.23, 310.0), np.nan):.2f} / {n9[P].get((2.23, 320.0), np.nan):.2f} / {n9[P].get((2.23, 330.0), np.nan):.2f} | {n9[C].get((2.23, 310.0), np.nan):.2f} / {n9[C].get((2.23, 320.0), np.nan):.2f} / {n9[C].get((2.23, 330.0), np.nan):.2f} | {'reproduced' if none_at_223 else 'not reproduced'} with the paper chi |",
+        f"| Sec. 4 | l / l_c that fits the experiments | 0.79 | {l_over_lc:.2f} (l = 500 um, l_c = V_c^(1/3)) | | R0 = 1 mm gives l_c = 1.4 mm |",
         "", "Statements reproduced: the balloon instability and its scaling; delamination with a "
         "frozen shape; inflation favoured by T and hindered by rho (single blister and lattice); "
         "the two interaction regimes of Fig. 7; n rising with alpha and saturating with every "
         "site inflated; mean volume falling with alpha. Not reproduced: the quoted chi values "
         "and V* at 300 K (inconsistent with the quoted chi0, chi1); S = 0.13 /mm^2 (depends "
-        "on the domain convention); n = 0 at 2.23 rho0 in the lattice at 320-330 K.", ""]
+        "on the domain convention); blisters at 1.58 rho0 and 320 K; the gradual fall of n "
+        "with rho (the lattice's n jumps from 0 to most sites across the boundary)"
+        + ("" if none_at_223 else "; n = 0 at 2.23 rho0 in the lattice") + ".", ""]
     return "\n".join(l for l in lines if l is not None)

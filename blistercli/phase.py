@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
+from scipy.stats import norm
 
 from . import gel
 from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS
@@ -37,7 +38,7 @@ class PhaseParams:
     G0_J_per_m2: float = CALIBRATED["G0_J_per_m2"]
     skin_modulus_factor: float = CALIBRATED["skin_modulus_factor"]
     gel_volume_m3: float = CALIBRATED["gel_volume_m3"]
-    reference_swelling: str = "per-rho"    # J_s of each rho, or "rho0": one J_s for all
+    reference_swelling: str = CALIBRATED["reference_swelling"]   # J_s of each rho, or "rho0": one J_s for all
 
     @property
     def model(self):
@@ -217,12 +218,19 @@ def fit_eq5(rho, T, b):
 
 def boundary(params, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), onset=None,
              criterion="gamma"):
-    """rho_c(T) [mol/m^3] where the criterion (gamma or beta) = 1; nan where it does not cross."""
+    """rho_c(T) [mol/m^3] where the criterion = 1; nan where it does not cross.
+
+    ``criterion``: "gamma" (one blister), "beta" (the paper's) or "lattice"
+    (gamma_L of the median largest defect of the default lattice).
+    """
     onset = onset or OnsetInverse(curve)
     out = []
     for T in np.atleast_1d(T_values):
         if criterion == "beta":
             f = lambda lr: float(np.ravel(beta(params, curve, np.exp(lr), T, onset=onset)[0])[0]) - 1.0
+        elif criterion == "lattice":
+            radii = representative_radii(QUANTILE_INFLATES)
+            f = lambda lr: float(lattice_inflation_ratio(params, curve, np.exp(lr), T, radii, onset)) - 1.0
         else:
             f = lambda lr: float(np.ravel(inflation_ratio(params, curve, np.exp(lr), T, onset=onset))[0]) - 1.0
         a, b = np.log(rho_range[0]), np.log(rho_range[1])
@@ -287,19 +295,92 @@ def phase_grid(params, curve, rho_rel, T_K, samples=160, iterations=36):
     return (b.reshape(shape), v_eq.reshape(shape), (v_eq > vs_c).reshape(shape), gamma.reshape(shape))
 
 
-# Observations from the paper's experiments and Fig. 5a (rho_rel, T, inflated)
+# ------------------------------------------------------------------ the lattice's first blister
+#
+# In the lattice (eqs. 7, 9) all sites share one gel, so the single-blister
+# V* = V/V_g does not bound a site's water: what decides whether any blister
+# appears is the first site to pass its peak, the largest defect. In the
+# quasi-static limit every site sits at the gel's pressure P; site I (radius
+# r_I R0) holds V_I(P) on its rising branch, the gel has lost
+# V* = mean(V_I)/V_g, and the largest defect peaks at P_c / r_max. So
+#
+#     gamma_L = min over P <= P_c / r_max of P_g(V*(P)) / P
+#
+# is > 1 iff quasi-static filling takes the largest defect through its peak
+# (tests/test_results.py checks it against the integrated lattice).
+
+LATTICE_SITES = 400          # the default 20 x 20 lattice (ensemble.LATTICE_SCHEMA)
+LATTICE_SPREAD = 0.1         # std of R/R0 (Sec. 4)
+# Largest of 400 radii: its median decides "blisters appear" (some replicate
+# will have one at least that large), its 99.9 % quantile "no blister" (no
+# replicate should have a larger one).
+QUANTILE_INFLATES, QUANTILE_NONE = 0.5, 0.999
+
+
+def largest_defect(quantile, n_sites=LATTICE_SITES, spread=LATTICE_SPREAD):
+    """r_max [-] with P(max of n_sites radii Normal(1, spread) < r_max) = quantile."""
+    return 1.0 + spread * norm.ppf(quantile ** (1.0 / n_sites))
+
+
+def representative_radii(quantile, n_sites=LATTICE_SITES, spread=LATTICE_SPREAD, points=64):
+    """Mid-quantile radii of Normal(1, spread) plus the largest at ``quantile`` [-]."""
+    r = 1.0 + spread * norm.ppf((np.arange(points) + 0.5) / points)
+    return np.append(r, largest_defect(quantile, n_sites, spread))
+
+
+def lattice_inflation_ratio(params, curve, rho, T, radii, onset=None, samples=200):
+    """gamma_L of the comment above, for sites of radii ``radii`` R0 (vectorised over rho, T)."""
+    rho, T = np.broadcast_arrays(np.asarray(rho, float), np.asarray(T, float))
+    shape = rho.shape
+    rho, T = rho.ravel(), T.ravel()
+    J_s = swelling_reference(params, rho)
+    onset = onset or OnsetInverse(curve)
+    V_c, P_c, _, mu = critical_point(params, curve, rho, T, onset)
+    x_c = V_c / params.R0_m**3                        # the rising branch ends here (V/R^3)
+    p_hat_c = P_c * params.R0_m / (mu * params.H_m)
+    xs = np.geomspace(curve.v[0] * 1e-3, curve.v_at_max, 2000)
+    log_x, log_p = np.log(xs), np.log(curve.pressure(xs))
+    r = np.asarray(radii, float)
+    u = np.linspace(0.0, 1.0, samples + 1)[1:]
+    out = np.empty(rho.size)
+    for j in range(rho.size):
+        p_hat = u * p_hat_c[j] / r.max()                                      # common P R0/(mu H)
+        x = np.minimum(np.exp(np.interp(np.log(p_hat[:, None] * r), log_p, log_x)), x_c[j])
+        v_star = np.mean(r**3 * x, axis=1) * params.R0_m**3 / params.gel_volume_m3
+        if v_star[-1] >= 1.0 - 1.0 / J_s[j]:
+            out[j] = -np.inf                          # the gel dries before the first peak
+            continue
+        P_g = forcing_pressure(params, v_star, rho[j], T[j], J_s[j])
+        out[j] = np.min(P_g / (p_hat * mu[j] * params.H_m / params.R0_m))
+    return out.reshape(shape)
+
+
+# Observations from the paper's experiments and Fig. 5a (rho_rel, T, blisters appear)
 PAPER_OBSERVATIONS = tuple([(2.23, T, False) for T in (310.0, 320.0, 330.0)]
-                           + [(r, T, True) for r in (0.54, 1.0, 1.58) for T in (320.0, 330.0)]
-                           + [(1.0, 310.0, False)])
+                           + [(r, T, True) for r in (0.54, 1.0) for T in (320.0, 330.0)]
+                           + [(1.58, 330.0, True), (1.0, 310.0, False)])
+# Read from the experiments too, but no parameter set of this model meets it
+# together with the others under the lattice criterion (docs/model.md)
+UNMET_OBSERVATIONS = ((1.58, 320.0, True),)
+CRITERIA = ("lattice", "gamma")
 
 
-def margins(params, curve, observations=PAPER_OBSERVATIONS):
-    """Signed log-margins: > 0 where the model agrees with an observation."""
+def margins(params, curve, observations=PAPER_OBSERVATIONS, criterion="lattice"):
+    """Signed log-margins: > 0 where the model agrees with an observation.
+
+    ``criterion``: "lattice" (gamma_L of the lattice's largest defect, at the
+    quantiles above) or "gamma" (one blister of radius R0 fed by V_g).
+    """
     rho = np.array([o[0] for o in observations]) * RHO0
     T = np.array([o[1] for o in observations])
     want = np.array([o[2] for o in observations])
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        b = inflation_ratio(params, curve, rho, T)
+        if criterion == "lattice":
+            onset = OnsetInverse(curve)
+            b = np.array([lattice_inflation_ratio(params, curve, r, t, representative_radii(
+                QUANTILE_INFLATES if w else QUANTILE_NONE), onset)[()] for r, t, w in zip(rho, T, want)])
+        else:
+            b = inflation_ratio(params, curve, rho, T)
         lb = np.clip(np.log(np.where(b > 0, b, 1e-300)), -5.0, 5.0)   # beyond e^5 is just "sure"
     return np.where(want, lb, -lb)
 
@@ -310,7 +391,8 @@ CALIBRATION_BOUNDS = {"gel_volume_m3": (1e-13, 1e-5), "skin_modulus_factor": (0.
                       "R0_m": (1e-4, 5e-3)}
 
 
-def calibrate(params, curve, observations=PAPER_OBSERVATIONS, fit=("gel_volume_m3", "skin_modulus_factor")):
+def calibrate(params, curve, observations=PAPER_OBSERVATIONS, fit=("skin_modulus_factor",),
+              criterion="lattice"):
     """Fit the named parameters (log-scale) to maximise the worst margin.
 
     A coarse grid search then Nelder-Mead on -min(margins). Returns the new
@@ -328,12 +410,12 @@ def calibrate(params, curve, observations=PAPER_OBSERVATIONS, fit=("gel_volume_m
     def cost(x):
         if np.any(x < lo) or np.any(x > hi):
             return 1e3
-        m = margins(make(x), curve, observations)
+        m = margins(make(x), curve, observations, criterion)
         return -np.min(m) if np.all(np.isfinite(m)) else 1e3
 
-    spans = [np.linspace(a, b, 25 if len(fit) < 3 else 13) for a, b in zip(lo, hi)]
+    spans = [np.linspace(a, b, {1: 60, 2: 25}.get(len(fit), 13)) for a, b in zip(lo, hi)]
     grid = np.array(np.meshgrid(*spans, indexing="ij")).reshape(len(fit), -1).T
     best = min(grid, key=cost)
     res = minimize(cost, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
     out = make(res.x)
-    return out, margins(out, curve, observations)
+    return out, margins(out, curve, observations, criterion)

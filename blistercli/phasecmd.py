@@ -54,11 +54,12 @@ def run(cfg, out, calibrate=False, plot=False, force=False):
     curve = pvtable.load_or_build_master()
     params = params_of(cfg)
     if calibrate:
-        fit = ("gel_volume_m3", "skin_modulus_factor", "R0_m")
-        params, m = phase.calibrate(params, curve, fit=fit)
-        log.info("calibrated: gel_volume_m3 = %.6g, skin_modulus_factor = %.6g, R0_m = %.6g "
-                 "(worst margin %.3f%s)", params.gel_volume_m3, params.skin_modulus_factor,
-                 params.R0_m, m.min(), "" if m.min() > 0 else ": not every observation is met")
+        # the lattice criterion decides whether blisters appear; R0 and V_g stay as given
+        fit = ("skin_modulus_factor",)
+        params, m = phase.calibrate(params, curve, fit=fit, criterion="lattice")
+        log.info("calibrated: skin_modulus_factor = %.6g (worst margin %.3f%s)",
+                 params.skin_modulus_factor, m.min(),
+                 "" if m.min() > 0 else ": not every observation is met")
         cfg = dict(cfg, **{k: getattr(params, k) for k in fit})
     if not force and io.stamp_matches(out, cfg, "phase-diagram"):
         log.info("%s is up to date; use --force to recompute", out)
@@ -71,6 +72,7 @@ def run(cfg, out, calibrate=False, plot=False, force=False):
     bT = np.array(cfg["boundary_T_K"])
     b_rho = phase.boundary(params, curve, bT) / RHO0
     b_rho_beta = phase.boundary(params, curve, bT, criterion="beta") / RHO0
+    b_rho_lattice = phase.boundary(params, curve, bT, criterion="lattice") / RHO0
     eq6 = (coef[1] + coef[2] * bT) / (1.0 - coef[0]) / RHO0
     with io.atomic_h5(out, cfg, "phase-diagram") as f:
         g = f.create_group("grid")
@@ -84,16 +86,20 @@ def run(cfg, out, calibrate=False, plot=False, force=False):
         io.add_dataset(bg, "T_K", bT, "K", "temperatures of the boundary points")
         io.add_dataset(bg, "rho_rel", b_rho, "1", "rho_c/rho0 where gamma = 1 (inflation boundary; nan: none)")
         io.add_dataset(bg, "rho_rel_beta", b_rho_beta, "1", "rho_c/rho0 where beta = 1 (the paper's criterion)")
+        io.add_dataset(bg, "rho_rel_lattice", b_rho_lattice, "1",
+                       "rho_c/rho0 where the 20 x 20 lattice's median largest defect reaches its peak")
         io.add_dataset(bg, "rho_rel_eq6", eq6, "1", "rho_c/rho0 from the eq. 5 fit (eq. 6)")
         f.attrs["beta0"], f.attrs["beta1"], f.attrs["beta2"] = coef
         f.attrs["beta0_units"], f.attrs["beta1_units"], f.attrs["beta2_units"] = "1", "mol/m^3", "mol/(m^3 K)"
         f.attrs["eq5_fit_rms"], f.attrs["eq5_fit_max_abs"] = rms, worst
         f.attrs["params"] = io.canonical_json(asdict(params))
-    lines = ["T_K,rho_rel_boundary,rho_rel_beta_1,rho_rel_eq6"] + [
-        f"{t:g},{r:.8g},{rb:.8g},{e:.8g}" for t, r, rb, e in zip(bT, b_rho, b_rho_beta, eq6)]
+    lines = ["T_K,rho_rel_boundary,rho_rel_beta_1,rho_rel_eq6,rho_rel_lattice"] + [
+        f"{t:g},{r:.8g},{rb:.8g},{e:.8g},{rl:.8g}"
+        for t, r, rb, e, rl in zip(bT, b_rho, b_rho_beta, eq6, b_rho_lattice)]
     io.write_text_atomic(out.with_suffix(".boundary.csv"), "\n".join(lines) + "\n")
     if plot:
         from . import plots
         plots.phase_figures(out, params, curve)
-    summary = {"beta": coef, "rms": rms, "boundary": dict(zip(bT, b_rho))}
+    summary = {"beta": coef, "rms": rms, "boundary": dict(zip(bT, b_rho)),
+               "lattice_boundary": dict(zip(bT, b_rho_lattice))}
     return out, params, summary

@@ -15,17 +15,18 @@ alpha: [0.5, 1.0, 2.0]   # ... and/or prescribed-influx cases (eq. 8)
 alpha_reference:         # the skin state that sets P_c and g0 for the alpha cases
   rho_rel: 1.0
   T_K: 320.0
-skin:                    # defaults: the single-blister calibration (docs/model.md)
-  R0_m: 1.88e-3          # mean defect radius [m]
+skin:                    # defaults: the calibration of docs/model.md
+  R0_m: 1.0e-3           # mean defect radius [m]
   H_m: 20.0e-6           # skin thickness [m]
   G0_J_per_m2: .inf      # adhesion energy [J/m^2]; .inf: never delaminates (paper: 0.05)
-  modulus_factor: 540.0  # skin E = modulus_factor x 3 rho R T of the case
+  modulus_factor: 277.0  # skin E = modulus_factor x 3 rho R T of the case
   E_Pa: null             # skin modulus [Pa]; overrides modulus_factor when given
 gel:
   chi_model: paper       # paper (chi0 + chi1 T) or cai-suo (NOTES note 5)
   elastic_prefactor: paper   # paper: 3 rho R T (eq. 1 as printed); flory: rho R T
   T_ref_K: 293.0         # swollen reference state (J_s)
-  gel_volume_per_site_m3: 2.15e-8  # swollen gel V_g feeding one site [m^3]
+  gel_volume_per_site_m3: 4.2e-9  # swollen gel V_g feeding one site [m^3]
+  reference_swelling: rho0   # J_s: rho0's for every rho (rho0), or each rho's own (per-rho)
   l_over_lc: null        # l / l_c of eq. 9; null: l / V_c^(1/3)
 integrator:
   method: backward-euler

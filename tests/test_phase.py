@@ -14,8 +14,30 @@ DEFAULT = phase.PhaseParams()
 
 @pytest.mark.parametrize("rho_rel, T, inflated", phase.PAPER_OBSERVATIONS)
 def test_calibrated_defaults_meet_the_observations(curve, rho_rel, T, inflated):
+    """Both the single blister and the lattice's largest defect agree with each observation."""
     _, got = phase.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
     assert bool(got[0]) is inflated
+    assert phase.margins(DEFAULT, curve, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
+
+
+def test_the_unmet_observation_is_really_unmet(curve):
+    assert np.all(phase.margins(DEFAULT, curve, phase.UNMET_OBSERVATIONS) < 0)
+
+
+def test_largest_defect_quantiles_match_sampled_maxima():
+    """The order statistic behind the lattice criterion, against 4000 sampled lattices."""
+    rng = np.random.default_rng(3)
+    maxima = np.max(1.0 + 0.1 * rng.standard_normal((4000, 400)), axis=1)
+    assert np.median(maxima) == pytest.approx(phase.largest_defect(0.5), abs=0.003)
+    assert np.mean(maxima < phase.largest_defect(0.999)) > 0.995
+
+
+def test_lattice_criterion_of_identical_defects_is_the_single_blister_gamma(curve):
+    """With every radius R0 the equal-pressure lattice is the single blister."""
+    rho, T = np.array([0.8, 1.3, 2.0]) * RHO0, np.array([315.0, 325.0, 330.0])
+    g1 = phase.inflation_ratio(DEFAULT, curve, rho, T, samples=4000)
+    gl = phase.lattice_inflation_ratio(DEFAULT, curve, rho, T, np.ones(5), samples=4000)
+    np.testing.assert_allclose(gl, g1, rtol=2e-3)
 
 
 def test_fig5a_statements(curve):
@@ -85,11 +107,12 @@ def test_linearity_needs_one_swelling_reference(curve, chi_model):
     assert phase.fit_eq5(R, TT, b)[1] > 1e-3 * np.max(np.abs(b))
 
 
-def test_calibration_recovers_a_feasible_set_from_a_perturbed_start(curve):
-    start = replace(DEFAULT, gel_volume_m3=DEFAULT.gel_volume_m3 * 1.5, skin_modulus_factor=300.0)
+def test_calibration_recovers_the_default_modulus_from_a_perturbed_start(curve):
+    start = replace(DEFAULT, skin_modulus_factor=100.0)
     assert phase.margins(start, curve).min() < 0
-    fitted, m = phase.calibrate(start, curve, fit=("gel_volume_m3", "skin_modulus_factor"))
-    assert m.min() > 0
+    fitted, m = phase.calibrate(start, curve)
+    assert m.min() > 0.12
+    assert fitted.skin_modulus_factor == pytest.approx(DEFAULT.skin_modulus_factor, rel=0.01)
 
 
 def test_phase_diagram_command(tmp_path):
@@ -103,8 +126,10 @@ def test_phase_diagram_command(tmp_path):
         for k in ("beta0", "beta1", "beta2"):
             assert np.isfinite(f.attrs[k]) and f.attrs[f"{k}_units"]
         assert list(f["boundary/T_K"][()]) == [310.0, 320.0, 330.0]
-        rho_c = f["boundary/rho_rel"][()]
-        assert np.isnan(rho_c[0]) and 1.58 < rho_c[1] < 2.23 and 1.58 < rho_c[2] < 2.23
+        # the observations bracket each boundary: none at rho0 / 310 K, 2.23 rho0 / 330 K
+        for name in ("rho_rel", "rho_rel_lattice"):
+            rho_c = f["boundary/" + name][()]
+            assert rho_c[0] < 1.0 and 1.0 < rho_c[1] < 2.23 and 1.58 < rho_c[2] < 2.23
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
     for fig in ("fig5a", "fig6a", "fig6bc"):
         assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000

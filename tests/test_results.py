@@ -59,28 +59,54 @@ def test_tenfold_tighter_tolerance_changes_nothing_beyond_the_seed_spread(curve)
 
 @pytest.mark.slow
 def test_n_falls_with_rho_and_rises_with_T(curve):
-    cases = [{"rho_rel": r, "T_K": T} for T in (320.0, 330.0) for r in (0.54, 1.58, 2.23)]
+    cases = [{"rho_rel": r, "T_K": T} for T in (310.0, 320.0, 330.0) for r in (0.54, 1.0, 1.58, 2.23)]
     rows = _densities({"lattice": {"sites": 20}, "cases": cases}, curve, reps=3)
-    n = np.array([r["density_mean_per_mm2"] for r in rows]).reshape(2, 3)
-    se = np.array([r["density_std_per_mm2"] for r in rows]).reshape(2, 3) / np.sqrt(3)
+    n = np.array([r["density_mean_per_mm2"] for r in rows]).reshape(3, 4)
+    se = np.array([r["density_std_per_mm2"] for r in rows]).reshape(3, 4) / np.sqrt(3)
+    slack = 2 * np.hypot(se[:, 1:], se[:, :-1]) + 1e-12        # two standard errors of a difference
+    assert np.all(np.diff(n, axis=1) <= slack)                   # falls (or stays) with rho
+    assert np.all(np.diff(n, axis=0) >= -np.hypot(se[1:], se[:-1]) * 2 - 1e-12)   # rises with T
+    assert n[0, 0] > 0 and n[1, 1] > 0 and n[2, 2] > 0           # blisters at each T, lower rho
+    assert n[0, 1] == 0 and n[1, 2] == 0                         # rho0 at 310 K; 1.58 rho0 at 320 K
+    assert n[2, 0] > n[1, 0] > n[0, 0]                           # at 0.54 rho0, clearly rising with T
 
-    def se_diff(a, b):                     # standard error of a difference of two means
-        return np.hypot(a, b)
-    assert np.all(np.diff(n, axis=1) < 2 * se_diff(se[:, 1:], se[:, :-1]))   # falls with rho
-    assert np.all(n[:, 0] - n[:, -1] > 3 * se_diff(se[:, 0], se[:, -1]))     # clearly so end to end
-    # rises with T: pooled over rho (one pair alone is within the seed noise at 3 seeds)
-    dT = n[1] - n[0]
-    assert dT.mean() > 2 * np.sqrt(np.sum(se_diff(se[1], se[0]) ** 2)) / dT.size
-    cold = _densities({"lattice": {"sites": 10}, "cases": [{"rho_rel": 1.0, "T_K": 310.0}]},
-                      curve, reps=2)[0]
-    assert cold["density_mean_per_mm2"] == 0.0
+
+@pytest.mark.slow
+def test_no_blister_at_2p23_rho0_from_310_to_330_K(curve):
+    """The paper's 'fully hindered' case, on the default 20 x 20 lattice, 8 seeds per T."""
+    rows = _densities({"lattice": {"sites": 20},
+                       "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]},
+                      curve, reps=8)
+    assert [r["density_mean_per_mm2"] for r in rows] == [0.0, 0.0, 0.0]
+
+
+def test_lattice_criterion_predicts_the_integrated_lattice(curve):
+    """gamma_L with a replicate's own radii says whether that replicate grows a blister.
+
+    The criterion is the quasi-static, equal-pressure limit; the lattice is
+    integrated at finite flow rates, so only cases clear of gamma_L = 1 by
+    5 % are asserted (all of these are).
+    """
+    from blistercli import phase
+    cases = [(0.54, 310.0), (1.0, 310.0), (1.0, 320.0), (1.58, 320.0), (1.58, 330.0), (2.0, 330.0)]
+    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+                                   "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
+    params = phase.PhaseParams()
+    checked = 0
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+        for rep in range(2):
+            part = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep))
+            g = phase.lattice_inflation_ratio(params, curve, setup.rho_rel * ensemble.RHO0, setup.T_K,
+                                              part["radii"])
+            if abs(np.log(g)) > 0.05:
+                assert bool(part["inflated"].any()) is bool(g > 1), (cases[c], rep, g)
+                checked += 1
+    assert checked >= 10
 
 
 def test_identical_defects_reproduce_the_single_blister_criterion(curve):
     """With no spread in radii every site is the calibrated single blister: all inflate
-    at rho0 (320 K) and none at 2.23 rho0. The n > 0 that the default spread of 0.1
-    gives at 2.23 rho0 comes from the network letting larger defects take their
-    neighbours' water, not from the integrator."""
+    at rho0 (320 K) and none at 2.23 rho0."""
     rows = _densities({"lattice": {"sites": 6, "defect_spread": 0.0},
                        "cases": [{"rho_rel": 1.0, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]},
                       curve, reps=1)
