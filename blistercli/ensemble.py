@@ -175,37 +175,56 @@ def gel_pressure_function(cfg, setup):
     return pg
 
 
-def peak_gel_pressure(cfg, setup):
-    """max over V* of the gel pressure, in units of the case's P_c (one vectorised call)."""
+def gel_pressure_profile(cfg, setup, samples=4001):
+    """(V*, p_G) from the swollen to the dry state; p_G in units of the case's P_c."""
     g = cfg["gel"]
-    J = np.linspace(setup.J_s, 1.0 + 1e-9 * setup.J_s, 4001)[:-1]     # V* from 0 to the dry state
+    J = np.linspace(setup.J_s, 1.0 + 1e-9 * setup.J_s, samples)[:-1]
     P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
                          gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
-    return float(np.max(P)) / setup.P_c_Pa
+    return 1.0 - J / setup.J_s, P / setup.P_c_Pa
 
 
-def can_inflate(cfg, setup, radii):
-    """False if no defect can pass its critical point, so the answer is n = 0.
+def can_inflate(cfg, setup, curve, radii, levels=128):
+    """False if no defect can pass its peak, so the answer is n = 0 without integrating.
 
-    While every site is on the rising branch of its P-V curve, no site's
-    pressure exceeds the largest gel pressure seen so far (a maximum
-    principle of eqs. 7 and 9). The first site to pass its peak needs
-    p = 1/r_I, so if max over V* of p_G stays below 1/r_max, none ever does.
-    (The gel's pressure may rise as it shrinks, so the maximum is over all V*.)
+    A maximum principle of eqs. 7 and 9. Let M(t) be the largest site
+    pressure. While every site is below its peak (site I peaks at p = 1/r_I),
+    site I at pressure <= M holds at most v_I(M), its rising-branch volume,
+    so the gel has given at most V*_eq(M) = sum_I v_I(M) V_c/V_s. Where
+    M is reached, the neighbours pull the site down and the gel pushes it
+    up only if p_G > M. So if some level m < 1/r_max has p_G(V*) < m for
+    every V* <= V*_eq(m), M never reaches m and no site reaches its peak.
+    Exact for any flow rates (k, weights); it needs the rising branch only.
     """
     if setup.kind == "alpha":
         return True
-    return peak_gel_pressure(cfg, setup) * (1 + 1e-6) >= 1.0 / np.max(radii)
+    v_star, p_g = gel_pressure_profile(cfg, setup)
+    highest_so_far = np.maximum.accumulate(p_g)                  # max of p_G over [0, V*]
+    x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 2000)          # rising branch, V/R^3
+    p_branch = curve.pressure(x) / setup.p_c                     # p of a site of radius R0
+    r_max = float(np.max(radii))
+    for m in np.linspace(0.0, 1.0 / r_max, levels + 1)[1:-1]:
+        held = np.interp(m * radii, p_branch, x) * radii**3 / setup.v_c     # v_I(m) [V_c]
+        V_eq = np.sum(held) * setup.vc_over_vs * (1 + 1e-3)     # margin for the interpolation
+        # first profile sample at or past V*_eq: the bound covers [0, V*_eq]
+        i = min(int(np.searchsorted(v_star, V_eq)), v_star.size - 1)
+        if highest_so_far[i] * (1 + 1e-6) < m:
+            return False
+    return True
 
 
-def run_replicate(cfg, setup, curve, seed_seq):
-    """One replicate: a plain function of its inputs (no global state)."""
+def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
+    """One replicate: a plain function of its inputs (no global state).
+
+    ``allow_skip=False`` integrates even where :func:`can_inflate` knows n = 0
+    (for the test that checks the skip rule against the integration).
+    """
     rng = np.random.default_rng(seed_seq)
     lat = cfg["lattice"]
     n_sites = lat["sites"] ** 2
     radii = lattice.draw_radii(rng, n_sites, lat["defect_spread"])
     base = {"radii": radii}
-    if not can_inflate(cfg, setup, radii):
+    if allow_skip and not can_inflate(cfg, setup, curve, radii):
         return dict(base, v=np.zeros(n_sites), neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
                     skipped=True, t=0.0, steps=0, given=0.0,
                     history=np.zeros((1, 3)))

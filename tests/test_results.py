@@ -73,11 +73,36 @@ def test_n_falls_with_rho_and_rises_with_T(curve):
 
 @pytest.mark.slow
 def test_no_blister_at_2p23_rho0_from_310_to_330_K(curve):
-    """The paper's 'fully hindered' case, on the default 20 x 20 lattice, 8 seeds per T."""
-    rows = _densities({"lattice": {"sites": 20},
-                       "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]},
-                      curve, reps=8)
-    assert [r["density_mean_per_mm2"] for r in rows] == [0.0, 0.0, 0.0]
+    """The paper's 'fully hindered' case on the default 20 x 20 lattice: the skip
+    rule proves n = 0 for 20 seeds per T, and integrating 2 of them anyway agrees."""
+    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+                                   "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]})
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+        assert all(ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, r))["skipped"]
+                   for r in range(20))
+        for r in range(2):
+            part = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, r), allow_skip=False)
+            assert part["steps"] > 0 and part["inflated"].sum() == 0
+
+
+def test_skip_rule_is_never_wrong_near_the_boundary(curve):
+    """Wherever the maximum-principle bound answers n = 0, the integrated lattice agrees;
+    and the bound is sharp enough to answer most replicates that do end with n = 0."""
+    cases = [(1.0, 310.0), (0.75, 310.0), (1.25, 320.0), (1.75, 330.0), (2.0, 330.0)]
+    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+                                   "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
+    skipped = zero = 0
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+        for rep in range(3):
+            full = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep), allow_skip=False)
+            quick = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep))
+            zero += full["inflated"].sum() == 0
+            if quick["skipped"]:
+                skipped += 1
+                assert full["inflated"].sum() == 0, (cases[c], rep)
+            else:
+                np.testing.assert_array_equal(quick["v"], full["v"])
+    assert zero >= 9 and skipped >= 0.8 * zero
 
 
 def test_lattice_criterion_predicts_the_integrated_lattice(curve):
