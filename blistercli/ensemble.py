@@ -14,7 +14,7 @@ import numpy as np
 
 from . import delamination, gel, io, lattice, pvtable
 from .config import Field, load_yaml, validate
-from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS, T_RANGE_K
+from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS, T_RANGE_K, WATER_MOLAR_VOLUME
 from .errors import InputError
 
 log = logging.getLogger("blistercli")
@@ -158,21 +158,14 @@ def case_setups(cfg, curve):
     return out
 
 
-def gel_pressure_function(cfg, setup):
-    """p_G(V*) and its slope in units of the case's P_c (eq. 1 at J = J_s (1 - V*))."""
+def gel_terms(cfg, setup):
+    """(J_s, c rho R T, R T / v_w, chi0, chi1, P_c) of eq. 1 at the case's T: lattice.Feed's gel."""
     g = cfg["gel"]
     model = gel.chi_model(g["chi_model"])
     c = gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]]
-    rho, T, J_s, P_c = setup.rho_rel * RHO0, setup.T_K, setup.J_s, setup.P_c_Pa
-
-    def pg(V_star):
-        # Newton iterates may overshoot the dry state; keep J inside the domain
-        J = max(J_s * (1.0 - V_star), 1.0 + 1e-6)
-        h = min(1e-7 * J, 0.5 * (J - 1.0))
-        P = gel.gel_pressure(J, T, rho, model, c)
-        dP = (gel.gel_pressure(J + h, T, rho, model, c) - gel.gel_pressure(J - h, T, rho, model, c)) / (2 * h)
-        return float(P) / P_c, float(-dP * J_s) / P_c
-    return pg
+    T = setup.T_K
+    return (setup.J_s, c * setup.rho_rel * RHO0 * GAS_CONSTANT * T, GAS_CONSTANT * T / WATER_MOLAR_VOLUME,
+            model.a0 + model.b0 * T, model.a1 + model.b1 * T, setup.P_c_Pa)
 
 
 def gel_pressure_profile(cfg, setup, samples=4001):
@@ -233,8 +226,7 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     if setup.kind == "alpha":
         feed = lattice.Feed(alpha=setup.alpha)
     else:
-        feed = lattice.Feed(k=setup.k, vc_over_vs=setup.vc_over_vs,
-                            gel_pressure=gel_pressure_function(cfg, setup))
+        feed = lattice.Feed(k=setup.k, vc_over_vs=setup.vc_over_vs, gel=gel_terms(cfg, setup))
     it = cfg["integrator"]
     # the gel term is nonlinear in V*: a tighter Newton tolerance keeps water
     # conserved to round-off (the alpha feed conserves it exactly at any tolerance)

@@ -68,6 +68,13 @@ def draw_radii(rng, n_sites, spread):
     return r
 
 
+def _kernel():
+    """The compiled kernels, imported on first use: numba's import (~0.4 s) is
+    then paid only by commands that integrate a lattice."""
+    from . import kernel
+    return kernel
+
+
 @dataclass
 class SiteModel:
     """Per-site pressure from the master curve (vectorised over sites)."""
@@ -79,28 +86,23 @@ class SiteModel:
     radii: np.ndarray      # r_I = R_I / R0
 
     def __post_init__(self):
+        self.radii = np.ascontiguousarray(self.radii, float)
         self.r3 = self.radii**3
-        self._to_v0 = self.v_c / self.r3                  # v [V_c] -> V / R_I^3
-        self._p_scale = 1.0 / (self.radii * self.p_c)
+
+    @property
+    def kernel_args(self):
+        """(radii, v_c, p_c, v_d, s0, h, y, m, k_hi): the site model as the kernels take it."""
+        return (self.radii, float(self.v_c), float(self.p_c), float(self.v_d)) + self.curve.lookup_table
 
     def pressure(self, v, neck):
-        """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``."""
-        v = np.maximum(v, 0.0)
-        if not np.isfinite(self.v_d):                     # no delamination: the neck never moves
-            p_m, dp_m = self.curve.pressure_and_slope(v * self._to_v0)
-            return p_m * self._p_scale, dp_m * self._p_scale * self._to_v0, neck
-        v0 = v * self.v_c / self.r3                       # V / R_I^3
-        grown = np.cbrt(v0 / self.v_d) if np.isfinite(self.v_d) else np.ones_like(v0)
-        n = np.maximum(neck, grown)
-        arg = v0 / n**3
-        scale = 1.0 / (self.radii * n * self.p_c)
-        p_m, dp_m = self.curve.pressure_and_slope(arg)
-        p = p_m * scale
-        slope = dp_m * scale * self.v_c / (self.r3 * n**3)
-        growing = grown > neck
-        # while the neck grows, V/R^3 = v_d is frozen: p ~ v^(-1/3)
-        slope = np.where(growing, -p / (3.0 * np.maximum(v, 1e-300)), slope)
-        return p, slope, n
+        """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``.
+
+        While a neck grows, V/R^3 = v_d is frozen and p ~ v^(-1/3).
+        """
+        v = np.ascontiguousarray(v, float)
+        p, dp, grown = np.empty_like(v), np.empty_like(v), np.empty_like(v)
+        _kernel().site_pressures(v, np.ascontiguousarray(neck, float), *self.kernel_args, p, dp, grown)
+        return p, dp, grown
 
     def critical_volume(self):
         """Each site's own critical volume [V_c]: v_c r_I^3."""
@@ -112,22 +114,26 @@ class Feed:
     """How the gel feeds the sites.
 
     ``alpha`` set: q_I = alpha. Otherwise Darcy (eq. 9): q_I = k (p_G(V*) - p_I),
-    k = l/l_c, V* = sum(v) * vc_over_vs, with ``gel_pressure(V*)`` returning
-    (p_G, dp_G/dV*) in units of P_c.
+    k = l/l_c, V* = sum(v) * vc_over_vs, with the gel's pressure (eq. 1) from
+    ``gel`` = (J_s, c rho R T, R T / v_w, chi0, chi1, P_c) in SI units: chi =
+    chi0 + chi1 phi at the case's T, p_G in units of P_c (kernel.gel_pressure).
     """
 
     alpha: float = None
     k: float = 1.0
     vc_over_vs: float = 0.0
-    gel_pressure: object = None
+    gel: tuple = None
 
-    def influx(self, v, p, dp):
-        """(q, dq/dv diagonal, rank-one coefficient s: dq_I/dv_J += s for all J)."""
+    @property
+    def kernel_args(self):
+        """(alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c); alpha < 0: Darcy."""
         if self.alpha is not None:
-            return np.full_like(v, self.alpha), np.zeros_like(v), 0.0
-        V_star = v.sum() * self.vc_over_vs
-        pg, dpg = self.gel_pressure(V_star)
-        return self.k * (pg - p), -self.k * dp, self.k * dpg * self.vc_over_vs
+            return (float(self.alpha), 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+        return (-1.0, float(self.k), float(self.vc_over_vs)) + tuple(float(x) for x in self.gel)
+
+    def gel_pressure(self, V_star):
+        """(p_G, dp_G/dV*) [P_c] at reduced volume V*."""
+        return _kernel().gel_pressure(float(V_star), *self.kernel_args[3:])
 
     def reduced_volume(self, v):
         return v.sum() * self.vc_over_vs
@@ -148,75 +154,126 @@ class Result:
 
 
 class _Jacobian:
-    """I - dt (K diag(dp) + diag(dq)) assembled straight into K's sparsity pattern."""
+    """I - dt (K diag(dp) + diag(dq)) in K's sparsity pattern, and its LU factors.
+
+    The pattern never changes, so SuperLU runs once, on a diagonally dominant
+    matrix of that pattern, for the ordering (MMD on A + A^T) and the
+    patterns of L and U; every factorisation after that is a compiled numeric
+    refactorisation on those patterns (kernel.refactor), diagonal pivots as
+    SuperLU's ``diag_pivot_thresh=0`` would take them.
+    """
 
     def __init__(self, K):
         self.K = K.tocsc()
         self.K.sort_indices()
+        n = K.shape[0]
         counts = np.diff(self.K.indptr)
-        self.col = np.repeat(np.arange(K.shape[0]), counts)      # column of each entry
+        self.col = np.repeat(np.arange(n), counts)                 # column of each entry
         self.diag = np.nonzero(self.K.indices == self.col)[0]      # positions of K_ii
-        assert self.diag.size == K.shape[0], "K must store its diagonal"
-        self.lu = None
-        self.dt = None
+        assert self.diag.size == n, "K must store its diagonal"
+        probe = -1e-3 * self.K.data
+        probe[self.diag] += 1.0
+        lu = splu(sp.csc_matrix((probe, self.K.indices, self.K.indptr), shape=(n, n)),
+                  permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        if not np.array_equal(lu.perm_r, lu.perm_c):
+            raise RuntimeError("SuperLU did not pivot on the diagonal")
+        L, U = lu.L.tocsc(), lu.U.tocsc()
+        L.sort_indices()
+        U.sort_indices()
+        # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
+        assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
+        assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
+        i64 = np.int64                   # one index type: one compiled specialisation
+        perm = lu.perm_c.astype(i64)
+        # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
+        rows, cols = perm[self.K.indices], perm[self.col]
+        order = np.lexsort((rows, cols))
+        self.A_pattern = (np.searchsorted(cols[order], np.arange(n + 1)).astype(i64),
+                          rows[order].astype(i64), order.astype(i64))
+        self.factors = (L.indptr.astype(i64), L.indices.astype(i64), np.zeros(L.nnz),
+                        U.indptr.astype(i64), U.indices.astype(i64), np.zeros(U.nnz), perm, perm)
+        self.work = np.zeros(n)
+        self.w = np.zeros(n)
+        self.dt = 0.0            # 0: no valid factorisation
 
     def factor(self, dt, dp, dq):
+        """Factorise I - dt (K diag(dp) + diag(dq)); RuntimeError if a pivot vanishes."""
         data = -dt * self.K.data * dp[self.col]
         data[self.diag] += 1.0 - dt * dq
-        J = sp.csc_matrix((data, self.K.indices, self.K.indptr), shape=self.K.shape)
-        self.lu = splu(J, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                       options={"SymmetricMode": True})
+        Lp, Li, Lx, Up, Ui, Ux, _, _ = self.factors
+        k = _kernel()
+        if not k.refactor(*self.A_pattern, data, Lp, Li, Lx, Up, Ui, Ux, self.work):
+            self.dt = 0.0
+            raise RuntimeError("singular factor")
         self.dt = dt
-        return self.lu
+        k.lu_solve(*self.factors, np.ones(self.w.size), self.w, self.work)
+        self.work[:] = 0.0
 
 
 class _StageSolver:
-    """Newton for one implicit stage, v - c f(v) = rhs, with a kept factorisation.
+    """Chord Newton for one implicit stage, v - c f(v) = rhs, with a kept factorisation.
 
-    The factorisation of I - c (K diag(p') + diag(q')) is reused across
-    iterations and stages while Newton contracts fast (rate < 0.3) and c has
-    not changed by more than 30 %; otherwise rebuilt (chord Newton).
+    The iteration runs compiled (kernel.chord); it comes back here only to
+    have I - c (K diag(p') + diag(q')) refactorised: when Newton contracts
+    slowly (rate > 0.3), when c has changed by more than 30 %, and at
+    iteration 8.
     """
 
-    def __init__(self, K, rhs, newton_tol, max_iter=30):
+    def __init__(self, K, model, feed, newton_tol, max_iter=30):
         self.jac = _Jacobian(K)
-        self.rhs, self.tol, self.max_iter = rhs, newton_tol, max_iter
+        self.K_arrays = (self.jac.K.indptr.astype(np.int64), self.jac.K.indices.astype(np.int64),
+                         self.jac.K.data)
+        self.site_args = model.kernel_args
+        self.feed_args = feed.kernel_args
+        self.tol, self.max_iter = newton_tol, max_iter
         self.n = K.shape[0]
         self.iterations = self.factorisations = 0
+        n = self.n
+        self.f, self.p, self.dp, self.dq, self.grown = (np.empty(n) for _ in range(5))
+        self.F, self.dv, self.work = np.empty(n), np.empty(n), np.empty(n)
+
+    def forget(self):
+        """Drop the factorisation (after a rejected step)."""
+        self.jac.dt = 0.0
+
+    def state(self, v, neck):
+        """(f, p, dp, dq, s, grown) at v: copies, safe to keep."""
+        s = _kernel().rhs(np.ascontiguousarray(v, float), neck, *self.site_args,
+                          *self.K_arrays, *self.feed_args,
+                          self.f, self.p, self.dp, self.dq, self.grown)
+        return self.f.copy(), self.p.copy(), self.dp.copy(), self.dq.copy(), s, self.grown.copy()
 
     def solve_linear(self, r, s):
         """(I - c J)^-1 r with the kept factorisation and the rank-one gel coupling."""
-        x = self.jac.lu.solve(r)
-        if s != 0.0:
-            u = self.jac.lu.solve(np.full(self.n, -self.jac.dt * s))
-            x -= u * x.sum() / (1.0 + u.sum())
-        return x
+        out = np.empty(self.n)
+        _kernel().solve_with_gel(*self.jac.factors, self.jac.w, self.jac.dt, s,
+                                 np.ascontiguousarray(r, float), out, self.work)
+        return out
 
     def __call__(self, c, base, guess, neck):
-        """Solve v - c f(v) = base; returns (v, rhs(v)), or None if Newton fails."""
-        v = guess
-        prev = np.inf
-        refresh = False
-        for it in range(self.max_iter):
-            f, p, dp, dq, s, _ = self.rhs(v, neck)
-            F = v - c * f - base
-            if refresh or self.jac.lu is None or abs(c / self.jac.dt - 1.0) > 0.3 or it == 8:
+        """Solve v - c f(v) = base; returns (v, state at v), or None if Newton fails."""
+        k = _kernel()
+        v = np.array(guess, float)
+        it, prev, refresh, fresh = 0, np.inf, False, False
+        while True:
+            status, it, prev, refresh, s, done = k.chord(
+                v, c, base, neck, self.tol, it, self.max_iter, prev, refresh, fresh,
+                self.jac.dt, *self.jac.factors, self.jac.w,
+                *self.site_args, *self.K_arrays, *self.feed_args,
+                self.f, self.p, self.dp, self.dq, self.grown, self.F, self.dv, self.work)
+            self.iterations += done
+            if status == k.NEED_FACTOR:
                 try:
-                    self.jac.factor(c, dp, dq)
-                    self.factorisations += 1
+                    self.jac.factor(c, self.dp, self.dq)
                 except RuntimeError:       # singular: the step is too long
                     return None
-            dv = -self.solve_linear(F, s)
-            v = v + dv
-            self.iterations += 1
-            size = np.max(np.abs(dv))
-            if not np.isfinite(size):
-                return None
-            if size <= self.tol * (1.0 + np.max(np.abs(v))):
-                return v, self.rhs(v, neck)
-            refresh = size > 0.3 * prev       # slow contraction: a fresh Jacobian next time
-            prev = size
-        return None
+                self.factorisations += 1
+                fresh, refresh = True, False
+                continue
+            if status == k.CONVERGED:
+                return v, (self.f.copy(), self.p.copy(), self.dp.copy(), self.dq.copy(), s,
+                           self.grown.copy())
+            return None
 
 
 TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
@@ -252,12 +309,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     neck = np.ones(n)
     crit = model.critical_volume()
 
-    def rhs(v, neck):
-        p, dp, grown = model.pressure(v, neck)
-        q, dq, s = feed.influx(v, p, dp)
-        return K @ p + q, p, dp, dq, s, grown
-
-    solver = _StageSolver(K, rhs, newton_tol)
+    solver = _StageSolver(K, model, feed, newton_tol)
+    rhs = solver.state
     g = TRBDF2_GAMMA
     d = g / 2.0
     order = 1 if method == "backward-euler" else 2
@@ -294,7 +347,7 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
                                        f"fixed step {fixed_dt:g}; use an adaptive step")
             rejected += 1
             dt *= 0.25
-            solver.jac.lu = None
+            solver.forget()
             if dt < 1e-14 * max(t, 1.0):
                 raise ConvergenceError(f"{method}: step size underflow at t={t:.6g}")
             continue

@@ -110,6 +110,15 @@ class MasterCurve:
         p = np.exp(logp)
         return p, p / vv * dlog
 
+    @property
+    def lookup_table(self):
+        """(s0, h, y, m, k_hi): the uniform table of :meth:`pressure_and_slope` for the
+        compiled lookup (kernel.master_eval, the same formulas, tested to agree)."""
+        if self._fast is None:
+            self._build_fast()
+        s0, h, y, m, _ = self._fast
+        return float(s0), float(h), np.ascontiguousarray(y), np.ascontiguousarray(m), float(self._k_hi)
+
     def _build_fast(self, n=4096):
         s = np.linspace(np.log(self.v[0]), np.log(self.v[-1]), n)
         self._fast = (s[0], s[1] - s[0], self._spline(s), self._spline(s, 1), n)
