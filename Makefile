@@ -10,6 +10,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test,plot,dask]"
+	$(BIN)/python -c "from blistercli.lattice import warm_up; warm_up()"
 	touch $(STAMP)
 
 venv: $(STAMP)

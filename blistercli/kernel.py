@@ -15,10 +15,6 @@ so only the first run on a machine pays for compilation.
 import numpy as np
 from numba import njit
 
-# chord() outcomes
-CONVERGED, NEED_FACTOR, FAILED = 0, 1, 2
-
-
 @njit(cache=True)
 def master_eval(x, s0, h, y, m, k_hi):
     """(p, dp/dv) of the master curve at v = x (cubic Hermite in log v, power laws outside)."""
@@ -92,18 +88,21 @@ def gel_pressure(V_star, J_s, elastic, osmotic, chi0, chi1, P_c):
 
 
 @njit(cache=True)
-def rhs(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi,
-        Kp, Ki, Kx, alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c,
-        f, p, dp, dq, grown):
+def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
     """f = K p + q (eqs. 7-9) into ``f``; returns s, the rank-one gel coefficient dq_I/dv_J.
 
-    ``alpha`` >= 0: prescribed influx; ``alpha`` < 0: Darcy influx from the gel.
+    site = (radii, v_c, p_c, v_d, s0, h, y, m, k_hi); net = K as CSC
+    (indptr, indices, data); feed = (alpha, k, vc_over_vs, J_s, elastic,
+    osmotic, chi0, chi1, P_c): alpha >= 0 prescribed influx, alpha < 0 Darcy.
     """
+    radii, v_c, p_c, v_d, s0, h, y, m, k_hi = site
+    Kp, Ki, Kx = net
+    alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c = feed
     site_pressures(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, p, dp, grown)
     n = v.size
     for i in range(n):
         f[i] = 0.0
-    for j in range(n):                                       # K is CSC
+    for j in range(n):
         pj = p[j]
         for t in range(Kp[j], Kp[j + 1]):
             f[Ki[t]] += Kx[t] * pj
@@ -183,11 +182,31 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work):
 
 
 @njit(cache=True)
-def solve_with_gel(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, w, c_fact, s, r, out, work):
-    """(I - c J)^-1 r with J's rank-one gel coupling s 1 1^T (Sherman-Morrison; w = A^-1 1)."""
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, r, out, work)
+def factor(c, dp, dq, net, lu):
+    """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular."""
+    Kx = net[2]
+    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, memory = lu
+    for t in range(Kx.size):
+        data[t] = -c * Kx[t] * dp[Kcol[t]]
+    for i in range(dq.size):
+        data[Kdiag[i]] += 1.0 - c * dq[i]
+    if not refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork):
+        memory[0] = 0.0
+        return False
+    memory[0] = c
+    for i in range(w.size):
+        work[i] = 1.0
+    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, work.copy(), w, work)   # w = A^-1 1
+    return True
+
+
+@njit(cache=True)
+def solve(lu, s, r, out):
+    """out = (I - c J)^-1 r with J's rank-one gel coupling s 1 1^T (Sherman-Morrison)."""
+    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, memory = lu
+    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, r, out, work)
     if s != 0.0:
-        a = -c_fact * s                                       # u = a w solves A u = -c s 1
+        a = -memory[0] * s                                    # u = a w solves A u = -c s 1
         sx = 0.0
         sw = 0.0
         for i in range(out.size):
@@ -199,45 +218,185 @@ def solve_with_gel(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, w, c_fact, s, r, out,
 
 
 @njit(cache=True)
-def chord(v, c, base, neck, tol, it, max_iter, prev, refresh, fresh, c_fact,
-          Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, w,
-          radii, v_c, p_c, v_d, s0, h, y, m, k_hi,
-          Kp, Ki, Kx, alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c,
-          f, p, dp, dq, grown, F, dv, work):
-    """Chord Newton for v - c f(v) = base, updating ``v`` in place.
+def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters):
+    """Chord Newton for v - c f(v) = base, updating ``v`` in place; (converged, s).
 
-    Returns (status, it, prev, refresh, s, iterations). NEED_FACTOR: the
-    caller refactors I - c (K diag(dp) + diag(dq)) at the current state (left
-    in ``dp``, ``dq``) and calls again with fresh=True. The factorisation is
-    kept while Newton contracts fast (rate < 0.3) and c is within 30 % of the
-    factorised one; refreshed otherwise and at iteration 8. On CONVERGED the
-    state arrays hold f(v) at the returned v.
+    Stops when the error left after an update, estimated as eta |dv| with
+    eta = theta/(1 - theta) from the observed contraction rate theta, is
+    below tol (1 + |v|) (Hairer & Wanner's test, II.8; the first update uses
+    the last eta of the previous call). The factorisation in ``lu`` is kept
+    while Newton contracts fast (theta < 0.3) and c is within 30 % of the
+    factorised one; refreshed otherwise and at iteration 8. On success
+    ``state`` = (f, p, dp, dq, grown, F, dv) holds f(v) at the returned v.
+    counters[0] += iterations, [1] += factorisations.
     """
+    f, p, dp, dq, grown, F, dv = state
+    memory = lu[-1]                                          # [factorised c (0: none), last eta]
+    prev = np.inf
+    refresh = False
+    eta = max(memory[1], 1e-16) ** 0.8
     s = 0.0
-    done = 0
-    while it < max_iter:
-        s = rhs(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, Kp, Ki, Kx, alpha, k, vc_over_vs,
-                J_s, elastic, osmotic, chi0, chi1, P_c, f, p, dp, dq, grown)
-        if not fresh and (refresh or c_fact <= 0.0 or abs(c / c_fact - 1.0) > 0.3 or it == 8):
-            return NEED_FACTOR, it, prev, refresh, s, done
-        fresh = False
+    for it in range(max_iter):
+        s = rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
+        if refresh or memory[0] <= 0.0 or abs(c / memory[0] - 1.0) > 0.3 or it == 8:
+            if not factor(c, dp, dq, net, lu):               # singular: the step is too long
+                return False, s
+            counters[1] += 1
         for i in range(v.size):
             F[i] = v[i] - c * f[i] - base[i]
-        solve_with_gel(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, w, c_fact, s, F, dv, work)
+        solve(lu, s, F, dv)
         size = 0.0
         vmax = 0.0
         for i in range(v.size):
             v[i] -= dv[i]
             size = max(size, abs(dv[i]))
             vmax = max(vmax, abs(v[i]))
-        it += 1
-        done += 1
+        counters[0] += 1
         if not np.isfinite(size):
-            return FAILED, it, prev, refresh, s, done
-        if size <= tol * (1.0 + vmax):
-            s = rhs(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, Kp, Ki, Kx, alpha, k, vc_over_vs,
-                    J_s, elastic, osmotic, chi0, chi1, P_c, f, p, dp, dq, grown)
-            return CONVERGED, it, prev, refresh, s, done
-        refresh = size > 0.3 * prev                          # slow contraction: fresh Jacobian next
+            return False, s
+        if it > 0:
+            theta = size / prev
+            if theta < 0.99:
+                eta = theta / (1.0 - theta)
+            else:
+                eta = 1e300                                  # not contracting: no early stop
+            refresh = theta > 0.3                            # slow contraction: fresh Jacobian next
+        if eta * size <= tol * (1.0 + vmax) or size <= 1e-15 * (1.0 + vmax):
+            memory[1] = eta
+            return True, rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
         prev = size
-    return FAILED, it, prev, refresh, s, done
+    return False, s
+
+
+# integrate_loop() outcomes
+FINISHED, FIXED_STEP_FAILED, STEP_UNDERFLOW, TOO_MANY_STEPS = 0, 1, 2, 3
+TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
+
+
+@njit(cache=True)
+def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stall_fraction,
+                   max_steps, record_every, order, site, net, feed, lu,
+                   hist_t, hist_V, hist_n, hist_inj, counters):
+    """The time loop of lattice.integrate (documented there); v, neck updated in place.
+
+    order 1: backward Euler; order 2: TR-BDF2. Returns (outcome, t, steps,
+    rejected, given, records). counters: [Newton iterations, factorisations,
+    rejections by Newton failure, by a negative volume, by the error test].
+    """
+    n = v.size
+    f, p, dp, dq, grown = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    state = (f, p, dp, dq, grown, np.empty(n), np.empty(n))
+    f_old, fz, vz, v_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    base, est, dd = np.empty(n), np.empty(n), np.empty(n)
+    Kp, Ki, Kx = net
+    darcy = feed[0] < 0.0
+    vc_over_vs = feed[2]
+    g = TRBDF2_GAMMA
+    d = g / 2.0
+    w_q = 1.0 / (2.0 * (2.0 - g))                            # TR-BDF2 quadrature weights
+    err_const = abs(-3 * g * g + 4 * g - 2) / (6 * (2 - g))  # 2|C|, C the TR-BDF2 error constant
+
+    rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
+    f_old[:] = f
+    if dt <= 0.0:
+        dt = min(0.1 / max(np.max(np.abs(f_old)), 1e-12), t_end)
+    t, steps, rejected, given = 0.0, 0, 0, 0.0
+    err_prev, just_rejected, peak_flow, factor_ = 1.0, False, 0.0, 1.0
+    hist_t[0], hist_V[0], hist_n[0], hist_inj[0] = 0.0, 0.0, 0, 0.0
+    records = 1
+    stalled = False
+    while t < t_end * (1 - 1e-12) and steps < max_steps:
+        dt = min(dt, t_end - t)
+        if order == 1:
+            for i in range(n):
+                v_new[i] = max(v[i] + dt * f_old[i], 0.0)
+            ok, s = newton(v_new, dt, v, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+        else:
+            for i in range(n):
+                base[i] = v[i] + d * dt * f_old[i]
+                vz[i] = max(v[i] + g * dt * f_old[i], 0.0)
+            ok, s = newton(vz, d * dt, base, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+            if ok:
+                fz[:] = f
+                for i in range(n):
+                    base[i] = (vz[i] - (1 - g) ** 2 * v[i]) / (g * (2 - g))
+                    # quadratic through v, f_old (at t) and fz (at t + gamma dt), at t + dt
+                    v_new[i] = max(v[i] + dt * f_old[i] + dt * (fz[i] - f_old[i]) / (2.0 * g), 0.0)
+                ok, s = newton(v_new, d * dt, base, neck, newton_tol, 30, site, net, feed, lu, state,
+                               counters)
+        if not ok:
+            counters[2] += 1
+        elif np.min(v_new) < -1e-9 * (1.0 + np.max(v_new)):
+            ok = False                                       # a negative volume: the step is too long
+            counters[3] += 1
+        if not ok:
+            if fixed:
+                return FIXED_STEP_FAILED, t, steps, rejected, given, records
+            rejected += 1
+            dt *= 0.25
+            lu[-1][0] = 0.0                                  # refactorise after a cut
+            if dt < 1e-14 * max(t, 1.0):
+                return STEP_UNDERFLOW, t, steps, rejected, given, records
+            continue
+        # water the gel gave in this step, by the method's own quadrature of
+        # sum(f) (= the gel's total influx, since K conserves water)
+        if order == 1:
+            gave = dt * np.sum(f)
+        else:
+            gave = dt * (w_q * (np.sum(f_old) + np.sum(fz)) + d * np.sum(f))
+        if not fixed:
+            if order == 1:
+                for i in range(n):
+                    est[i] = 0.5 * dt * (f[i] - f_old[i])
+            else:
+                # second divided difference of f on (t, t + gamma dt, t + dt), times dt,
+                # filtered through (I - (gamma/2) dt J) so stiff modes are not over-estimated
+                for i in range(n):
+                    dd[i] = err_const * dt * ((f[i] - fz[i]) / (1 - g) - (fz[i] - f_old[i]) / g)
+                solve(lu, s, dd, est)
+            err = 0.0
+            for i in range(n):
+                err = max(err, abs(est[i]) / (rtol * abs(v_new[i]) + atol))
+            if err > 1.0:
+                counters[4] += 1
+                rejected += 1
+                just_rejected = True
+                dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
+                continue
+            # PI controller (Gustafsson): damps the oscillating step sizes that
+            # a plain controller produces around the instabilities
+            e = max(err, 1e-10)
+            factor_ = 0.9 * e ** (-0.7 / (order + 1)) * err_prev ** (0.4 / (order + 1))
+            factor_ = min(1.0 if just_rejected else 5.0, max(0.2, factor_))
+            err_prev, just_rejected = e, False
+        if np.min(v_new) < 0.0:                              # round-off negatives: use the clipped state
+            for i in range(n):
+                v_new[i] = max(v_new[i], 0.0)
+            rhs(v_new, neck, site, net, feed, f, p, dp, dq, grown)
+        q_total = np.sum(f)                                  # what the gel gives now: sum(f - K p)
+        for j in range(n):
+            for t_ in range(Kp[j], Kp[j + 1]):
+                q_total -= Kx[t_] * p[j]
+        given += gave
+        t += dt
+        steps += 1
+        v[:] = v_new
+        f_old[:] = f
+        neck[:] = grown
+        if steps % record_every == 0:
+            total = np.sum(v)
+            hist_t[records] = t
+            hist_V[records] = total * vc_over_vs if darcy else np.nan
+            hist_n[records] = np.sum(v > crit)
+            hist_inj[records] = total
+            records += 1
+        if darcy:
+            peak_flow = max(peak_flow, abs(q_total))
+            if abs(q_total) < stall_fraction * peak_flow:
+                stalled = True
+                break
+        if not fixed:
+            dt *= factor_
+    if not stalled and steps >= max_steps:
+        return TOO_MANY_STEPS, t, steps, rejected, given, records
+    return FINISHED, t, steps, rejected, given, records

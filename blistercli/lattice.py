@@ -153,130 +153,49 @@ class Result:
     rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
 
 
-class _Jacobian:
-    """I - dt (K diag(dp) + diag(dq)) in K's sparsity pattern, and its LU factors.
+def factor_workspace(K):
+    """Everything kernel.factor and kernel.solve need for I - c (K diag(dp) + diag(dq)).
 
     The pattern never changes, so SuperLU runs once, on a diagonally dominant
     matrix of that pattern, for the ordering (MMD on A + A^T) and the
     patterns of L and U; every factorisation after that is a compiled numeric
-    refactorisation on those patterns (kernel.refactor), diagonal pivots as
-    SuperLU's ``diag_pivot_thresh=0`` would take them.
+    refactorisation on those patterns (kernel.refactor), with the diagonal
+    pivots that SuperLU's ``diag_pivot_thresh=0`` takes.
     """
-
-    def __init__(self, K):
-        self.K = K.tocsc()
-        self.K.sort_indices()
-        n = K.shape[0]
-        counts = np.diff(self.K.indptr)
-        self.col = np.repeat(np.arange(n), counts)                 # column of each entry
-        self.diag = np.nonzero(self.K.indices == self.col)[0]      # positions of K_ii
-        assert self.diag.size == n, "K must store its diagonal"
-        probe = -1e-3 * self.K.data
-        probe[self.diag] += 1.0
-        lu = splu(sp.csc_matrix((probe, self.K.indices, self.K.indptr), shape=(n, n)),
-                  permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-        if not np.array_equal(lu.perm_r, lu.perm_c):
-            raise RuntimeError("SuperLU did not pivot on the diagonal")
-        L, U = lu.L.tocsc(), lu.U.tocsc()
-        L.sort_indices()
-        U.sort_indices()
-        # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
-        assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
-        assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
-        i64 = np.int64                   # one index type: one compiled specialisation
-        perm = lu.perm_c.astype(i64)
-        # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
-        rows, cols = perm[self.K.indices], perm[self.col]
-        order = np.lexsort((rows, cols))
-        self.A_pattern = (np.searchsorted(cols[order], np.arange(n + 1)).astype(i64),
-                          rows[order].astype(i64), order.astype(i64))
-        self.factors = (L.indptr.astype(i64), L.indices.astype(i64), np.zeros(L.nnz),
-                        U.indptr.astype(i64), U.indices.astype(i64), np.zeros(U.nnz), perm, perm)
-        self.work = np.zeros(n)
-        self.w = np.zeros(n)
-        self.dt = 0.0            # 0: no valid factorisation
-
-    def factor(self, dt, dp, dq):
-        """Factorise I - dt (K diag(dp) + diag(dq)); RuntimeError if a pivot vanishes."""
-        data = -dt * self.K.data * dp[self.col]
-        data[self.diag] += 1.0 - dt * dq
-        Lp, Li, Lx, Up, Ui, Ux, _, _ = self.factors
-        k = _kernel()
-        if not k.refactor(*self.A_pattern, data, Lp, Li, Lx, Up, Ui, Ux, self.work):
-            self.dt = 0.0
-            raise RuntimeError("singular factor")
-        self.dt = dt
-        k.lu_solve(*self.factors, np.ones(self.w.size), self.w, self.work)
-        self.work[:] = 0.0
+    K = K.tocsc()
+    K.sort_indices()
+    n = K.shape[0]
+    col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
+    diag = np.nonzero(K.indices == col)[0]                        # positions of K_ii
+    assert diag.size == n, "K must store its diagonal"
+    probe = -1e-3 * K.data
+    probe[diag] += 1.0
+    lu = splu(sp.csc_matrix((probe, K.indices, K.indptr), shape=(n, n)),
+              permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise RuntimeError("SuperLU did not pivot on the diagonal")
+    L, U = lu.L.tocsc(), lu.U.tocsc()
+    L.sort_indices()
+    U.sort_indices()
+    # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
+    assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
+    assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
+    i64 = np.int64                       # one index type: one compiled specialisation
+    perm = lu.perm_c.astype(i64)
+    # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
+    rows, cols = perm[K.indices], perm[col]
+    order = np.lexsort((rows, cols))
+    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float))
+    work = (col.astype(i64), diag.astype(i64),
+            np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
+            order.astype(i64),
+            L.indptr.astype(i64), L.indices.astype(i64), np.zeros(L.nnz),
+            U.indptr.astype(i64), U.indices.astype(i64), np.zeros(U.nnz), perm,
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(K.nnz),
+            np.array([0.0, 1.0]))        # [factorised c (0: none), Newton's last eta]
+    return net, work
 
 
-class _StageSolver:
-    """Chord Newton for one implicit stage, v - c f(v) = rhs, with a kept factorisation.
-
-    The iteration runs compiled (kernel.chord); it comes back here only to
-    have I - c (K diag(p') + diag(q')) refactorised: when Newton contracts
-    slowly (rate > 0.3), when c has changed by more than 30 %, and at
-    iteration 8.
-    """
-
-    def __init__(self, K, model, feed, newton_tol, max_iter=30):
-        self.jac = _Jacobian(K)
-        self.K_arrays = (self.jac.K.indptr.astype(np.int64), self.jac.K.indices.astype(np.int64),
-                         self.jac.K.data)
-        self.site_args = model.kernel_args
-        self.feed_args = feed.kernel_args
-        self.tol, self.max_iter = newton_tol, max_iter
-        self.n = K.shape[0]
-        self.iterations = self.factorisations = 0
-        n = self.n
-        self.f, self.p, self.dp, self.dq, self.grown = (np.empty(n) for _ in range(5))
-        self.F, self.dv, self.work = np.empty(n), np.empty(n), np.empty(n)
-
-    def forget(self):
-        """Drop the factorisation (after a rejected step)."""
-        self.jac.dt = 0.0
-
-    def state(self, v, neck):
-        """(f, p, dp, dq, s, grown) at v: copies, safe to keep."""
-        s = _kernel().rhs(np.ascontiguousarray(v, float), neck, *self.site_args,
-                          *self.K_arrays, *self.feed_args,
-                          self.f, self.p, self.dp, self.dq, self.grown)
-        return self.f.copy(), self.p.copy(), self.dp.copy(), self.dq.copy(), s, self.grown.copy()
-
-    def solve_linear(self, r, s):
-        """(I - c J)^-1 r with the kept factorisation and the rank-one gel coupling."""
-        out = np.empty(self.n)
-        _kernel().solve_with_gel(*self.jac.factors, self.jac.w, self.jac.dt, s,
-                                 np.ascontiguousarray(r, float), out, self.work)
-        return out
-
-    def __call__(self, c, base, guess, neck):
-        """Solve v - c f(v) = base; returns (v, state at v), or None if Newton fails."""
-        k = _kernel()
-        v = np.array(guess, float)
-        it, prev, refresh, fresh = 0, np.inf, False, False
-        while True:
-            status, it, prev, refresh, s, done = k.chord(
-                v, c, base, neck, self.tol, it, self.max_iter, prev, refresh, fresh,
-                self.jac.dt, *self.jac.factors, self.jac.w,
-                *self.site_args, *self.K_arrays, *self.feed_args,
-                self.f, self.p, self.dp, self.dq, self.grown, self.F, self.dv, self.work)
-            self.iterations += done
-            if status == k.NEED_FACTOR:
-                try:
-                    self.jac.factor(c, self.dp, self.dq)
-                except RuntimeError:       # singular: the step is too long
-                    return None
-                self.factorisations += 1
-                fresh, refresh = True, False
-                continue
-            if status == k.CONVERGED:
-                return v, (self.f.copy(), self.p.copy(), self.dp.copy(), self.dq.copy(), s,
-                           self.grown.copy())
-            return None
-
-
-TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
 METHODS = ("tr-bdf2", "backward-euler")
 
 
@@ -293,118 +212,57 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
         the matrix I - (gamma/2) dt J; the error estimate from the second
         divided difference of f is filtered through that matrix, so stiff
         components are not over-estimated.
-    Both keep the error below rtol |v| + atol per step (``fixed_dt`` turns
+    Both solve their stages by chord Newton on the sparse Jacobian
+    I - c (K diag(p') + diag(q')) with the Darcy term's dependence on V* as a
+    rank-one update (Sherman-Morrison), and keep the error below
+    rtol |v| + atol per step with a PI step controller (``fixed_dt`` turns
     adaptivity off, for the stability tests). A step whose Newton iteration
-    fails, or that makes a volume negative, is cut and retried, never accepted.
+    fails, or that makes a volume negative, is cut by 4 and retried, never
+    accepted. The loop runs compiled (kernel.integrate_loop).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
     below ``stall_fraction`` of its peak: the gel no longer drives flow.
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}")
+    kernel = _kernel()
     atol = 0.1 * rtol if atol is None else atol              # volumes are O(1) in V_c
     newton_tol = 0.01 * rtol if newton_tol is None else newton_tol
     n = K.shape[0]
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
-    crit = model.critical_volume()
+    net, work = factor_workspace(K)
+    records = max_steps // max(record_every, 1) + 2
+    hist = np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records)
+    counters = np.zeros(5, np.int64)
+    outcome, t, steps, rejected, given, kept = kernel.integrate_loop(
+        v, neck, np.ascontiguousarray(model.critical_volume(), float), float(t_end), float(rtol),
+        float(atol), float(newton_tol), float(fixed_dt or dt0 or 0.0), bool(fixed_dt),
+        float(stall_fraction), int(max_steps), int(record_every),
+        1 if method == "backward-euler" else 2,
+        model.kernel_args, net, feed.kernel_args, work, *hist, counters)
+    if outcome == kernel.FIXED_STEP_FAILED:
+        raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the fixed step "
+                               f"{fixed_dt:g}; use an adaptive step")
+    if outcome == kernel.STEP_UNDERFLOW:
+        raise ConvergenceError(f"{method}: step size underflow at t={t:.6g}")
+    if outcome == kernel.TOO_MANY_STEPS:
+        raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
+                               f"(t={t:.4g} of {t_end:.4g})")
+    history = {k: x[:kept].copy() for k, x in zip(("t", "V_star", "n_inflated", "injected"), hist)}
+    why = {"newton": int(counters[2]), "negative": int(counters[3]), "error": int(counters[4])}
+    return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why)
 
-    solver = _StageSolver(K, model, feed, newton_tol)
-    rhs = solver.state
-    g = TRBDF2_GAMMA
-    d = g / 2.0
-    order = 1 if method == "backward-euler" else 2
-    err_const = abs(-3 * g**2 + 4 * g - 2) / (6 * (2 - g))   # 2|C|, C the TR-BDF2 error constant
 
-    f_old, *_ = rhs(v, neck)
-    scale_q = max(np.max(np.abs(f_old)), 1e-12)
-    dt = fixed_dt or dt0 or min(0.1 / scale_q, t_end)
-    t, steps, rejected, given = 0.0, 0, 0, 0.0
-    why = {"newton": 0, "negative": 0, "error": 0}     # why steps were rejected
-    err_prev, just_rejected = 1.0, False
-    peak_flow = 0.0
-    hist = {"t": [0.0], "V_star": [0.0], "n_inflated": [0], "injected": [0.0]}
-
-    while t < t_end * (1 - 1e-12) and steps < max_steps:
-        dt = min(dt, t_end - t)
-        out = None
-        if method == "backward-euler":
-            out = solver(dt, v, np.maximum(v + dt * f_old, 0.0), neck)
-        else:
-            z = solver(d * dt, v + d * dt * f_old, np.maximum(v + g * dt * f_old, 0.0), neck)
-            if z is not None:
-                vz, fz = z[0], z[1][0]
-                base = (vz - (1 - g) ** 2 * v) / (g * (2 - g))
-                out = solver(d * dt, base, np.maximum(vz + (1 - g) * dt * fz, 0.0), neck)
-        if out is None:
-            why["newton"] += 1
-        elif np.min(out[0]) < -1e-9 * (1.0 + np.max(out[0])):
-            out = None                    # a negative volume: the step is too long
-            why["negative"] += 1
-        if out is None:
-            if fixed_dt:
-                raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the "
-                                       f"fixed step {fixed_dt:g}; use an adaptive step")
-            rejected += 1
-            dt *= 0.25
-            solver.forget()
-            if dt < 1e-14 * max(t, 1.0):
-                raise ConvergenceError(f"{method}: step size underflow at t={t:.6g}")
-            continue
-        v_new, state = out
-        f_new, s = state[0], state[4]
-        # water the gel gave in this step, by the method's own quadrature of
-        # sum(f) (= the gel's total influx, since K conserves water)
-        if method == "backward-euler":
-            gave = dt * f_new.sum()
-        else:
-            w = 1.0 / (2.0 * (2.0 - g))
-            gave = dt * (w * (f_old.sum() + fz.sum()) + d * f_new.sum())
-        if not fixed_dt:
-            if method == "backward-euler":
-                est = 0.5 * dt * (f_new - f_old)
-            else:
-                # second divided difference of f on (t, t + gamma dt, t + dt), times dt
-                dd = (f_new - fz) / (1 - g) - (fz - f_old) / g
-                est = solver.solve_linear(err_const * dt * dd, s)
-            err = np.max(np.abs(est) / (rtol * np.abs(v_new) + atol))
-            if err > 1.0:
-                why["error"] += 1
-                rejected += 1
-                just_rejected = True
-                dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
-                continue
-            # PI controller (Gustafsson): damps the oscillating step sizes that
-            # a plain controller produces around the instabilities
-            e = max(err, 1e-10)
-            factor = 0.9 * e ** (-0.7 / (order + 1)) * err_prev ** (0.4 / (order + 1))
-            factor = min(1.0 if just_rejected else 5.0, max(0.2, factor))
-            err_prev, just_rejected = e, False
-        clipped = np.maximum(v_new, 0.0)
-        if np.any(clipped != v_new):          # round-off negatives: evaluate the clipped state
-            v_new = clipped
-            state = rhs(v_new, neck)
-        f_new, p, dp, dq, s, grown = state
-        q_total = float(np.sum(f_new - K @ p))  # what the gel gives now
-        given += gave
-        t += dt
-        steps += 1
-        v, f_old = v_new, f_new
-        neck = grown
-        if steps % record_every == 0:
-            hist["t"].append(t)
-            hist["V_star"].append(feed.reduced_volume(v) if feed.alpha is None else np.nan)
-            hist["n_inflated"].append(int(np.sum(v > crit)))
-            hist["injected"].append(float(v.sum()))
-        if feed.alpha is None:
-            peak_flow = max(peak_flow, abs(q_total))
-            if abs(q_total) < stall_fraction * peak_flow:
-                break
-        if not fixed_dt:
-            dt *= factor
-    else:
-        if steps >= max_steps:
-            raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
-                                   f"(t={t:.4g} of {t_end:.4g})")
-    return Result(v, neck, t, steps, rejected, solver.iterations, solver.factorisations, given,
-                  {k: np.asarray(x) for k, x in hist.items()}, why)
+def warm_up():
+    """Compile (or load from numba's on-disk cache) every kernel specialisation the
+    integrator uses: both feeds and both methods on a 2 x 2 lattice. `make venv`
+    runs it once, so the first real run does not pay the ~8 s of compilation."""
+    from .master import build_master_curve
+    curve = build_master_curve(np.geomspace(1e-3, 8.0, 40))
+    model = SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array([0.9, 1.0, 1.1, 1.2]))
+    K = neighbour_matrix(2)
+    gel_terms = (10.0, 1e6, 1.4e8, 0.5, 0.0, 1e6)
+    for feed in (Feed(alpha=1.0), Feed(k=0.5, vc_over_vs=0.01, gel=gel_terms)):
+        for method in METHODS:
+            integrate(model, K, feed, t_end=1.0, method=method)

@@ -1,0 +1,57 @@
+"""The compiled kernels against the numpy/scipy code they replace."""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from blistercli import gel, kernel, lattice
+from blistercli.constants import GAS_CONSTANT, RHO0, WATER_MOLAR_VOLUME
+
+
+def test_compiled_master_lookup_is_the_numpy_lookup(curve):
+    """Same table, same formulas: inside, below and above the table."""
+    rng = np.random.default_rng(0)
+    x = np.concatenate([np.exp(rng.uniform(np.log(1e-5), np.log(5e3), 2000)), [curve.v[0], curve.v[-1]]])
+    p, dp = np.empty_like(x), np.empty_like(x)
+    kernel.master_eval_array(x, *curve.lookup_table, p, dp)
+    p_ref, dp_ref = curve.pressure_and_slope(x)
+    np.testing.assert_allclose(p, p_ref, rtol=1e-13)
+    np.testing.assert_allclose(dp, dp_ref, rtol=1e-12)
+
+
+@pytest.mark.parametrize("model_name", ["paper", "cai-suo"])
+def test_compiled_gel_pressure_is_eq1_with_its_exact_slope(model_name):
+    model, c, rho, T, J_s, P_c = gel.chi_model(model_name), 3.0, 1.3 * RHO0, 318.0, 9.0, 2.0e5
+    terms = (J_s, c * rho * GAS_CONSTANT * T, GAS_CONSTANT * T / WATER_MOLAR_VOLUME,
+             model.a0 + model.b0 * T, model.a1 + model.b1 * T, P_c)
+    for V_star in (0.0, 0.2, 0.5, 0.8):
+        pg, dpg = kernel.gel_pressure(V_star, *terms)
+        J = J_s * (1 - V_star)
+        assert pg == pytest.approx(float(gel.gel_pressure(J, T, rho, model, c)) / P_c, rel=1e-12)
+        h = 1e-6
+        fd = (gel.gel_pressure(J_s * (1 - V_star - h), T, rho, model, c)
+              - gel.gel_pressure(J_s * (1 - V_star + h), T, rho, model, c)) / (2 * h * P_c)
+        assert dpg == pytest.approx(float(fd), rel=1e-6)
+
+
+@pytest.mark.parametrize("n_side", [2, 5, 20])
+def test_refactorisation_and_solves_match_a_direct_solve(n_side):
+    """Indefinite slopes (sites past their peak) and the rank-one gel term included."""
+    rng = np.random.default_rng(n_side)
+    K = lattice.neighbour_matrix(n_side)
+    n = K.shape[0]
+    net, lu = lattice.factor_workspace(K)
+    for c, s in ((0.3, 0.0), (2.0, 0.7), (0.05, -1.5)):
+        dp, dq = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 0.0, n)
+        assert kernel.factor(c, dp, dq, net, lu)
+        b, out = rng.standard_normal(n), np.empty(n)
+        kernel.solve(lu, s, b, out)
+        A = np.eye(n) - c * (K.toarray() @ np.diag(dp) + np.diag(dq) + s * np.ones((n, n)))
+        np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
+
+
+def test_a_vanishing_pivot_is_reported_not_divided_by():
+    K = sp.csc_matrix(np.array([[-1.0, 1.0], [1.0, -1.0]]))
+    net, lu = lattice.factor_workspace(K)
+    # I - c K diag(dp) with c dp = -1/2 on both sites: [[1/2, 1/2], [1/2, 1/2]], singular
+    assert not kernel.factor(1.0, np.array([-0.5, -0.5]), np.zeros(2), net, lu)
+    assert lu[-1][0] == 0.0            # no factorisation is kept
