@@ -161,7 +161,7 @@ def bench_lattice(lines):
     rows = {}
     for method in lattice.METHODS:
         pts = []
-        for rtol in (1e-2, 1e-3, 1e-4):
+        for rtol in (3e-2, 1e-2, 1e-3, 1e-4):
             t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
                                                      rtol=rtol, method=method), repeats=3)
             err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
@@ -169,7 +169,7 @@ def bench_lattice(lines):
         rows[method] = pts
     for method in ("BDF", "Radau"):  # scipy solve_ivp
         pts = []
-        for rtol in (1e-2, 1e-3, 1e-4):
+        for rtol in (3e-2, 1e-2, 1e-3, 1e-4):
             t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
             err = np.max(np.abs(v[mask] / ref.v[mask] - 1))
             pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit))))

@@ -221,7 +221,7 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
         return dict(base, v=np.zeros(n_sites), neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
                     skipped=True, t=0.0, steps=0, given=0.0,
                     history=np.zeros((1, 3)))
-    K = lattice.neighbour_matrix(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
+    K, analysis = lattice.lattice_operator(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
     model = lattice.SiteModel(curve, setup.v_c, setup.p_c, setup.v_d, radii)
     if setup.kind == "alpha":
         feed = lattice.Feed(alpha=setup.alpha)
@@ -233,7 +233,7 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     res = lattice.integrate(model, K, feed, t_end=setup.t_end, rtol=it["rtol"],
                             stall_fraction=it["stall_fraction"],
                             newton_tol=None if setup.kind == "alpha" else 1e-13,
-                            method=it["method"])
+                            method=it["method"], analysis=analysis)
     h = res.history
     if setup.kind == "alpha":
         v_star = h["injected"] / (n_sites * it["stop_injected_per_site_Vc"])

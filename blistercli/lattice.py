@@ -17,6 +17,7 @@ its radius: p_I = p_master(v_I v_c / (r_I n_I)^3) / (r_I n_I p_c).
 The kernels touch no global state: the radii come in, the random generator
 stays with the caller.
 """
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -153,8 +154,29 @@ class Result:
     rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
 
 
-def factor_workspace(K):
-    """Everything kernel.factor and kernel.solve need for I - c (K diag(dp) + diag(dq)).
+def factor_workspace(K, analysis=None):
+    """Everything kernel.factor and kernel.solve need for I - c (K diag(dp) + diag(dq)):
+    (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
+    """
+    net, sym = analysis or symbolic_analysis(K)
+    col, diag, Ap, Ai, Asrc, Lp, Li, Up, Ui, perm = sym
+    n = perm.size
+    lu = (col, diag, Ap, Ai, Asrc, Lp, Li, np.zeros(Li.size), Up, Ui, np.zeros(Ui.size), perm,
+          np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(col.size),
+          np.array([0.0, 1.0]))          # [factorised c (0: none), Newton's last eta]
+    return net, lu
+
+
+@functools.lru_cache(maxsize=8)
+def lattice_operator(n_side, diagonal_weight=1.0):
+    """(K, symbolic_analysis(K)) of one lattice, computed once per process: every
+    replicate of a case shares them (both are read-only)."""
+    K = neighbour_matrix(n_side, diagonal_weight)
+    return K, symbolic_analysis(K)
+
+
+def symbolic_analysis(K):
+    """K as kernel arrays and the ordering and LU patterns of its Jacobians (read-only).
 
     The pattern never changes, so SuperLU runs once, on a diagonally dominant
     matrix of that pattern, for the ordering (MMD on A + A^T) and the
@@ -186,14 +208,13 @@ def factor_workspace(K):
     rows, cols = perm[K.indices], perm[col]
     order = np.lexsort((rows, cols))
     net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float))
-    work = (col.astype(i64), diag.astype(i64),
-            np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
-            order.astype(i64),
-            L.indptr.astype(i64), L.indices.astype(i64), np.zeros(L.nnz),
-            U.indptr.astype(i64), U.indices.astype(i64), np.zeros(U.nnz), perm,
-            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(K.nnz),
-            np.array([0.0, 1.0]))        # [factorised c (0: none), Newton's last eta]
-    return net, work
+    sym = (col.astype(i64), diag.astype(i64),
+           np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
+           order.astype(i64), L.indptr.astype(i64), L.indices.astype(i64),
+           U.indptr.astype(i64), U.indices.astype(i64), perm)
+    for a in net + sym:
+        a.flags.writeable = False        # shared between replicates
+    return net, sym
 
 
 METHODS = ("tr-bdf2", "backward-euler")
@@ -201,8 +222,11 @@ METHODS = ("tr-bdf2", "backward-euler")
 
 def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
               stall_fraction=1e-3, max_steps=200000, newton_tol=None,
-              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2"):
+              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2", analysis=None):
     """Integrate the lattice from ``v0`` (default empty) with an implicit method.
+
+    ``analysis``: :func:`symbolic_analysis` of K, if already at hand
+    (:func:`lattice_operator` keeps one per lattice).
 
     ``method``:
       * ``"backward-euler"`` (the paper's scheme, first order): local error
@@ -231,7 +255,7 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     n = K.shape[0]
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
-    net, work = factor_workspace(K)
+    net, work = factor_workspace(K, analysis)
     records = max_steps // max(record_every, 1) + 2
     hist = np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records)
     counters = np.zeros(5, np.int64)
