@@ -14,8 +14,10 @@ influx from the gel, eq. 9). Site I has radius r_I R0 and its own neck ratio
 n_I (irreversible, NOTES note 9); its pressure is the master curve scaled by
 its radius: p_I = p_master(v_I v_c / (r_I n_I)^3) / (r_I n_I p_c).
 
-The kernels touch no global state: the radii come in, the random generator
-stays with the caller.
+The time loop, Newton and the linear algebra run compiled (:mod:`blistercli.kernel`);
+this module sets them up. Nothing here touches global state: the radii come in,
+the random generator stays with the caller; the one cache,
+:func:`lattice_operator`, holds read-only arrays that depend only on N.
 """
 import functools
 from dataclasses import dataclass, field
@@ -131,13 +133,6 @@ class Feed:
         if self.alpha is not None:
             return (float(self.alpha), 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0)
         return (-1.0, float(self.k), float(self.vc_over_vs)) + tuple(float(x) for x in self.gel)
-
-    def gel_pressure(self, V_star):
-        """(p_G, dp_G/dV*) [P_c] at reduced volume V*."""
-        return _kernel().gel_pressure(float(V_star), *self.kernel_args[3:])
-
-    def reduced_volume(self, v):
-        return v.sum() * self.vc_over_vs
 
 
 @dataclass
