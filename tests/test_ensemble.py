@@ -123,3 +123,13 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
     proc = run("ensemble", _write(tmp_path, SMALL), "--out", tmp_path / "x", "--backend", "dask",
                "--scheduler", "tcp://127.0.0.1:9", cwd=tmp_path)
     assert_one_line_error(proc, "--scheduler")
+
+
+def test_reference_swelling_choice_reaches_the_cases(curve):
+    """rho0: one as-prepared J_s for every case (the default); per-rho: each gel's own."""
+    cases = [{"rho_rel": 0.54, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]
+    one = ensemble.case_setups(ensemble.resolve_config({"cases": cases}), curve)
+    own = ensemble.case_setups(ensemble.resolve_config({"cases": cases,
+                                                        "gel": {"reference_swelling": "per-rho"}}), curve)
+    assert one[0].J_s == one[1].J_s
+    assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more
