@@ -99,7 +99,8 @@ def phase_diagram(out, config_path, chi_model, rho_points, T_points, calibrate, 
         b0, b1, b2 = summary["beta"]
         log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, summary["rms"])
         for T, r in summary["boundary"].items():
-            log.info("boundary at %g K: rho_c = %.4g rho0", T, r)
+            log.info("boundary at %g K: rho_c = %.4g rho0 (one blister), %.4g rho0 (lattice)",
+                     T, r, summary["lattice_boundary"][T])
     click.echo(str(path))
 
 

@@ -29,8 +29,9 @@ def phase_figures(h5_path, params, curve):
     stem = h5_path.with_suffix("")
     with h5py.File(h5_path) as f:
         rho_rel, T_K = f["grid/rho_rel"][()], f["grid/T_K"][()]
-        b, V_eq = f["grid/beta"][()], f["grid/V_eq_star"][()]
-        bT, brho = f["boundary/T_K"][()], f["boundary/rho_rel"][()]
+        b, V_eq, gamma = f["grid/beta"][()], f["grid/V_eq_star"][()], f["grid/gamma"][()]
+        bT = f["boundary/T_K"][()]
+        b_lattice = f["boundary/rho_rel_lattice"][()] if "rho_rel_lattice" in f["boundary"] else None
 
     def save(fig, name):
         with io.atomic_path(Path(f"{stem}-{name}.png")) as tmp:
@@ -56,14 +57,21 @@ def phase_figures(h5_path, params, curve):
     save(fig, "fig5a")
 
     fig, ax = plt.subplots(figsize=(6, 4))
+    from matplotlib.lines import Line2D
     m = ax.pcolormesh(T_K, rho_rel, np.clip(b, 0, 3), shading="auto", cmap="RdBu_r", vmin=0, vmax=2)
     ax.contour(T_K, rho_rel, b, levels=[1.0], colors="k")
-    ax.plot(bT, brho, "ks", label="beta = 1")
+    with np.errstate(invalid="ignore"):
+        ax.contour(T_K, rho_rel, np.where(np.isfinite(gamma), gamma, 0.0), levels=[1.0], colors="k",
+                   linestyles="--")
+    handles = [Line2D([], [], color="k", label="beta = 1 (the paper's criterion)"),
+               Line2D([], [], color="k", ls="--", label="gamma = 1 (one blister inflates)")]
+    if b_lattice is not None:
+        handles += ax.plot(bT, b_lattice, "ks", label="lattice: first blister appears")
     fig.colorbar(m, ax=ax, label="beta = P_gc / P_c (clipped to [0, 2])")
     ax.set_xlabel("T [K]")
     ax.set_ylabel("rho / rho0 [-]")
-    ax.set_title("Fig. 6a: inflation phase diagram (beta > 1 inflates)")
-    ax.legend()
+    ax.set_title("Fig. 6a: phase diagram (blisters below and right of each line)")
+    ax.legend(handles=handles, fontsize=7, loc="upper left")
     save(fig, "fig6a")
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
