@@ -1,16 +1,23 @@
 """Compiled inner loops of the lattice (numba): the master-curve lookup, site
-pressures, the right-hand side of eqs. 7-9, sparse triangular solves and the
-chord-Newton iteration of one implicit stage.
+pressures, the right-hand side of eqs. 7-9, a numeric LU refactorisation and
+its triangular solves, chord Newton, and the TR-BDF2 / backward-Euler time loop.
 
 Why compiled: a 20 x 20 replicate takes about 10^3 Newton iterations on 400
-unknowns. In numpy each iteration is some twenty array calls, and their call
-overhead (~250 us an iteration) was most of the run time; here an iteration
-costs a few microseconds plus one pair of triangular solves. The
-factorisation itself stays with SuperLU (:mod:`blistercli.lattice`).
+unknowns. In numpy each iteration was some twenty array calls whose overhead
+(~250 us an iteration) was most of the run time; here an iteration costs one
+right-hand side and one pair of triangular solves (~35 us). SuperLU is still
+used, once per lattice, for the ordering and the patterns of L and U
+(lattice.symbolic_analysis); the numbers are refactorised here.
 
-Every function is a plain function of its arguments (no global state) and
-writes into arrays it is given; ``cache=True`` keeps the compiled code on disk,
-so only the first run on a machine pays for compilation.
+Arguments come grouped as tuples (see lattice.py, which builds them):
+``site`` = (radii, v_c, p_c, v_d, s0, h, y, m, k_hi), ``net`` = K as CSC
+(indptr, indices, data), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
+osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
+permuted pattern of A, L, U, the ordering, work arrays, memory) with memory =
+[factorised c (0: none), Newton's last eta]. Every function is a plain
+function of its arguments (no global state) and writes into arrays it is
+given; ``cache=True`` keeps the compiled code on disk, so only the first run
+on a machine compiles (`make venv` does it, lattice.warm_up).
 """
 import numpy as np
 from numba import njit
