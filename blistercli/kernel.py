@@ -20,7 +20,45 @@ given; ``cache=True`` keeps the compiled code on disk, so only the first run
 on a machine compiles (`make venv` does it, lattice.warm_up).
 """
 import numpy as np
-from numba import njit
+import scipy.sparse as sp
+from numba import njit, objmode
+from scipy.sparse.linalg import splu
+
+# Nonzeros of L above which SuperLU's supernodal numeric factorisation beats
+# refactor() (measured per factorisation: 21 vs 17 ms at N = 80, 208 vs 114 ms
+# at N = 160; 0.29 vs 0.89 ms at N = 20).
+SUPERLU_ABOVE = 150_000
+
+
+def superlu_numeric(data, Kp, Ki, perm, Lp, Li, Up, Ui, Lx, Ux):
+    """SuperLU's numeric LU of A = (data, Ki, Kp) written into the known patterns.
+
+    Called from factor() (numba objmode) for large lattices. False if a pivot
+    vanishes or SuperLU's factors do not fit the patterns of the analysis.
+    """
+    n = perm.size
+    try:
+        lu = splu(sp.csc_matrix((data, Ki, Kp), shape=(n, n)), permc_spec="MMD_AT_PLUS_A",
+                  diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    except RuntimeError:
+        return False
+    if not (np.array_equal(lu.perm_c, perm) and np.array_equal(lu.perm_r, perm)):
+        return False
+    for F, indptr, indices, out in ((lu.L.tocsc(), Lp, Li, Lx), (lu.U.tocsc(), Up, Ui, Ux)):
+        F.sort_indices()
+        if np.array_equal(F.indptr, indptr) and np.array_equal(F.indices, indices):
+            out[:] = F.data
+            continue
+        # scipy leaves out exact zeros (at v = 0 every slope is 0): place by (column, row)
+        ours = np.repeat(np.arange(n), np.diff(indptr)) * n + indices
+        theirs = np.repeat(np.arange(n), np.diff(F.indptr)) * n + F.indices
+        at = np.minimum(np.searchsorted(ours, theirs), ours.size - 1)
+        if np.any(ours[at] != theirs):
+            return False
+        out[:] = 0.0
+        out[at] = F.data
+    return True
+
 
 @njit(cache=True)
 def master_eval(x, s0, h, y, m, k_hi):
@@ -191,13 +229,18 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work):
 @njit(cache=True)
 def factor(c, dp, dq, net, lu):
     """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular."""
-    Kx = net[2]
+    Kp, Ki, Kx = net
     Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, memory = lu
     for t in range(Kx.size):
         data[t] = -c * Kx[t] * dp[Kcol[t]]
     for i in range(dq.size):
         data[Kdiag[i]] += 1.0 - c * dq[i]
-    if not refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork):
+    if Lx.size > SUPERLU_ABOVE:
+        with objmode(ok="boolean"):
+            ok = superlu_numeric(data, Kp, Ki, perm, Lp, Li, Up, Ui, Lx, Ux)
+    else:
+        ok = refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork)
+    if not ok:
         memory[0] = 0.0
         return False
     memory[0] = c

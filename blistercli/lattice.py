@@ -185,20 +185,34 @@ def symbolic_analysis(K):
     col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
     diag = np.nonzero(K.indices == col)[0]                        # positions of K_ii
     assert diag.size == n, "K must store its diagonal"
-    probe = -1e-3 * K.data
-    probe[diag] += 1.0
-    lu = splu(sp.csc_matrix((probe, K.indices, K.indptr), shape=(n, n)),
-              permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    if not np.array_equal(lu.perm_r, lu.perm_c):
-        raise RuntimeError("SuperLU did not pivot on the diagonal")
-    L, U = lu.L.tocsc(), lu.U.tocsc()
-    L.sort_indices()
-    U.sort_indices()
+    def factor_probe(seed):
+        # scipy's factors leave out exact zeros, which would hide fill from the
+        # pattern: random weights (K's equal ones cancel some fill exactly) and a
+        # diagonal that only just dominates (fill decays like off/diag per level
+        # of elimination, and must not underflow on large lattices)
+        w = np.random.default_rng(seed).uniform(0.5, 1.0, n)
+        probe = K.data * w[col]
+        probe[diag] = 0.0
+        probe[diag] = -1.05 * np.bincount(col, weights=np.abs(probe), minlength=n) - 1e-3
+        lu = splu(sp.csc_matrix((probe, K.indices, K.indptr), shape=(n, n)),
+                  permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        if not np.array_equal(lu.perm_r, lu.perm_c):
+            raise RuntimeError("SuperLU did not pivot on the diagonal")
+        L, U = lu.L.tocsc(), lu.U.tocsc()
+        L.sort_indices()
+        U.sort_indices()
+        return lu.perm_c, L, U
+
+    perm, L, U = factor_probe(1)
+    perm2, L2, U2 = factor_probe(2)     # a second probe must give the same patterns
+    if not (np.array_equal(perm, perm2) and np.array_equal(L.indptr, L2.indptr)
+            and np.array_equal(L.indices, L2.indices) and np.array_equal(U.indices, U2.indices)):
+        raise RuntimeError("the LU pattern of the lattice Jacobian is not structural")
     # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
     assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
     assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
     i64 = np.int64                       # one index type: one compiled specialisation
-    perm = lu.perm_c.astype(i64)
+    perm = perm.astype(i64)
     # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
     rows, cols = perm[K.indices], perm[col]
     order = np.lexsort((rows, cols))

@@ -55,3 +55,22 @@ def test_a_vanishing_pivot_is_reported_not_divided_by():
     # I - c K diag(dp) with c dp = -1/2 on both sites: [[1/2, 1/2], [1/2, 1/2]], singular
     assert not kernel.factor(1.0, np.array([-0.5, -0.5]), np.zeros(2), net, lu)
     assert lu[-1][0] == 0.0            # no factorisation is kept
+
+
+def test_lu_patterns_hold_every_jacobian_of_a_large_lattice():
+    """The analysis must find all the fill. scipy's factors leave out entries that
+    are exactly zero; a probe with small off-diagonals (1e-3) let fill underflow
+    to zero at N = 200 and lost 106 entries of L."""
+    from scipy.sparse.linalg import splu
+    N = 200
+    K = lattice.neighbour_matrix(N)
+    n = K.shape[0]
+    net, lu = lattice.factor_workspace(K)
+    Lp, Li = lu[5], lu[6]
+    rng = np.random.default_rng(5)
+    A = (sp.identity(n) - 0.7 * (K @ sp.diags(rng.uniform(0.05, 1.0, n)))).tocsc()
+    L = splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}).L.tocsc()
+    L.sort_indices()
+    ours = np.repeat(np.arange(n), np.diff(Lp)) * n + Li
+    theirs = np.repeat(np.arange(n), np.diff(L.indptr)) * n + L.indices
+    assert theirs.size == ours.size and np.array_equal(np.sort(theirs), ours)
