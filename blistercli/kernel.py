@@ -206,7 +206,7 @@ def refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, x):
 def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work):
     """out = A^-1 b for Pr A Pc = L U (SuperLU's factors, CSC with sorted rows:
     each column of L starts with its unit diagonal, each column of U ends with
-    its diagonal)."""
+    its diagonal). ``b`` is read before ``out`` is written, so they may be one array."""
     n = b.size
     for i in range(n):
         work[perm_r[i]] = b[i]
@@ -245,8 +245,8 @@ def factor(c, dp, dq, net, lu):
         return False
     memory[0] = c
     for i in range(w.size):
-        work[i] = 1.0
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, work.copy(), w, work)   # w = A^-1 1
+        w[i] = 1.0
+    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work)   # w = A^-1 1 (b may be out)
     return True
 
 

@@ -49,6 +49,23 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side):
         np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
 
 
+def test_large_lattices_factorise_through_superlu_into_the_same_patterns():
+    """Past kernel.SUPERLU_ABOVE nonzeros the numbers come from SuperLU (objmode)."""
+    from scipy.sparse.linalg import spsolve
+    K = lattice.neighbour_matrix(80)
+    n = K.shape[0]
+    net, lu = lattice.factor_workspace(K)
+    assert lu[7].size > kernel.SUPERLU_ABOVE
+    rng = np.random.default_rng(8)
+    for dp in (rng.uniform(-1.0, 1.0, n), np.zeros(n)):      # zeros: scipy drops the zero fill
+        dq = rng.uniform(-1.0, 0.0, n)
+        assert kernel.factor(0.4, dp, dq, net, lu)
+        b, out = rng.standard_normal(n), np.empty(n)
+        kernel.solve(lu, 0.0, b, out)
+        A = (sp.identity(n) - 0.4 * (K @ sp.diags(dp) + sp.diags(dq))).tocsc()
+        np.testing.assert_allclose(out, spsolve(A, b), rtol=1e-9, atol=1e-12)
+
+
 def test_a_vanishing_pivot_is_reported_not_divided_by():
     K = sp.csc_matrix(np.array([[-1.0, 1.0], [1.0, -1.0]]))
     net, lu = lattice.factor_workspace(K)
