@@ -95,7 +95,6 @@ class MasterCurve:
         i = u.astype(np.intp)
         t = u - i
         y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
-        t2 = t * t
         a = 2 * y0 - 2 * y1 + m0 + m1            # cubic in Horner form: y0 + t(m0 + t(b + t a))
         b = -3 * y0 + 3 * y1 - 2 * m0 - m1
         logp = y0 + t * (m0 + t * (b + t * a))
