@@ -228,12 +228,9 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     else:
         feed = lattice.Feed(k=setup.k, vc_over_vs=setup.vc_over_vs, gel=gel_terms(cfg, setup))
     it = cfg["integrator"]
-    # the gel term is nonlinear in V*: a tighter Newton tolerance keeps water
-    # conserved to round-off (the alpha feed conserves it exactly at any tolerance)
     res = lattice.integrate(model, K, feed, t_end=setup.t_end, rtol=it["rtol"],
-                            stall_fraction=it["stall_fraction"],
-                            newton_tol=None if setup.kind == "alpha" else 1e-13,
-                            method=it["method"], analysis=analysis)
+                            stall_fraction=it["stall_fraction"], method=it["method"],
+                            analysis=analysis)
     h = res.history
     if setup.kind == "alpha":
         v_star = h["injected"] / (n_sites * it["stop_injected_per_site_Vc"])

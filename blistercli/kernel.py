@@ -119,9 +119,28 @@ def site_pressures(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, p, dp, grow
 
 
 @njit(cache=True)
+def grow_necks(v, neck, site, grown):
+    """The necks after volumes v (the ``grown`` of :func:`site_pressures`, without pressures)."""
+    radii, v_c, p_c, v_d = site[0], site[1], site[2], site[3]
+    if not np.isfinite(v_d):
+        grown[:] = neck
+        return
+    for i in range(v.size):
+        r = radii[i]
+        grown[i] = max(neck[i], np.cbrt(max(v[i], 0.0) * v_c / (r * r * r * v_d)))
+
+
+@njit(cache=True)
 def gel_pressure(V_star, J_s, elastic, osmotic, chi0, chi1, P_c):
-    """(p_G, dp_G/dV*) in units of P_c at J = J_s (1 - V*) (gel.py, eq. 1 with chi0 + chi1 phi)."""
-    J = max(J_s * (1.0 - V_star), 1.0 + 1e-6)               # Newton iterates may overshoot the dry state
+    """(p_G, dp_G/dV*) in units of P_c at J = J_s (1 - V*) (gel.py, eq. 1 with chi0 + chi1 phi).
+
+    Newton iterates may overshoot the dry state J = 1, where eq. 1 diverges:
+    below J = 1 + 1e-6 it is continued by its tangent there, so the
+    pressure and its slope stay consistent (a flat cap would let Newton
+    accept a state beyond dryness).
+    """
+    J_true = J_s * (1.0 - V_star)
+    J = max(J_true, 1.0 + 1e-6)
     phi = 1.0 / J
     chi = chi0 + chi1 * phi
     P = (elastic * (J ** (-1.0 / 3.0) - phi)
@@ -129,6 +148,7 @@ def gel_pressure(V_star, J_s, elastic, osmotic, chi0, chi1, P_c):
     dbracket = (-1.0 / (1.0 - phi) + 1.0 + chi1 * phi * phi + 2.0 * chi * phi
                 - chi1 * (2.0 * phi - 3.0 * phi * phi))
     dP_dJ = elastic * (-J ** (-4.0 / 3.0) / 3.0 + phi * phi) - osmotic * dbracket * phi * phi
+    P += dP_dJ * (J_true - J)                                # zero unless beyond the cap
     return P / P_c, -dP_dJ * J_s / P_c
 
 
@@ -277,7 +297,8 @@ def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters
     the last eta of the previous call). The factorisation in ``lu`` is kept
     while Newton contracts fast (theta < 0.3) and c is within 30 % of the
     factorised one; refreshed otherwise and at iteration 8. On success
-    ``state`` = (f, p, dp, dq, grown, F, dv) holds f(v) at the returned v.
+    ``state`` = (f, p, dp, dq, grown, F, dv) holds f = (v - base)/c and the
+    necks at the returned v (p, dp, dq are those of the last iterate).
     counters[0] += iterations, [1] += factorisations.
     """
     f, p, dp, dq, grown, F, dv = state
@@ -313,7 +334,14 @@ def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters
             refresh = theta > 0.3                            # slow contraction: fresh Jacobian next
         if eta * size <= tol * (1.0 + vmax) or size <= 1e-15 * (1.0 + vmax):
             memory[1] = eta
-            return True, rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
+            # f at the solution from the stage equation itself, not a fresh
+            # evaluation: saves one right-hand side per stage, its error is
+            # the Newton error (not the Newton error times |J|), and the
+            # stages then conserve water to round-off at any Newton tolerance
+            for i in range(v.size):
+                f[i] = (v[i] - base[i]) / c
+            grow_necks(v, neck, site, grown)
+            return True, s
         prev = size
     return False, s
 

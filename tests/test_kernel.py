@@ -33,6 +33,21 @@ def test_compiled_gel_pressure_is_eq1_with_its_exact_slope(model_name):
         assert dpg == pytest.approx(float(fd), rel=1e-6)
 
 
+def test_gel_pressure_past_the_dry_state_is_its_tangent():
+    """Beyond the cap near J = 1 the pressure continues along its tangent, with that
+    slope: a flat cap let Newton accept states past dryness (V* ran off to 1e7)."""
+    model, rho, T, J_s, P_c = gel.chi_model("paper"), 0.3 * RHO0, 340.0, 11.8, 2.0e5
+    terms = (J_s, 3.0 * rho * GAS_CONSTANT * T, GAS_CONSTANT * T / WATER_MOLAR_VOLUME,
+             model.a0 + model.b0 * T, model.a1 + model.b1 * T, P_c)
+    V_cap = 1.0 - (1.0 + 1e-6) / J_s
+    p_cap, slope = kernel.gel_pressure(V_cap - 1e-12, *terms)   # just inside eq. 1
+    for dV in (1e-9, 1e-3, 0.1):
+        p, s = kernel.gel_pressure(V_cap + dV, *terms)
+        assert s == pytest.approx(slope, rel=1e-4)           # (eq. 1's slope varies as 1/(J - 1))
+        assert p == pytest.approx(p_cap + slope * dV, rel=1e-4)
+    assert slope < 0                                         # drying further sucks water back
+
+
 @pytest.mark.parametrize("n_side", [2, 5, 20])
 def test_refactorisation_and_solves_match_a_direct_solve(n_side):
     """Indefinite slopes (sites past their peak) and the rank-one gel term included."""

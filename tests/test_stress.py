@@ -24,6 +24,12 @@ def test_extreme_rho_and_T(curve, rho_rel, T):
     _sane(out)
     if not out["skipped"]:
         assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9, abs=1e-12)
+        # the gel cannot give more than its water: V* stays at or below the dry
+        # state, up to the step tolerance (with a flat cap on eq. 1 it ran off to 1e7)
+        cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
+        (setup,) = ensemble.case_setups(cfg, curve)
+        J_s = ensemble.gel_terms(cfg, setup)[0]
+        assert np.max(out["history"][:, 1]) < 1.0 - 1.0 / J_s + cfg["integrator"]["rtol"]
 
 
 @pytest.mark.parametrize("alpha", [1e-3, 1e3])
