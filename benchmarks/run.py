@@ -153,23 +153,28 @@ def bench_lattice(lines):
     from blistercli import lattice
     alpha, t_end = 1.0, 20.0
     model, K = _lattice_setup(20)
+    # the ordering and LU patterns: computed once per lattice and process, shared
+    # by every replicate (lattice.lattice_operator); timed on their own
+    t_an, analysis = timed(lambda: lattice.symbolic_analysis(K), repeats=5)
     crit = model.critical_volume()
     ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
-                            newton_tol=1e-12)
+                            newton_tol=1e-12, analysis=analysis)
     mask = ref.v > 0.1
     n_ref = int(np.sum(ref.v > crit))
+    rtols = (3e-2, 1e-2, 3e-3, 1e-3, 1e-4)
     rows = {}
     for method in lattice.METHODS:
         pts = []
-        for rtol in (3e-2, 1e-2, 1e-3, 1e-4):
+        for rtol in rtols:
             t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
-                                                     rtol=rtol, method=method), repeats=3)
+                                                     rtol=rtol, method=method, analysis=analysis),
+                           repeats=5)
             err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
             pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit))))
         rows[method] = pts
     for method in ("BDF", "Radau"):  # scipy solve_ivp
         pts = []
-        for rtol in (3e-2, 1e-2, 1e-3, 1e-4):
+        for rtol in rtols:
             t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
             err = np.max(np.abs(v[mask] / ref.v[mask] - 1))
             pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit))))
@@ -177,7 +182,9 @@ def bench_lattice(lines):
     lines += ["## One lattice replicate", "",
               f"20 x 20 sites, alpha = {alpha:g}, calibrated skin (no delamination), 20 V_c injected per "
               "site. Error: max relative error of the final volumes (sites above 0.1 V_c) against "
-              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}.", "",
+              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Our times are medians of 5 "
+              "and exclude the symbolic analysis of the lattice (ordering and LU patterns), which "
+              f"every replicate of a run shares: {1e3 * t_an:.1f} ms, once per lattice and process.", "",
               "| method | time [s] | steps (or f-evals) | max rel. error in V | inflated |",
               "|---|---:|---:|---:|---:|"]
     for pts in rows.values():
@@ -196,15 +203,51 @@ def bench_lattice(lines):
     lines += ["", "![work-precision, lattice](img/wp-lattice.png)", "",
               "Cost against lattice size (TR-BDF2, rtol = 1e-3):", "", "| N | sites | time [s] |",
               "|---:|---:|---:|"]
-    sizes, times = (10, 20, 40, 80, 160), []
+    sizes, times = (10, 20, 40, 80, 160, 200), []
     for n_side in sizes:
         m, k = _lattice_setup(n_side)
         t, _ = timed(lambda: lattice.integrate(m, k, lattice.Feed(alpha=alpha), t_end=t_end),
                      repeats=1 if n_side > 40 else 3)
         times.append(t)
         lines.append(f"| {n_side} | {n_side**2} | {t:.3f} |")
-    slope = np.polyfit(np.log(np.array(sizes[1:]) ** 2), np.log(times[1:]), 1)[0]
-    lines += ["", f"Fitted exponent (N = 20 to 160): time ~ sites^{slope:.2f}.", ""]
+    sites = np.array(sizes) ** 2
+    slope_all = np.polyfit(np.log(sites), np.log(times), 1)[0]
+    slope = np.polyfit(np.log(sites[1:]), np.log(times[1:]), 1)[0]
+    lines += ["", f"Fitted exponent: time ~ sites^{slope_all:.2f} (N = 10 to 200), "
+              f"sites^{slope:.2f} (N = 20 to 200). Times here include the symbolic analysis.", ""]
+
+
+def bench_replicates(lines):
+    """One replicate as `blister ensemble` runs it (ensemble.run_replicate), per shipped config."""
+    from blistercli import ensemble, lattice, pvtable
+    curve = pvtable.load_or_build_master()
+    lattice.warm_up()
+    lines += ["## One replicate as the ensemble runs it", "",
+              "ensemble.run_replicate on the shipped configs (radii drawn, skip rule, integration at "
+              "the config's tolerance; the lattice's symbolic analysis is computed before timing, as "
+              "in a run). The first 30 (case, replicate) pairs that are integrated, in config order "
+              "cycling over cases; replicates that the skip rule answers are timed apart.", "",
+              "| config | integrated | median [ms] | min [ms] | max [ms] | skipped | median skip [ms] |",
+              "|---|---:|---:|---:|---:|---:|---:|"]
+    for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
+        cfg = ensemble.load_config(ROOT / path)
+        setups = ensemble.case_setups(cfg, curve)
+        lat = cfg["lattice"]
+        lattice.lattice_operator(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
+        run, skip = [], []
+        for rep in range(cfg["replicates"]):
+            for ci, setup in enumerate(setups):
+                if len(run) >= 30:
+                    break
+                seed = ensemble.seed_for(cfg, ci, rep)
+                t = time.perf_counter()
+                out = ensemble.run_replicate(cfg, setup, curve, seed)
+                (skip if out["skipped"] else run).append(time.perf_counter() - t)
+        ms = 1e3 * np.array(run)
+        sk = f"{1e3 * np.median(skip):.2f}" if skip else "-"
+        lines.append(f"| {path} | {len(run)} | {np.median(ms):.1f} | {ms.min():.1f} | {ms.max():.1f} | "
+                     f"{len(skip)} | {sk} |")
+    lines.append("")
 
 
 def bench_phase(lines):
@@ -263,7 +306,8 @@ def bench_pipelines(lines):
     lines.append("")
 
 
-SECTIONS = {"master": bench_master, "lattice": bench_lattice, "phase": bench_phase,
+SECTIONS = {"master": bench_master, "lattice": bench_lattice, "replicates": bench_replicates,
+            "phase": bench_phase,
             "scaling": bench_scaling, "pipelines": bench_pipelines}
 
 

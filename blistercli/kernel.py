@@ -366,7 +366,6 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
     state = (f, p, dp, dq, grown, np.empty(n), np.empty(n))
     f_old, fz, vz, v_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     base, est, dd = np.empty(n), np.empty(n), np.empty(n)
-    Kp, Ki, Kx = net
     darcy = feed[0] < 0.0
     vc_over_vs = feed[2]
     g = TRBDF2_GAMMA
@@ -451,10 +450,7 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
             for i in range(n):
                 v_new[i] = max(v_new[i], 0.0)
             rhs(v_new, neck, site, net, feed, f, p, dp, dq, grown)
-        q_total = np.sum(f)                                  # what the gel gives now: sum(f - K p)
-        for j in range(n):
-            for t_ in range(Kp[j], Kp[j + 1]):
-                q_total -= Kx[t_] * p[j]
+        q_total = np.sum(f)                                  # what the gel gives now (K's columns sum to 0)
         given += gave
         t += dt
         steps += 1
