@@ -161,6 +161,10 @@ def bench_lattice(lines):
                             newton_tol=1e-12, analysis=analysis)
     mask = ref.v > 0.1
     n_ref = int(np.sum(ref.v > crit))
+
+    def errors(v):
+        rel = np.abs(v[mask] / ref.v[mask] - 1)
+        return np.max(rel), np.quantile(rel, 0.99)
     rtols = (3e-2, 1e-2, 3e-3, 1e-3, 1e-4)
     rows = {}
     for method in lattice.METHODS:
@@ -169,15 +173,15 @@ def bench_lattice(lines):
             t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
                                                      rtol=rtol, method=method, analysis=analysis),
                            repeats=5)
-            err = np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
-            pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit))))
+            err, q99 = errors(res.v)
+            pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit)), q99))
         rows[method] = pts
     for method in ("BDF", "Radau"):  # scipy solve_ivp
         pts = []
         for rtol in rtols:
             t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
-            err = np.max(np.abs(v[mask] / ref.v[mask] - 1))
-            pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit))))
+            err, q99 = errors(v)
+            pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit)), q99))
         rows[method] = pts
     lines += ["## One lattice replicate", "",
               f"20 x 20 sites, alpha = {alpha:g}, calibrated skin (no delamination), 20 V_c injected per "
@@ -185,16 +189,27 @@ def bench_lattice(lines):
               f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Our times are medians of 5 "
               "and exclude the symbolic analysis of the lattice (ordering and LU patterns), which "
               f"every replicate of a run shares: {1e3 * t_an:.1f} ms, once per lattice and process.", "",
-              "| method | time [s] | steps (or f-evals) | max rel. error in V | inflated |",
-              "|---|---:|---:|---:|---:|"]
+              "| method | time [s] | steps (or f-evals) | max rel. error in V | 99 % of sites within | "
+              "inflated |", "|---|---:|---:|---:|---:|---:|"]
     for pts in rows.values():
-        for t, e, label, steps, n in pts:
-            lines.append(f"| {label} | {t:.3f} | {steps} | {e:.2e} | {n} |")
+        for t, e, label, steps, n, q99 in pts:
+            lines.append(f"| {label} | {t:.3f} | {steps} | {e:.2e} | {q99:.2e} | {n} |")
+    lines += ["", "The max is set by one or two marginal sites that end just past their peak, whose "
+              "final volumes are ill-conditioned (the competition between neighbours amplifies any "
+              "error), so it does not fall steadily with rtol for any method; the 99 % quantile "
+              "shows how the rest of the lattice converges."]
     ours = [p[:3] for p in rows["tr-bdf2"] + rows["backward-euler"]]
-    lines += ["", "Speed-up at matched error (baseline time / our cheapest run at least as accurate):", "",
+    lines += ["", "Speed-up at matched error (baseline time / our cheapest run at least as accurate, "
+              "in the max error; this is the comparison the targets use):", "",
               "| baseline | its error | its time [s] | ours [s] | ratio |", "|---|---:|---:|---:|---:|"]
     for label, e, t_o, t_u, r in matched_ratios(ours, [p[:3] for p in rows["BDF"] + rows["Radau"]
                                                        + rows["backward-euler"]]):
+        lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
+    ours99 = [(p[0], p[5], p[2]) for p in rows["tr-bdf2"] + rows["backward-euler"]]
+    lines += ["", "The same, matched in the 99 % quantile of the error:", "",
+              "| baseline | its error | its time [s] | ours [s] | ratio |", "|---|---:|---:|---:|---:|"]
+    for label, e, t_o, t_u, r in matched_ratios(ours99, [(p[0], p[5], p[2]) for p in rows["BDF"]
+                                                         + rows["Radau"]]):
         lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
     names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
              "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
