@@ -15,7 +15,7 @@ import numpy as np
 from . import delamination, gel, io, lattice, pvtable
 from .config import Field, load_yaml, validate
 from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS, T_RANGE_K, WATER_MOLAR_VOLUME
-from .errors import InputError
+from .errors import ConvergenceError, InputError
 
 log = logging.getLogger("blistercli")
 
@@ -206,6 +206,46 @@ def can_inflate(cfg, setup, curve, radii, levels=128):
     return True
 
 
+def resting_state(cfg, setup, curve, radii, levels=128):
+    """Volumes [V_c] at which a replicate that cannot inflate comes to rest.
+
+    Flow stops when every site is at the gel's pressure: one pressure p with
+    each site I on its rising branch, v_I(p), and p = p_G(V*(p)), V*(p) =
+    sum_I v_I(p) V_c/V_s. Filling from empty, the common pressure rises until
+    the first such p, which is taken (bracketed on a grid of ``levels``
+    pressures below the largest defect's peak 1/r_max, then Brent). This is
+    the state the integration approaches as the gel stalls; used for the
+    replicates that :func:`can_inflate` answers without integrating.
+    """
+    from scipy.optimize import brentq
+    g = cfg["gel"]
+    x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 4000)          # rising branch, V/R^3
+    log_x, log_p = np.log(x), np.log(curve.pressure(x) / setup.p_c)   # log-log: p ~ x^3 at small x
+    r3 = radii**3
+
+    def held(p):                                                 # v_I(p) [V_c], p scalar or (k, 1)
+        return np.exp(np.interp(np.log(p * radii), log_p, log_x)) * r3 / setup.v_c
+
+    def excess(p):                                               # p_G(V*(p)) - p, p scalar or (k,)
+        p = np.asarray(p, float)
+        V_star = np.sum(held(p[..., None]), axis=-1) * setup.vc_over_vs
+        J = np.maximum(setup.J_s * (1.0 - V_star), 1.0 + 1e-9)
+        P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
+                             gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
+        return P / setup.P_c_Pa - p
+
+    grid = np.linspace(0.0, 1.0 / float(np.max(radii)), levels + 1)[1:]
+    values = excess(grid)
+    if values[0] <= 0.0:                                         # the gel gives (almost) nothing
+        return held(grid[0]) if values[0] == 0.0 else np.zeros_like(radii)
+    below = np.nonzero(values < 0.0)[0]
+    if below.size == 0:
+        raise ConvergenceError("no resting state below the largest defect's peak: the case can "
+                               "inflate and must be integrated")
+    i = below[0]
+    return held(brentq(lambda p: float(excess(p)), grid[i - 1], grid[i], xtol=1e-14, rtol=1e-12))
+
+
 def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     """One replicate: a plain function of its inputs (no global state).
 
@@ -218,8 +258,9 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     radii = lattice.draw_radii(rng, n_sites, lat["defect_spread"])
     base = {"radii": radii}
     if allow_skip and not can_inflate(cfg, setup, curve, radii):
-        return dict(base, v=np.zeros(n_sites), neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
-                    skipped=True, t=0.0, steps=0, given=0.0,
+        v = resting_state(cfg, setup, curve, radii)            # not integrated: history stays empty
+        return dict(base, v=v, neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
+                    skipped=True, t=0.0, steps=0, given=float(np.sum(v)),
                     history=np.zeros((1, 3)))
     K, analysis = lattice.lattice_operator(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
     model = lattice.SiteModel(curve, setup.v_c, setup.p_c, setup.v_d, radii)

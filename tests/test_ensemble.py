@@ -95,6 +95,23 @@ def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
     assert out["skipped"] and out["inflated"].sum() == 0 and out["steps"] == 0
 
 
+@pytest.mark.parametrize("stall_fraction, tol", [(1e-3, 1e-3), (1e-5, 3e-5)])
+def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(curve, stall_fraction, tol):
+    """The equal-pressure resting state of a case that cannot inflate, against the
+    integration run anyway: it approaches that state as the stall criterion tightens."""
+    for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
+        cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
+                                       "integrator": {"stall_fraction": stall_fraction}})
+        (setup,) = ensemble.case_setups(cfg, curve)
+        seed = ensemble.seed_for(cfg, 0, 0)
+        rest = ensemble.run_replicate(cfg, setup, curve, seed)
+        run = ensemble.run_replicate(cfg, setup, curve, seed, allow_skip=False)
+        assert rest["skipped"] and not run["skipped"] and run["inflated"].sum() == 0
+        assert np.all(rest["v"] > 0)
+        np.testing.assert_allclose(run["v"], rest["v"], rtol=tol)
+        assert rest["given"] == pytest.approx(rest["v"].sum())
+
+
 def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 5}, "skin": {"modulus_factor": 1.0}})
