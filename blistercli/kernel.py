@@ -5,59 +5,26 @@ its triangular solves, chord Newton, and the TR-BDF2 / backward-Euler time loop.
 Why compiled: a 20 x 20 replicate takes about 10^3 Newton iterations on 400
 unknowns. In numpy each iteration was some twenty array calls whose overhead
 (~250 us an iteration) was most of the run time; here an iteration costs one
-right-hand side and one pair of triangular solves (~35 us). SuperLU is still
+right-hand side and one pair of triangular solves (~30 us). SuperLU is still
 used, once per lattice, for the ordering and the patterns of L and U
-(lattice.symbolic_analysis); the numbers are refactorised here.
+(lattice.symbolic_analysis); the numbers are refactorised here, by
+supernodes, faster than SuperLU's own numeric factorisation at every size
+measured (0.18 vs 0.89 ms at N = 20, 8.7 vs 26 ms at N = 80, 85 vs 150 ms at
+N = 160).
 
 Arguments come grouped as tuples (see lattice.py, which builds them):
 ``site`` = (radii, v_c, p_c, v_d, s0, h, y, m, k_hi), ``net`` = K as CSC
 (indptr, indices, data), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
 osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
-permuted pattern of A, L, U, the ordering, work arrays, memory) with memory =
+permuted pattern of A, L, U, the ordering, work arrays, the supernodes of L
+(:func:`refactor`), memory) with memory =
 [factorised c (0: none), Newton's last eta]. Every function is a plain
 function of its arguments (no global state) and writes into arrays it is
 given; ``cache=True`` keeps the compiled code on disk, so only the first run
 on a machine compiles (`make venv` does it, lattice.warm_up).
 """
 import numpy as np
-import scipy.sparse as sp
-from numba import njit, objmode
-from scipy.sparse.linalg import splu
-
-# Nonzeros of L above which SuperLU's supernodal numeric factorisation beats
-# refactor() (measured per factorisation: 21 vs 17 ms at N = 80, 208 vs 114 ms
-# at N = 160; 0.29 vs 0.89 ms at N = 20).
-SUPERLU_ABOVE = 150_000
-
-
-def superlu_numeric(data, Kp, Ki, perm, Lp, Li, Up, Ui, Lx, Ux):
-    """SuperLU's numeric LU of A = (data, Ki, Kp) written into the known patterns.
-
-    Called from factor() (numba objmode) for large lattices. False if a pivot
-    vanishes or SuperLU's factors do not fit the patterns of the analysis.
-    """
-    n = perm.size
-    try:
-        lu = splu(sp.csc_matrix((data, Ki, Kp), shape=(n, n)), permc_spec="MMD_AT_PLUS_A",
-                  diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    except RuntimeError:
-        return False
-    if not (np.array_equal(lu.perm_c, perm) and np.array_equal(lu.perm_r, perm)):
-        return False
-    for F, indptr, indices, out in ((lu.L.tocsc(), Lp, Li, Lx), (lu.U.tocsc(), Up, Ui, Ux)):
-        F.sort_indices()
-        if np.array_equal(F.indptr, indptr) and np.array_equal(F.indices, indices):
-            out[:] = F.data
-            continue
-        # scipy leaves out exact zeros (at v = 0 every slope is 0): place by (column, row)
-        ours = np.repeat(np.arange(n), np.diff(indptr)) * n + indices
-        theirs = np.repeat(np.arange(n), np.diff(F.indptr)) * n + F.indices
-        at = np.minimum(np.searchsorted(ours, theirs), ours.size - 1)
-        if np.any(ours[at] != theirs):
-            return False
-        out[:] = 0.0
-        out[at] = F.data
-    return True
+from numba import njit
 
 
 @njit(cache=True)
@@ -187,27 +154,72 @@ def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
 
 
 @njit(cache=True)
-def refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, x):
-    """Numeric LU of the permuted matrix on a known pattern (left-looking, no pivoting).
+def refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, x, supernodes):
+    """Numeric LU of the permuted matrix on a known pattern (left-looking by
+    supernodes, no pivoting).
 
     Column j of Pr A Pc has rows ``Ai[Ap[j]:Ap[j+1]]`` with values
     ``data[Asrc[...]]``; the patterns of L and U are SuperLU's for this
-    pattern and ordering (lattice._Jacobian). ``x`` is a zeroed work vector
-    and is left zeroed. Returns False on a zero or non-finite pivot.
+    pattern and ordering (lattice.symbolic_analysis), and symmetric.
+    ``supernodes`` = (start, of, Rp, Ri, Sp, Si, Uoff, acc): runs of columns of L
+    with one pattern below their diagonal block, rows R_S (``Ri[Rp[S]:Rp[S+1]]``)
+    and the supernodes that update each column j (``Si[Sp[j]:Sp[j+1]]``).
+    A supernode updates a column as a block: its triangle, then
+    x[R_S] -= L[R_S, S] x[S] as contiguous column axpys into ``acc`` and one
+    scatter per row, so most of the work is in loops that vectorise (a third
+    less time than a scalar scatter per multiply-add at N = 20).
+    ``x`` is a zeroed work vector and is left zeroed. Returns False on a zero
+    or non-finite pivot.
     """
+    start, of, Rp, Ri, Sp, Si, Uoff, acc_work = supernodes
     n = Lp.size - 1
     for j in range(n):
+        T = of[j]
+        t0, t1 = start[T], start[T + 1]
         for t in range(Ap[j], Ap[j + 1]):
             x[Ai[t]] += data[Asrc[t]]
-        last = Up[j + 1] - 1
-        for t in range(Up[j], last):                         # rows k < j, ascending
-            k = Ui[t]
+        for q in range(Sp[j], Sp[j + 1]):
+            S = Si[q]
+            s0, s1 = start[S], start[S + 1]
+            for k in range(s0, s1 - 1):                      # the block's own triangle
+                xk = x[k]
+                xs = x[k + 1:s1]                             # views and no branch: loops vectorise
+                ls = Lx[Lp[k] + 1:Lp[k] + s1 - k]
+                for i in range(xs.size):
+                    xs[i] -= ls[i] * xk
+            r0 = Rp[S]
+            nr = Rp[S + 1] - r0
+            if s1 - s0 == 1:                                 # a single column: scatter directly
+                xk = x[s0]
+                if xk != 0.0:
+                    base = Lp[s0] + 1
+                    for r in range(nr):
+                        x[Ri[r0 + r]] -= Lx[base + r] * xk
+                continue
+            acc = acc_work[:nr]
+            acc[:] = 0.0
+            for k in range(s0, s1):                          # L[R_S, k] is contiguous in Lx
+                xk = x[k]
+                ls = Lx[Lp[k] + s1 - k:Lp[k + 1]]
+                for r in range(nr):
+                    acc[r] += ls[r] * xk
+            for r in range(nr):
+                x[Ri[r0 + r]] -= acc[r]
+        for k in range(t0, j):                               # own supernode, columns before j
             xk = x[k]
-            Ux[t] = xk
+            base = Lp[k] + 1
+            m = t1 - k - 1
+            xs = x[k + 1:t1]
+            ls = Lx[base:base + m]
+            for i in range(m):
+                xs[i] -= ls[i] * xk
+            for q in range(base + m, Lp[k + 1]):
+                x[Li[q]] -= Lx[q] * xk
+        last = Up[j + 1] - 1
+        for t in range(Up[j], last):                         # U(:, j): rows k < j
+            k = Ui[t]
+            Ux[t] = x[k]
             x[k] = 0.0
-            if xk != 0.0:
-                for q in range(Lp[k] + 1, Lp[k + 1]):
-                    x[Li[q]] -= Lx[q] * xk
         d = x[j]
         x[j] = 0.0
         Ux[last] = d
@@ -223,25 +235,67 @@ def refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, x):
 
 
 @njit(cache=True)
-def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work):
+def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
     """out = A^-1 b for Pr A Pc = L U (SuperLU's factors, CSC with sorted rows:
     each column of L starts with its unit diagonal, each column of U ends with
-    its diagonal). ``b`` is read before ``out`` is written, so they may be one array."""
+    its diagonal), by the supernodes of :func:`refactor`: per supernode S a
+    dense triangle, and L[R_S, S] (forward) or U[S, R_S] (backward) applied as
+    contiguous axpys, with one scatter or gather per row of R_S. ``b`` is read
+    before ``out`` is written, so they may be one array."""
+    start, of, Rp, Ri, Sp, Si, Uoff, acc_work = supernodes
     n = b.size
+    nsn = start.size - 1
     for i in range(n):
         work[perm_r[i]] = b[i]
-    for j in range(n):                                       # L z = Pr b
-        zj = work[j]
-        if zj != 0.0:
-            for t in range(Lp[j] + 1, Lp[j + 1]):
-                work[Li[t]] -= Lx[t] * zj
-    for j in range(n - 1, -1, -1):                           # U w = z
-        last = Up[j + 1] - 1
-        wj = work[j] / Ux[last]
-        work[j] = wj
-        if wj != 0.0:
-            for t in range(Up[j], last):
-                work[Ui[t]] -= Ux[t] * wj
+    for S in range(nsn):                                     # L z = Pr b
+        s0, s1 = start[S], start[S + 1]
+        for k in range(s0, s1 - 1):
+            zk = work[k]
+            zs = work[k + 1:s1]
+            ls = Lx[Lp[k] + 1:Lp[k] + s1 - k]
+            for i in range(zs.size):
+                zs[i] -= ls[i] * zk
+        r0 = Rp[S]
+        nr = Rp[S + 1] - r0
+        if s1 - s0 == 1:                                     # a single column: scatter directly
+            zk = work[s0]
+            if zk != 0.0:
+                base = Lp[s0] + 1
+                for r in range(nr):
+                    work[Ri[r0 + r]] -= Lx[base + r] * zk
+            continue
+        acc = acc_work[:nr]
+        acc[:] = 0.0
+        for k in range(s0, s1):
+            zk = work[k]
+            ls = Lx[Lp[k] + s1 - k:Lp[k + 1]]
+            for r in range(nr):
+                acc[r] += ls[r] * zk
+        for r in range(nr):
+            work[Ri[r0 + r]] -= acc[r]
+    for S in range(nsn - 1, -1, -1):                         # U w = z
+        s0, s1 = start[S], start[S + 1]
+        if s1 - s0 == 1:                                     # a single row: one gathered dot
+            dot = 0.0
+            for r in range(Rp[S], Rp[S + 1]):
+                dot += Ux[Uoff[r]] * work[Ri[r]]
+            work[s0] = (work[s0] - dot) / Ux[Up[s0 + 1] - 1]
+            continue
+        ws = work[s0:s1]
+        for r in range(Rp[S], Rp[S + 1]):                    # w[S] -= U[S, R_S] w[R_S]
+            wc = work[Ri[r]]
+            us = Ux[Uoff[r]:Uoff[r] + s1 - s0]               # rows s0..s1-1 of column R_S[r]
+            for i in range(ws.size):
+                ws[i] -= us[i] * wc
+        for j in range(s1 - 1, s0 - 1, -1):                  # the block's own triangle
+            last = Up[j + 1] - 1
+            wj = work[j] / Ux[last]
+            work[j] = wj
+            m = j - s0
+            wt = work[s0:j]
+            us = Ux[last - m:last]
+            for i in range(m):
+                wt[i] -= us[i] * wj
     for i in range(n):
         out[i] = work[perm_c[i]]
 
@@ -250,31 +304,26 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work):
 def factor(c, dp, dq, net, lu):
     """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular."""
     Kp, Ki, Kx = net
-    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, memory = lu
+    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
     for t in range(Kx.size):
         data[t] = -c * Kx[t] * dp[Kcol[t]]
     for i in range(dq.size):
         data[Kdiag[i]] += 1.0 - c * dq[i]
-    if Lx.size > SUPERLU_ABOVE:
-        with objmode(ok="boolean"):
-            ok = superlu_numeric(data, Kp, Ki, perm, Lp, Li, Up, Ui, Lx, Ux)
-    else:
-        ok = refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork)
-    if not ok:
+    if not refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork, sn):
         memory[0] = 0.0
         return False
     memory[0] = c
     for i in range(w.size):
         w[i] = 1.0
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work)   # w = A^-1 1 (b may be out)
+    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work, sn)   # w = A^-1 1 (b may be out)
     return True
 
 
 @njit(cache=True)
 def solve(lu, s, r, out):
     """out = (I - c J)^-1 r with J's rank-one gel coupling s 1 1^T (Sherman-Morrison)."""
-    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, memory = lu
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, r, out, work)
+    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
+    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, r, out, work, sn)
     if s != 0.0:
         a = -memory[0] * s                                    # u = a w solves A u = -c s 1
         sx = 0.0

@@ -154,10 +154,11 @@ def factor_workspace(K, analysis=None):
     (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
     """
     net, sym = analysis or symbolic_analysis(K)
-    col, diag, Ap, Ai, Asrc, Lp, Li, Up, Ui, perm = sym
+    col, diag, Ap, Ai, Asrc, Lp, Li, Up, Ui, perm, supernodes = sym
     n = perm.size
     lu = (col, diag, Ap, Ai, Asrc, Lp, Li, np.zeros(Li.size), Up, Ui, np.zeros(Ui.size), perm,
           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(col.size),
+          supernodes + (np.zeros(n),),   # + the block update's accumulator
           np.array([0.0, 1.0]))          # [factorised c (0: none), Newton's last eta]
     return net, lu
 
@@ -211,6 +212,9 @@ def symbolic_analysis(K):
     # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
     assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
     assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
+    pattern = lambda F: sp.csc_matrix((np.ones(F.indices.size), F.indices, F.indptr), shape=(n, n))
+    if (abs(pattern(L) - pattern(U).T) > 0).nnz:                   # refactor's supernodes rely on it
+        raise RuntimeError("the LU patterns are not symmetric")
     i64 = np.int64                       # one index type: one compiled specialisation
     perm = perm.astype(i64)
     # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
@@ -220,10 +224,52 @@ def symbolic_analysis(K):
     sym = (col.astype(i64), diag.astype(i64),
            np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
            order.astype(i64), L.indptr.astype(i64), L.indices.astype(i64),
-           U.indptr.astype(i64), U.indices.astype(i64), perm)
-    for a in net + sym:
+           U.indptr.astype(i64), U.indices.astype(i64), perm,
+           supernode_analysis(L.indptr, L.indices, U.indptr, U.indices))
+    for a in net + sym[:-1] + sym[-1]:
         a.flags.writeable = False        # shared between replicates
     return net, sym
+
+
+def supernode_analysis(Lp, Li, Up, Ui):
+    """Supernodes of L for kernel.refactor and kernel.lu_solve: (start, of, Rp, Ri, Sp, Si, Uoff).
+
+    A supernode is a run of columns whose patterns below the run's diagonal
+    block are one row set R_S (fundamental supernodes: column j joins j - 1
+    when j - 1's pattern is {j} plus j's). ``start`` bounds the runs, ``of``
+    maps a column to its run, ``Ri[Rp[S]:Rp[S+1]]`` = R_S, and
+    ``Si[Sp[j]:Sp[j+1]]`` lists, ascending, the supernodes before column j's
+    own that update it: with symmetric patterns, U(k, j) != 0 for every column
+    k of such a supernode. ``Uoff[Rp[S] + r]`` is the position in U's values
+    of U[start[S], R_S[r]], the first of the supernode's rows in that column.
+    """
+    n = Lp.size - 1
+    count = np.diff(Lp)
+    joins = np.zeros(n, bool)            # column j continues the supernode of j - 1
+    below_next = Li[Lp[:-1][:-1] + 1] if n > 1 else np.zeros(0, Li.dtype)
+    candidates = np.nonzero((count[:-1] == count[1:] + 1) & (count[:-1] > 1))[0]
+    for j in candidates:                 # j - 1 = candidate: its pattern below j must be j's
+        if below_next[j] == j + 1 and np.array_equal(Li[Lp[j] + 1:Lp[j + 1]], Li[Lp[j + 1]:Lp[j + 2]]):
+            joins[j + 1] = True
+    start = np.append(np.nonzero(~joins)[0], n)
+    of = np.repeat(np.arange(start.size - 1), np.diff(start))
+    last = start[1:] - 1
+    Rp = np.append(0, np.cumsum(count[last] - 1))
+    Ri = np.concatenate([Li[Lp[k] + 1:Lp[k + 1]] for k in last]) if n else np.zeros(0, Li.dtype)
+    # sources of column j: supernodes of the rows k of U(:, j) before j's own supernode
+    col_of_u = np.repeat(np.arange(n), np.diff(Up))
+    before = Ui < start[of[col_of_u]]
+    cols, srcs = col_of_u[before], of[Ui[before]]
+    keep = np.ones(cols.size, bool)      # U's rows are sorted: drop repeats within a column
+    keep[1:] = (cols[1:] != cols[:-1]) | (srcs[1:] != srcs[:-1])
+    cols, srcs = cols[keep], srcs[keep]
+    Sp = np.searchsorted(cols, np.arange(n + 1))
+    # where U[s0, c] sits for each c in R_S (rows s0..s1-1 of column c follow it): the solves'
+    # U[S, R_S] blocks, found by (column, row) keys, which U's sorted CSC order keeps ascending
+    keys = col_of_u * n + Ui
+    Uoff = np.searchsorted(keys, Ri * n + np.repeat(start[:-1], np.diff(Rp)))
+    i64 = np.int64
+    return tuple(np.ascontiguousarray(a, i64) for a in (start, of, Rp, Ri, Sp, srcs, Uoff))
 
 
 METHODS = ("tr-bdf2", "backward-euler")

@@ -64,15 +64,15 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side):
         np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
 
 
-def test_large_lattices_factorise_through_superlu_into_the_same_patterns():
-    """Past kernel.SUPERLU_ABOVE nonzeros the numbers come from SuperLU (objmode)."""
+def test_large_lattice_factorisation_matches_a_sparse_direct_solve():
+    """N = 80 (240k nonzeros in L, supernodes up to a few hundred columns), with
+    the exactly-zero slopes of an empty lattice too."""
     from scipy.sparse.linalg import spsolve
     K = lattice.neighbour_matrix(80)
     n = K.shape[0]
     net, lu = lattice.factor_workspace(K)
-    assert lu[7].size > kernel.SUPERLU_ABOVE
     rng = np.random.default_rng(8)
-    for dp in (rng.uniform(-1.0, 1.0, n), np.zeros(n)):      # zeros: scipy drops the zero fill
+    for dp in (rng.uniform(-1.0, 1.0, n), np.zeros(n)):
         dq = rng.uniform(-1.0, 0.0, n)
         assert kernel.factor(0.4, dp, dq, net, lu)
         b, out = rng.standard_normal(n), np.empty(n)
