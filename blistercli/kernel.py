@@ -247,7 +247,10 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
     nsn = start.size - 1
     for i in range(n):
         work[perm_r[i]] = b[i]
-    for S in range(nsn):                                     # L z = Pr b
+    # L z = Pr b: per supernode the same block update as in refactor(), written out
+    # again on purpose: as one shared function (even with inline="always") both
+    # ran ~1.8x slower, numba's code for it no longer vectorising the axpys
+    for S in range(nsn):
         s0, s1 = start[S], start[S + 1]
         for k in range(s0, s1 - 1):
             zk = work[k]
