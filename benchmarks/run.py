@@ -179,15 +179,16 @@ def bench_lattice(lines):
     for method in ("BDF", "Radau"):  # scipy solve_ivp
         pts = []
         for rtol in rtols:
-            t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=1)
+            t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=3)
             err, q99 = errors(v)
             pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit)), q99))
         rows[method] = pts
     lines += ["## One lattice replicate", "",
               f"20 x 20 sites, alpha = {alpha:g}, calibrated skin (no delamination), 20 V_c injected per "
               "site. Error: max relative error of the final volumes (sites above 0.1 V_c) against "
-              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Our times are medians of 5 "
-              "and exclude the symbolic analysis of the lattice (ordering and LU patterns), which "
+              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Times are medians of 5 runs "
+              "(ours) and 3 (scipy's); ours exclude the symbolic analysis of the lattice (ordering, "
+              "LU patterns and supernodes), which "
               f"every replicate of a run shares: {1e3 * t_an:.1f} ms, once per lattice and process.", "",
               "| method | time [s] | steps (or f-evals) | max rel. error in V | 99 % of sites within | "
               "inflated |", "|---|---:|---:|---:|---:|---:|"]
