@@ -18,7 +18,7 @@ Arguments come grouped as tuples (see lattice.py, which builds them):
 osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
 permuted pattern of A, L, U, the ordering, work arrays, the supernodes of L
 (:func:`refactor`), memory) with memory =
-[factorised c (0: none), Newton's last eta]. Every function is a plain
+[factorised c (0: none), Newton's last eta, 1 if w = A^-1 1 is solved for]. Every function is a plain
 function of its arguments (no global state) and writes into arrays it is
 given; ``cache=True`` keeps the compiled code on disk, so only the first run
 on a machine compiles (`make venv` does it, lattice.warm_up).
@@ -316,9 +316,7 @@ def factor(c, dp, dq, net, lu):
         memory[0] = 0.0
         return False
     memory[0] = c
-    for i in range(w.size):
-        w[i] = 1.0
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work, sn)   # w = A^-1 1 (b may be out)
+    memory[2] = 0.0                                          # w = A^-1 1 not yet solved for
     return True
 
 
@@ -328,6 +326,11 @@ def solve(lu, s, r, out):
     Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
     lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, r, out, work, sn)
     if s != 0.0:
+        if memory[2] == 0.0:                                 # once per factorisation, and only
+            for i in range(w.size):                          # with a gel coupling (Darcy feed)
+                w[i] = 1.0
+            lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work, sn)   # b may be out
+            memory[2] = 1.0
         a = -memory[0] * s                                    # u = a w solves A u = -c s 1
         sx = 0.0
         sw = 0.0

@@ -159,7 +159,7 @@ def factor_workspace(K, analysis=None):
     lu = (col, diag, Ap, Ai, Asrc, Lp, Li, np.zeros(Li.size), Up, Ui, np.zeros(Ui.size), perm,
           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(col.size),
           supernodes + (np.zeros(n),),   # + the block update's accumulator
-          np.array([0.0, 1.0]))          # [factorised c (0: none), Newton's last eta]
+          np.array([0.0, 1.0, 0.0]))     # [factorised c (0: none), Newton's last eta, w solved]
     return net, lu
 
 
