@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run test bench paper clean distclean
+.PHONY: venv run test bench sensitivity paper clean distclean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,10 @@ test: $(STAMP)
 ## bench: measured benchmarks, written to docs/benchmarks.md
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+## sensitivity: n(rho) against the defect spread and l/l_c, written to docs/sensitivity.md
+sensitivity: $(STAMP)
+	$(BIN)/python benchmarks/sensitivity.py
 
 ## paper: every figure of the paper into runs/paper/figures, and docs/paper-comparison.md
 paper: $(STAMP)
