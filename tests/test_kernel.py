@@ -48,11 +48,11 @@ def test_gel_pressure_past_the_dry_state_is_its_tangent():
     assert slope < 0                                         # drying further sucks water back
 
 
-@pytest.mark.parametrize("n_side", [2, 5, 20])
-def test_refactorisation_and_solves_match_a_direct_solve(n_side):
+@pytest.mark.parametrize("n_side, w", [(2, 1.0), (3, 1.0), (5, 1.0), (20, 1.0), (20, 2 ** -0.5)])
+def test_refactorisation_and_solves_match_a_direct_solve(n_side, w):
     """Indefinite slopes (sites past their peak) and the rank-one gel term included."""
     rng = np.random.default_rng(n_side)
-    K = lattice.neighbour_matrix(n_side)
+    K = lattice.neighbour_matrix(n_side, w)
     n = K.shape[0]
     net, lu = lattice.factor_workspace(K)
     for c, s in ((0.3, 0.0), (2.0, 0.7), (0.05, -1.5)):
@@ -62,6 +62,30 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side):
         kernel.solve(lu, s, b, out)
         A = np.eye(n) - c * (K.toarray() @ np.diag(dp) + np.diag(dq) + s * np.ones((n, n)))
         np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("n_side", [2, 5, 20])
+def test_supernodes_are_runs_of_one_pattern_and_list_every_updating_column(n_side):
+    """lattice.supernode_analysis against the definitions, column by column."""
+    _, sym = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
+    Lp, Li, Up, Ui = sym[5], sym[6], sym[7], sym[8]
+    start, of, Rp, Ri, Sp, Si, Uoff = sym[-1]
+    n = Lp.size - 1
+    assert start[0] == 0 and start[-1] == n and np.all(np.diff(start) > 0)
+    for S in range(start.size - 1):
+        s0, s1 = start[S], start[S + 1]
+        rows = Li[Lp[s1 - 1] + 1:Lp[s1]]
+        np.testing.assert_array_equal(Ri[Rp[S]:Rp[S + 1]], rows)
+        for k in range(s0, s1):                  # one pattern below the block's diagonal
+            np.testing.assert_array_equal(Li[Lp[k]:Lp[k + 1]], np.r_[np.arange(k, s1), rows])
+        for r, c in enumerate(rows):             # U[s0:s1, c] sits at Uoff, in order
+            at = Uoff[Rp[S] + r]
+            np.testing.assert_array_equal(Ui[at:at + s1 - s0], np.arange(s0, s1))
+            assert Up[c] <= at < Up[c + 1]
+    for j in range(n):                           # the supernodes before j's own that update j
+        rows_u = Ui[Up[j]:Up[j + 1] - 1]
+        expected = np.unique(of[rows_u[rows_u < start[of[j]]]])
+        np.testing.assert_array_equal(Si[Sp[j]:Sp[j + 1]], expected)
 
 
 def test_large_lattice_factorisation_matches_a_sparse_direct_solve():
