@@ -234,10 +234,11 @@ def resting_state(cfg, setup, curve, radii, levels=128):
                              gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
         return P / setup.P_c_Pa - p
 
-    grid = np.linspace(0.0, 1.0 / float(np.max(radii)), levels + 1)[1:]
+    grid = np.linspace(0.0, 1.0 / float(np.max(radii)), levels + 1)
+    grid[0] = 1e-12 * grid[1]                                    # (log of the pressure)
     values = excess(grid)
-    if values[0] <= 0.0:                                         # the gel gives (almost) nothing
-        return held(grid[0]) if values[0] == 0.0 else np.zeros_like(radii)
+    if values[0] <= 0.0:                                         # the gel pushes no water out
+        return np.zeros_like(radii)
     below = np.nonzero(values < 0.0)[0]
     if below.size == 0:
         raise ConvergenceError("no resting state below the largest defect's peak: the case can "

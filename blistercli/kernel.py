@@ -306,7 +306,7 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
 @njit(cache=True)
 def factor(c, dp, dq, net, lu):
     """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular."""
-    Kp, Ki, Kx = net
+    Kx = net[2]
     Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
     for t in range(Kx.size):
         data[t] = -c * Kx[t] * dp[Kcol[t]]

@@ -246,10 +246,9 @@ def supernode_analysis(Lp, Li, Up, Ui):
     n = Lp.size - 1
     count = np.diff(Lp)
     joins = np.zeros(n, bool)            # column j continues the supernode of j - 1
-    below_next = Li[Lp[:-1][:-1] + 1] if n > 1 else np.zeros(0, Li.dtype)
-    candidates = np.nonzero((count[:-1] == count[1:] + 1) & (count[:-1] > 1))[0]
-    for j in candidates:                 # j - 1 = candidate: its pattern below j must be j's
-        if below_next[j] == j + 1 and np.array_equal(Li[Lp[j] + 1:Lp[j + 1]], Li[Lp[j + 1]:Lp[j + 2]]):
+    for j in np.nonzero((count[:-1] == count[1:] + 1) & (count[:-1] > 1))[0]:
+        # j + 1 joins j when j's pattern below its diagonal is j + 1's (which starts at j + 1)
+        if np.array_equal(Li[Lp[j] + 1:Lp[j + 1]], Li[Lp[j + 1]:Lp[j + 2]]):
             joins[j + 1] = True
     start = np.append(np.nonzero(~joins)[0], n)
     of = np.repeat(np.arange(start.size - 1), np.diff(start))
