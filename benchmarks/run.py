@@ -199,19 +199,18 @@ def bench_lattice(lines):
               "final volumes are ill-conditioned (the competition between neighbours amplifies any "
               "error), so it does not fall steadily with rtol for any method; the 99 % quantile "
               "shows how the rest of the lattice converges."]
-    ours = [p[:3] for p in rows["tr-bdf2"] + rows["backward-euler"]]
-    lines += ["", "Speed-up at matched error (baseline time / our cheapest run at least as accurate, "
-              "in the max error; this is the comparison the targets use):", "",
-              "| baseline | its error | its time [s] | ours [s] | ratio |", "|---|---:|---:|---:|---:|"]
-    for label, e, t_o, t_u, r in matched_ratios(ours, [p[:3] for p in rows["BDF"] + rows["Radau"]
-                                                       + rows["backward-euler"]]):
-        lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
-    ours99 = [(p[0], p[5], p[2]) for p in rows["tr-bdf2"] + rows["backward-euler"]]
-    lines += ["", "The same, matched in the 99 % quantile of the error:", "",
-              "| baseline | its error | its time [s] | ours [s] | ratio |", "|---|---:|---:|---:|---:|"]
-    for label, e, t_o, t_u, r in matched_ratios(ours99, [(p[0], p[5], p[2]) for p in rows["BDF"]
-                                                         + rows["Radau"]]):
-        lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
+    def ratio_table(title, error_at, baselines):
+        ours = [(p[0], p[error_at], p[2]) for p in rows["tr-bdf2"] + rows["backward-euler"]]
+        others = [(p[0], p[error_at], p[2]) for b in baselines for p in rows[b]]
+        lines.extend(["", title, "", "| baseline | its error | its time [s] | ours [s] | ratio |",
+                      "|---|---:|---:|---:|---:|"])
+        for label, e, t_o, t_u, r in matched_ratios(ours, others):
+            lines.append(f"| {label} | {e:.1e} | {t_o:.3f} | {t_u:.3f} | {r:.1f}x |")
+
+    ratio_table("Speed-up at matched error (baseline time / our cheapest run at least as accurate, "
+                "in the max error; this is the comparison the targets use):", 1,
+                ("BDF", "Radau", "backward-euler"))
+    ratio_table("The same, matched in the 99 % quantile of the error:", 5, ("BDF", "Radau"))
     names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
              "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
     _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
@@ -223,7 +222,7 @@ def bench_lattice(lines):
     for n_side in sizes:
         m, k = _lattice_setup(n_side)
         t, _ = timed(lambda: lattice.integrate(m, k, lattice.Feed(alpha=alpha), t_end=t_end),
-                     repeats=1 if n_side > 40 else 3)
+                     repeats=1 if n_side > 80 else 5)
         times.append(t)
         lines.append(f"| {n_side} | {n_side**2} | {t:.3f} |")
     sites = np.array(sizes) ** 2
