@@ -73,8 +73,8 @@ def bench_master(lines):
     t_case, _ = timed(lambda: (sk.loading_curve(curve, V), sk.critical(curve)), repeats=50)
 
     lines += ["## Skin P-V master curve", "",
-              f"60 volumes in v = V/R^3 in [0.05, 8]; error = max relative error in p against "
-              f"collocation with 72 nodes at tolerance 1e-13.", "",
+              "60 volumes in v = V/R^3 in [0.05, 8]; error = max relative error in p against "
+              "collocation with 72 nodes at tolerance 1e-13.", "",
               "| method | time [s] | max rel. error in p |", "|---|---:|---:|"]
     for t, e, label in ours + bvp + shoot:
         lines.append(f"| {label} | {t:.4f} | {e:.2e} |")

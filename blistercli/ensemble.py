@@ -518,7 +518,6 @@ def alpha_fit(rows, saturation=0.8):
 
 
 def write_outputs(cfg, folder, setups, cfg_hash):
-    import h5py  # noqa: F401  (atomic_h5 uses it)
     rows = []
     with io.atomic_h5(folder / "results.h5", cfg, "ensemble") as f:
         f.attrs["config_hash"] = cfg_hash

@@ -88,7 +88,7 @@ def site_pressures(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, p, dp, grow
 @njit(cache=True)
 def grow_necks(v, neck, site, grown):
     """The necks after volumes v (the ``grown`` of :func:`site_pressures`, without pressures)."""
-    radii, v_c, p_c, v_d = site[0], site[1], site[2], site[3]
+    radii, v_c, v_d = site[0], site[1], site[3]
     if not np.isfinite(v_d):
         grown[:] = neck
         return

@@ -18,7 +18,6 @@ from scipy.stats import norm
 
 from . import gel
 from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS
-from .errors import InputError
 
 
 @dataclass(frozen=True)
@@ -399,8 +398,6 @@ def calibrate(params, curve, observations=PAPER_OBSERVATIONS, fit=("skin_modulus
     params and the margins; all margins > 0 means every observation is met.
     """
     from scipy.optimize import minimize
-    x0 = np.log([getattr(params, k) for k in fit])
-
     def make(x):
         return replace(params, **{k: float(np.exp(v)) for k, v in zip(fit, x)})
 

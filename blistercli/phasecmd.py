@@ -1,6 +1,6 @@
 """`blister phase-diagram`: config, run, write (HDF5 + CSV + optional PNGs)."""
 import logging
-from dataclasses import asdict, fields, replace
+from dataclasses import asdict, fields
 from pathlib import Path
 
 import numpy as np

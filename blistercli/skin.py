@@ -140,7 +140,7 @@ def volume(grid, a, b, psi):
 
 def _residual_and_jacobian(grid, U, v_target):
     n = grid.n
-    x, D, xD, w = grid.x, grid.D, grid.xD, grid.w
+    x, D, xD = grid.x, grid.D, grid.xD
     a, b, psi, p = U[:n], U[n:2 * n], U[2 * n:3 * n], U[-1]
     t_s, t_phi = nominal_tensions(a, b)
     dts_da, dts_db, dtp_da, dtp_db = tension_jacobian(a, b)

@@ -6,7 +6,6 @@ centre (solve_ivp + brentq on the centre stress). The equations are
 homogeneous in q, so w0/R = K(nu) q^(1/3) exactly; Hencky's classical
 constant is K(0.3) = 0.662.
 """
-import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 

@@ -3,9 +3,7 @@
 Every case ends with exit code 0 and an output, or exit code 2 and one line on
 stderr; never a traceback, never a partial output file.
 """
-import math
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli import __version__, ensemble, io, pvtable
+from blistercli import __version__, io, pvtable
 from clihelp import run
 
 

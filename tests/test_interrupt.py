@@ -1,6 +1,5 @@
 """Interruptions and concurrent runs lose nothing (SIGKILL, SIGINT, a second run)."""
 import csv
-import os
 import signal
 import subprocess
 import time

@@ -9,7 +9,7 @@ FIGURES = ["fig2b-paper", "fig2b-cai-suo", "fig3d", "fig4", "fig5a", "fig6a", "f
 
 @pytest.mark.slow
 def test_paper_quick_writes_every_figure_and_the_table(tmp_path):
-    proc = run("-q", "paper", "--quick", "--out", tmp_path / "paper", cwd=tmp_path, check=True)
+    run("-q", "paper", "--quick", "--out", tmp_path / "paper", cwd=tmp_path, check=True)
     figs = tmp_path / "paper" / "figures"
     for name in FIGURES:
         assert (figs / f"{name}.png").stat().st_size > 10000, name
