@@ -408,6 +408,19 @@ def _lock(folder):
     return held()
 
 
+def warn_if_defects_overlap(cfg):
+    """Say so when neighbouring mean defects overlap (2 R0 > l): the lattice never uses a
+    site's footprint (each is a pressure-volume reservoir, eq. 7), so it still runs, but
+    not as a film of separate blisters. The paper's R0 = 1 mm at l = 500 um is 2 R0 = 4 l."""
+    R0, l = cfg["skin"]["R0_m"], cfg["lattice"]["spacing_m"]
+    if 2.0 * R0 > l:
+        log.warning("skin.R0_m = %g m is more than half lattice.spacing_m = %g m: neighbouring "
+                    "defects overlap (2 R0 = %.3g l); each site is treated as a point reservoir, "
+                    "as in the paper (docs/model.md)", R0, l, 2.0 * R0 / l)
+        return True
+    return False
+
+
 def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
                  backend="joblib", scheduler=None):
     """Run :func:`_run_locked` holding the folder's lock (two runs never mix files)."""
@@ -443,6 +456,8 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     n_jobs = cfg["n_jobs"] if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     # connect first: a bad scheduler address is an input error, reported before any work
     context = _dask_context(scheduler, n_jobs) if backend == "dask" and todo else contextlib.nullcontext()
+    if todo:
+        warn_if_defects_overlap(cfg)
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
              total - len(todo))
     bar = None

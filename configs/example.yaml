@@ -6,7 +6,7 @@ replicates: 20           # seeds per case
 n_jobs: 1                # joblib workers (-1: all cores); --n-jobs overrides
 lattice:
   sites: 20              # N, for an N x N periodic lattice (2-400)
-  spacing_m: 500.0e-6    # defect spacing l [m] (Sec. 4: 500 um)
+  spacing_m: 500.0e-6    # defect spacing l [m] (Sec. 4: 500 um; below 2 R0 the defects overlap, and a run warns)
   diagonal: paper        # paper: all 8 neighbours at l; geometric: diagonals at sqrt(2) l
   defect_spread: 0.1     # std of R/R0 (Normal, truncated to stay positive; 0-0.3)
 cases:                   # rho-T cases: Darcy influx from the gel (eq. 9) ...

@@ -54,6 +54,7 @@ def test_resume_recomputes_only_what_is_missing(tmp_path):
         p.unlink()
     proc = run("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert f"{len(parts) - len(kept)} of {len(parts)} replicates to run" in proc.stderr
+    assert "defects overlap (2 R0 = 4 l)" in proc.stderr     # the paper's R0 = 1 mm, l = 500 um
     assert all(p.stat().st_mtime_ns == m for p, m in kept.items())
     assert _summary(out) == before
 
@@ -150,3 +151,9 @@ def test_reference_swelling_choice_reaches_the_cases(curve):
                                                         "gel": {"reference_swelling": "per-rho"}}), curve)
     assert one[0].J_s == one[1].J_s
     assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more
+
+
+def test_overlap_is_flagged_only_when_neighbouring_defects_overlap():
+    assert ensemble.warn_if_defects_overlap(ensemble.resolve_config(dict(SMALL)))   # 2 mm at 0.5 mm
+    apart = dict(SMALL, lattice={"sites": 6, "spacing_m": 2.5e-3})
+    assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(apart))
