@@ -4,7 +4,8 @@ A *case* is one (rho, T) pair (Darcy influx from the gel) or one alpha value
 (prescribed influx). Replicate k of case c draws its defect radii from
 ``SeedSequence(seed, spawn_key=(c, k))``, so its numbers do not depend on how
 many workers run or in what order. Every finished replicate is written at
-once (atomically) to ``parts/``; a re-run computes only what is missing.
+once (atomically) to ``parts/`` (store.py); a re-run computes only what is
+missing. Replicates whose answer is known are not integrated (skiprule.py).
 """
 import logging
 from dataclasses import dataclass
@@ -12,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import delamination, gel, io, lattice, pvtable
+from . import delamination, gel, io, lattice, pvtable, skiprule, store
 from .config import Field, load_yaml, validate
 from .constants import CALIBRATED, GAS_CONSTANT, RHO0, SKIN_THICKNESS, T_RANGE_K, WATER_MOLAR_VOLUME
-from .errors import ConvergenceError, InputError
+from .errors import InputError
 
 log = logging.getLogger("blistercli")
 
@@ -168,89 +169,10 @@ def gel_terms(cfg, setup):
             model.a0 + model.b0 * T, model.a1 + model.b1 * T, setup.P_c_Pa)
 
 
-def gel_pressure_profile(cfg, setup, samples=4001):
-    """(V*, p_G) from the swollen to the dry state; p_G in units of the case's P_c."""
-    g = cfg["gel"]
-    J = np.linspace(setup.J_s, 1.0 + 1e-9 * setup.J_s, samples)[:-1]
-    P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
-                         gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
-    return 1.0 - J / setup.J_s, P / setup.P_c_Pa
-
-
-def can_inflate(cfg, setup, curve, radii, levels=128):
-    """False if no defect can pass its peak, so the answer is n = 0 without integrating.
-
-    A maximum principle of eqs. 7 and 9. Let M(t) be the largest site
-    pressure. While every site is below its peak (site I peaks at p = 1/r_I),
-    site I at pressure <= M holds at most v_I(M), its rising-branch volume,
-    so the gel has given at most V*_eq(M) = sum_I v_I(M) V_c/V_s. Where
-    M is reached, the neighbours pull the site down and the gel pushes it
-    up only if p_G > M. So if some level m < 1/r_max has p_G(V*) < m for
-    every V* <= V*_eq(m), M never reaches m and no site reaches its peak.
-    Exact for any flow rates (k, weights); it needs the rising branch only.
-    """
-    if setup.kind == "alpha":
-        return True
-    v_star, p_g = gel_pressure_profile(cfg, setup)
-    highest_so_far = np.maximum.accumulate(p_g)                  # max of p_G over [0, V*]
-    x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 2000)          # rising branch, V/R^3
-    p_branch = curve.pressure(x) / setup.p_c                     # p of a site of radius R0
-    r_max = float(np.max(radii))
-    for m in np.linspace(0.0, 1.0 / r_max, levels + 1)[1:-1]:
-        held = np.interp(m * radii, p_branch, x) * radii**3 / setup.v_c     # v_I(m) [V_c]
-        V_eq = np.sum(held) * setup.vc_over_vs * (1 + 1e-3)     # margin for the interpolation
-        # first profile sample at or past V*_eq: the bound covers [0, V*_eq]
-        i = min(int(np.searchsorted(v_star, V_eq)), v_star.size - 1)
-        if highest_so_far[i] * (1 + 1e-6) < m:
-            return False
-    return True
-
-
-def resting_state(cfg, setup, curve, radii, levels=128):
-    """Volumes [V_c] at which a replicate that cannot inflate comes to rest.
-
-    Flow stops when every site is at the gel's pressure: one pressure p with
-    each site I on its rising branch, v_I(p), and p = p_G(V*(p)), V*(p) =
-    sum_I v_I(p) V_c/V_s. Filling from empty, the common pressure rises until
-    the first such p, which is taken (bracketed on a grid of ``levels``
-    pressures below the largest defect's peak 1/r_max, then Brent). This is
-    the state the integration approaches as the gel stalls; used for the
-    replicates that :func:`can_inflate` answers without integrating.
-    """
-    from scipy.optimize import brentq
-    g = cfg["gel"]
-    x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 4000)          # rising branch, V/R^3
-    log_x, log_p = np.log(x), np.log(curve.pressure(x) / setup.p_c)   # log-log: p ~ x^3 at small x
-    r3 = radii**3
-
-    def held(p):                                                 # v_I(p) [V_c], p scalar or (k, 1)
-        return np.exp(np.interp(np.log(p * radii), log_p, log_x)) * r3 / setup.v_c
-
-    def excess(p):                                               # p_G(V*(p)) - p, p scalar or (k,)
-        p = np.asarray(p, float)
-        V_star = np.sum(held(p[..., None]), axis=-1) * setup.vc_over_vs
-        J = np.maximum(setup.J_s * (1.0 - V_star), 1.0 + 1e-9)
-        P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
-                             gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
-        return P / setup.P_c_Pa - p
-
-    grid = np.linspace(0.0, 1.0 / float(np.max(radii)), levels + 1)
-    grid[0] = 1e-12 * grid[1]                                    # (log of the pressure)
-    values = excess(grid)
-    if values[0] <= 0.0:                                         # the gel pushes no water out
-        return np.zeros_like(radii)
-    below = np.nonzero(values < 0.0)[0]
-    if below.size == 0:
-        raise ConvergenceError("no resting state below the largest defect's peak: the case can "
-                               "inflate and must be integrated")
-    i = below[0]
-    return held(brentq(lambda p: float(excess(p)), grid[i - 1], grid[i], xtol=1e-14, rtol=1e-12))
-
-
 def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     """One replicate: a plain function of its inputs (no global state).
 
-    ``allow_skip=False`` integrates even where :func:`can_inflate` knows n = 0
+    ``allow_skip=False`` integrates even where :func:`skiprule.can_inflate` knows n = 0
     (for the test that checks the skip rule against the integration).
     """
     rng = np.random.default_rng(seed_seq)
@@ -258,8 +180,8 @@ def run_replicate(cfg, setup, curve, seed_seq, allow_skip=True):
     n_sites = lat["sites"] ** 2
     radii = lattice.draw_radii(rng, n_sites, lat["defect_spread"])
     base = {"radii": radii}
-    if allow_skip and not can_inflate(cfg, setup, curve, radii):
-        v = resting_state(cfg, setup, curve, radii)            # not integrated: history stays empty
+    if allow_skip and not skiprule.can_inflate(cfg, setup, curve, radii):
+        v = skiprule.resting_state(cfg, setup, curve, radii)   # not integrated: no history
         return dict(base, v=v, neck=np.ones(n_sites), inflated=np.zeros(n_sites, bool),
                     skipped=True, t=0.0, steps=0, given=float(np.sum(v)),
                     history=np.zeros((1, 3)))
@@ -290,71 +212,10 @@ def seed_for(cfg, case_index, replicate):
     return np.random.SeedSequence(cfg["seed"], spawn_key=(case_index, replicate))
 
 
-def _part_path(folder, setup, rep):
-    return Path(folder) / "parts" / f"{setup.label}_r{rep:05d}.npz"
-
-
-def _save_part(path, result, cfg_hash):
-    from . import __version__
-    with io.atomic_path(path) as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, config_hash=cfg_hash, package_version=__version__,
-                     **{k: np.asarray(v) for k, v in result.items()})
-
-
-STAMP_KEYS = ("config_hash", "package_version")
-
-
-def _load_part(path, cfg_hash, stale=None):
-    """A finished replicate, or None if missing, unreadable or made otherwise.
-
-    A part from another config or package version is never reused; it is
-    counted in ``stale`` (a list) so the run can say so.
-    """
-    from . import __version__
-    if not path.exists():
-        return None
-    try:
-        with np.load(path) as z:
-            if str(z["config_hash"]) != cfg_hash or str(z["package_version"]) != __version__:
-                if stale is not None:
-                    stale.append(path.name)
-                return None
-            return {k: z[k] for k in z.files if k not in STAMP_KEYS}
-    except (OSError, ValueError, KeyError, EOFError):
-        if stale is not None:
-            stale.append(path.name)
-        return None          # unreadable part: recompute it
-
-
 def _task(cfg, setup, curve, case_index, rep, path, cfg_hash):
     result = run_replicate(cfg, setup, curve, seed_for(cfg, case_index, rep))
-    _save_part(path, result, cfg_hash)
+    store.save_part(path, result, cfg_hash)
     return case_index, rep
-
-
-def prepare_folder(folder, cfg, force=False):
-    """Create ``folder``; refuse one that holds a different config unless ``force``."""
-    import shutil
-
-    import yaml
-    folder = Path(folder)
-    io.check_writable(folder / "config.yaml", "--out")
-    cfg_hash = io.config_hash(cfg)
-    existing = folder / "config.yaml"
-    if existing.exists():
-        try:
-            old = yaml.safe_load(existing.read_text())
-        except (yaml.YAMLError, OSError, UnicodeDecodeError):
-            old = None
-        if old != cfg:
-            if not force:
-                raise InputError("--out", f"{folder} holds results of a different config",
-                                 "choose another name/--out, or pass --force to replace them")
-            shutil.rmtree(folder / "parts", ignore_errors=True)
-    (folder / "parts").mkdir(parents=True, exist_ok=True)
-    io.write_text_atomic(folder / "config.yaml", yaml.safe_dump(cfg, sort_keys=True))
-    return cfg_hash
 
 
 def _dask_context(scheduler, n_jobs):
@@ -385,29 +246,6 @@ def _dask_context(scheduler, n_jobs):
     return stack
 
 
-def _lock(folder):
-    """An exclusive lock on ``folder`` for this process (released when it exits)."""
-    import contextlib
-    import fcntl
-    folder.mkdir(parents=True, exist_ok=True)
-    fh = open(folder / ".lock", "a")
-    try:
-        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        fh.close()
-        raise InputError("--out", f"another blister ensemble is writing to {folder}",
-                         "wait for it to finish, or choose another name/--out") from None
-
-    @contextlib.contextmanager
-    def held():
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
-            fh.close()
-    return held()
-
-
 def warn_if_defects_overlap(cfg):
     """Say so when neighbouring mean defects overlap (2 R0 > l): the lattice never uses a
     site's footprint (each is a pressure-volume reservoir, eq. 7), so it still runs, but
@@ -426,7 +264,7 @@ def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=No
     """Run :func:`_run_locked` holding the folder's lock (two runs never mix files)."""
     folder = Path(folder)
     io.check_writable(folder / "config.yaml", "--out")
-    with _lock(folder):
+    with store.lock(folder):
         return _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler)
 
 
@@ -443,12 +281,12 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     from joblib import Parallel, delayed
 
     folder = Path(folder)
-    cfg_hash = prepare_folder(folder, cfg, force)
+    cfg_hash = store.prepare_folder(folder, cfg, force)
     curve = curve or pvtable.load_or_build_master()
     setups = case_setups(cfg, curve)
     stale = []
     todo = [(c, r) for c, s in enumerate(setups) for r in range(cfg["replicates"])
-            if _load_part(_part_path(folder, s, r), cfg_hash, stale) is None]
+            if store.load_part(store.part_path(folder, s, r), cfg_hash, stale) is None]
     if stale:
         log.warning("%d stored replicate(s) were made by another version or config, or are "
                     "unreadable; they are recomputed (e.g. %s)", len(stale), stale[0])
@@ -465,7 +303,7 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
         from tqdm import tqdm
         bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
     try:
-        jobs = (delayed(_task)(cfg, setups[c], curve, c, r, _part_path(folder, setups[c], r), cfg_hash)
+        jobs = (delayed(_task)(cfg, setups[c], curve, c, r, store.part_path(folder, setups[c], r), cfg_hash)
                 for c, r in todo)
         if backend == "joblib" and (n_jobs == 1 or len(todo) <= 1):
             for job in jobs:
@@ -485,7 +323,7 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     if not todo and io.stamp_matches(folder / "results.h5", cfg, "ensemble") \
             and (folder / "summary.csv").exists():
         log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
-        return [summarise(cfg, s, [_load_part(_part_path(folder, s, r), cfg_hash)
+        return [summarise(cfg, s, [store.load_part(store.part_path(folder, s, r), cfg_hash)
                                    for r in range(cfg["replicates"])]) for s in setups]
     return write_outputs(cfg, folder, setups, cfg_hash)
 
@@ -538,7 +376,7 @@ def write_outputs(cfg, folder, setups, cfg_hash):
         f.attrs["config_hash"] = cfg_hash
         f.attrs["seed"] = cfg["seed"]
         for c, s in enumerate(setups):
-            parts = [_load_part(_part_path(folder, s, r), cfg_hash) for r in range(cfg["replicates"])]
+            parts = [store.load_part(store.part_path(folder, s, r), cfg_hash) for r in range(cfg["replicates"])]
             if any(p is None for p in parts):
                 raise RuntimeError(f"replicate of {s.label} missing after the run")
             g = f.create_group(f"cases/{s.label}")
