@@ -122,7 +122,18 @@ def machine_lines():
     return ["## Machine", "", f"- {platform.platform()}, {platform.processor() or platform.machine()}",
             f"- Python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
             f"h5py {h5py.__version__}", f"- cores: {__import__('os').cpu_count()}",
-            f"- run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}", ""]
+            f"- run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}",
+            f"- speed of this machine, to compare reports from different machines: "
+            f"pure Python `sum(range(10**6))` {1e3 * _python_reference():.1f} ms (best of 5)", ""]
+
+
+def _python_reference():
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        sum(range(10**6))
+        best = min(best, time.perf_counter() - t)
+    return best
 
 
 def _lattice_setup(n_side, seed=0):
@@ -211,6 +222,7 @@ def bench_lattice(lines):
                 "in the max error; this is the comparison the targets use):", 1,
                 ("BDF", "Radau", "backward-euler"))
     ratio_table("The same, matched in the 99 % quantile of the error:", 5, ("BDF", "Radau"))
+    _other_lattices(lines, alpha, t_end, rtols)
     names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
              "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
     _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
@@ -230,6 +242,52 @@ def bench_lattice(lines):
     slope = np.polyfit(np.log(sites[1:]), np.log(times[1:]), 1)[0]
     lines += ["", f"Fitted exponent: time ~ sites^{slope_all:.2f} (N = 10 to 200), "
               f"sites^{slope:.2f} (N = 20 to 200). Times here include the symbolic analysis.", ""]
+
+
+def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
+    """The TR-BDF2 / BDF comparison on other draws of the radii: one lattice's max error is
+    set by its one or two marginal sites, so its matched ratios move with the draw."""
+    from blistercli import lattice
+    table, by_metric = [], {1: [], 2: []}
+    for seed in seeds:
+        model, K = _lattice_setup(20, seed)
+        analysis = lattice.symbolic_analysis(K)
+        ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
+                                newton_tol=1e-12, analysis=analysis)
+        mask = ref.v > 0.1
+
+        def errors(v):
+            rel = np.abs(v[mask] / ref.v[mask] - 1)
+            return np.max(rel), np.quantile(rel, 0.99)
+        ours, theirs = [], []
+        for rtol in rtols + (1e-5,):        # 1e-5: BDF's higher orders can be more accurate at 1e-4
+            t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
+                                                     rtol=rtol, analysis=analysis), repeats=3)
+            ours.append((t, *errors(res.v), rtol))
+            if rtol in rtols:
+                t, (v, _) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, "BDF", rtol),
+                                  repeats=3)
+                theirs.append((t, *errors(v), rtol))
+        cells = []
+        for t_b, e_max, e_q, rtol in theirs:
+            pair = []
+            for at, e_b in ((1, e_max), (2, e_q)):
+                ok = [p[0] for p in ours if p[at] <= e_b]
+                r = t_b / min(ok) if ok else np.nan
+                by_metric[at].append(r)
+                pair.append(f"{r:.1f}x" if ok else "-")
+            cells.append(" / ".join(pair))
+        table.append(f"| {seed} | " + " | ".join(cells) + " |")
+    summary = {at: np.array(r)[np.isfinite(r)] for at, r in by_metric.items()}
+    lines += ["", f"The same comparison on {len(seeds)} other lattices (other draws of the radii; "
+              "ours TR-BDF2 at rtol 3e-2 to 1e-5, medians of 3 runs each): speed-up against solve_ivp BDF at matched "
+              "error, max error / 99 % quantile, per BDF rtol:", "",
+              "| seed | " + " | ".join(f"BDF rtol={r:g}" for r in rtols) + " |",
+              "|---:|" + "---:|" * len(rtols)] + table
+    lines += ["", f"Over these {len(seeds)} x {len(rtols)} matched points: max error "
+              f"{summary[1].min():.1f}x to {summary[1].max():.1f}x (median {np.median(summary[1]):.1f}x); "
+              f"99 % quantile {summary[2].min():.1f}x to {summary[2].max():.1f}x "
+              f"(median {np.median(summary[2]):.1f}x)."]
 
 
 def bench_replicates(lines):
