@@ -40,5 +40,8 @@ clean:
 	rm -rf runs/* .pytest_cache
 	touch runs/.gitkeep
 
+# also numba's on-disk cache, which keeps one file per kernel per source line it was
+# compiled at (it grows as kernel.py is edited); the next make venv warms it again
 distclean: clean
 	rm -rf $(VENV) *.egg-info
+	find blistercli -name '*.nbi' -delete -o -name '*.nbc' -delete
