@@ -180,7 +180,8 @@ def bench_lattice(lines):
     rows = {}
     for method in lattice.METHODS:
         pts = []
-        for rtol in rtols:
+        # bdf only where configs allow it (ensemble.BDF_MAX_RTOL), and one step tighter
+        for rtol in (1e-4, 3e-5, 1e-5) if method == "bdf" else rtols:
             t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
                                                      rtol=rtol, method=method, analysis=analysis),
                            repeats=5)
@@ -211,7 +212,7 @@ def bench_lattice(lines):
               "error), so it does not fall steadily with rtol for any method; the 99 % quantile "
               "shows how the rest of the lattice converges."]
     def ratio_table(title, error_at, baselines):
-        ours = [(p[0], p[error_at], p[2]) for p in rows["tr-bdf2"] + rows["backward-euler"]]
+        ours = [(p[0], p[error_at], p[2]) for p in rows["tr-bdf2"] + rows["backward-euler"] + rows["bdf"]]
         others = [(p[0], p[error_at], p[2]) for b in baselines for p in rows[b]]
         lines.extend(["", title, "", "| baseline | its error | its time [s] | ours [s] | ratio |",
                       "|---|---:|---:|---:|---:|"])
@@ -224,6 +225,7 @@ def bench_lattice(lines):
     ratio_table("The same, matched in the 99 % quantile of the error:", 5, ("BDF", "Radau"))
     _other_lattices(lines, alpha, t_end, rtols)
     names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
+             "bdf": "BDF orders 1-5 (blistercli)",
              "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
     _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
              {names[k]: [p[:3] for p in v] for k, v in rows.items()}, "max relative error in final volumes")
@@ -260,11 +262,13 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
             rel = np.abs(v[mask] / ref.v[mask] - 1)
             return np.max(rel), np.quantile(rel, 0.99)
         ours, theirs = [], []
-        for rtol in rtols + (1e-5,):        # 1e-5: BDF's higher orders can be more accurate at 1e-4
+        runs = [("tr-bdf2", r) for r in rtols + (1e-5,)] + [("bdf", r) for r in (1e-4, 3e-5, 1e-5)]
+        for method, rtol in runs:
             t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
-                                                     rtol=rtol, analysis=analysis), repeats=3)
+                                                     rtol=rtol, method=method, analysis=analysis),
+                           repeats=3)
             ours.append((t, *errors(res.v), rtol))
-            if rtol in rtols:
+            if method == "tr-bdf2" and rtol in rtols:
                 t, (v, _) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, "BDF", rtol),
                                   repeats=3)
                 theirs.append((t, *errors(v), rtol))
@@ -280,7 +284,8 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
         table.append(f"| {seed} | " + " | ".join(cells) + " |")
     summary = {at: np.array(r)[np.isfinite(r)] for at, r in by_metric.items()}
     lines += ["", f"The same comparison on {len(seeds)} other lattices (other draws of the radii; "
-              "ours TR-BDF2 at rtol 3e-2 to 1e-5, medians of 3 runs each): speed-up against solve_ivp BDF at matched "
+              "ours: the cheapest of TR-BDF2 at rtol 3e-2 to 1e-5 and BDF at 1e-4 to 1e-5, medians of 3 "
+              "runs each): speed-up against solve_ivp BDF at matched "
               "error, max error / 99 % quantile, per BDF rtol:", "",
               "| seed | " + " | ".join(f"BDF rtol={r:g}" for r in rtols) + " |",
               "|---:|" + "---:|" * len(rtols)] + table

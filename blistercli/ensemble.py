@@ -51,9 +51,11 @@ GEL_SCHEMA = {
     "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3,
                        help="l / l_c of eq. 9; default l / V_c^(1/3)"),
 }
+BDF_MAX_RTOL = 1e-4
 INTEGRATOR_SCHEMA = {
     "method": Field(str, default="tr-bdf2", choices=lattice.METHODS,
-                    help="tr-bdf2 (2nd order, L-stable; default: faster at equal error) or backward-euler (the paper's)"),
+                    help="tr-bdf2 (2nd order, L-stable; default), backward-euler (the paper's) or "
+                         "bdf (orders 1-5; for tight tolerances, rtol <= 1e-4)"),
     "rtol": Field(float, default=1e-3, low=1e-8, high=0.1),
     "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6,
                                        help="alpha cases stop at this injected volume per site"),
@@ -89,6 +91,12 @@ def resolve_config(raw):
     for key in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
         cfg[key] = validate(cfg[key], SCHEMA[key].items, key)
     check_n_jobs(cfg["n_jobs"], "n_jobs")
+    it = cfg["integrator"]
+    if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
+        # at rtol 1e-2 its low orders let the count drift (tests/test_lattice.py); at 1e-3
+        # the Darcy counts were 1-4 % off those at 1e-4, where tr-bdf2 stays within 1 %
+        raise InputError("integrator.rtol", f"{it['rtol']:g} is too loose for method bdf",
+                         f"give rtol <= {BDF_MAX_RTOL:g}, or use method tr-bdf2")
     if not cfg["cases"] and not cfg["alpha"]:
         raise InputError("cases", "no cases and no alpha values", "add cases: [...] or alpha: [...]")
     return cfg

@@ -1,6 +1,7 @@
 """Compiled inner loops of the lattice (numba): the master-curve lookup, site
 pressures, the right-hand side of eqs. 7-9, a numeric LU refactorisation and
-its triangular solves, chord Newton, and the TR-BDF2 / backward-Euler time loop.
+its triangular solves, chord Newton, the TR-BDF2 / backward-Euler time loop and a
+variable-order BDF time loop.
 
 Why compiled: a 20 x 20 replicate takes about 10^3 Newton iterations on 400
 unknowns. In numpy each iteration was some twenty array calls whose overhead
@@ -526,6 +527,190 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
                 break
         if not fixed:
             dt *= factor_
+    if not stalled and steps >= max_steps:
+        return TOO_MANY_STEPS, t, steps, rejected, given, records
+    return FINISHED, t, steps, rejected, given, records
+
+
+# Variable-order BDF: the NDF of Shampine & Reichelt (1997), as scipy's solve_ivp BDF
+# implements it (backward differences D, rescaled when the step changes), compiled
+BDF_MAX_ORDER = 5
+_KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
+BDF_GAMMA = np.concatenate((np.zeros(1), np.cumsum(1.0 / np.arange(1, BDF_MAX_ORDER + 1))))
+BDF_ALPHA = (1.0 - _KAPPA) * BDF_GAMMA
+BDF_ERROR_CONST = _KAPPA * BDF_GAMMA + 1.0 / np.arange(1, BDF_MAX_ORDER + 2)
+
+
+@njit(cache=True)
+def _bdf_R(order, factor, R):
+    """R = cumprod over rows of M, M[0] = 1, M[i, j] = (i - 1 - factor j)/i (scipy's compute_R)."""
+    for j in range(order + 1):
+        R[0, j] = 1.0
+    for i in range(1, order + 1):
+        R[i, 0] = 0.0
+        for j in range(1, order + 1):
+            R[i, j] = R[i - 1, j] * (i - 1 - factor * j) / i
+
+
+@njit(cache=True)
+def bdf_change_D(D, order, factor, work):
+    """Rescale the backward differences D[:order+1] to a step ``factor`` times the old."""
+    R, U, RU, Dn = work
+    _bdf_R(order, factor, R)
+    _bdf_R(order, 1.0, U)
+    for i in range(order + 1):
+        for j in range(order + 1):
+            acc = 0.0
+            for k in range(order + 1):
+                acc += R[i, k] * U[k, j]
+            RU[i, j] = acc
+    n = D.shape[1]
+    for j in range(order + 1):                                # D_new[j] = sum_k RU[k, j] D[k]
+        for m in range(n):
+            Dn[j, m] = 0.0
+        for k in range(order + 1):
+            a = RU[k, j]
+            for m in range(n):
+                Dn[j, m] += a * D[k, m]
+    for j in range(order + 1):
+        for m in range(n):
+            D[j, m] = Dn[j, m]
+
+
+@njit(cache=True)
+def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fraction,
+                  max_steps, record_every, site, net, feed, lu,
+                  hist_t, hist_V, hist_n, hist_inj, counters):
+    """Variable-order (1-5), quasi-constant-step BDF in the NDF form of scipy's
+    solve_ivp BDF (Shampine & Reichelt 1997), on this module's chord Newton,
+    factorisation and right-hand side; arguments and outcome as
+    :func:`integrate_loop`. The step and order change only on a rejection or
+    after order + 1 equal steps, so the factorisation is reused in between.
+    Error: max over sites of |C_k (y - y_pred)| / (rtol |y| + atol) (scipy uses
+    an RMS norm, which lets one site through with a larger error).
+    """
+    n = v.size
+    f, p, dp, dq, grown = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    state = (f, p, dp, dq, grown, np.empty(n), np.empty(n))
+    D = np.zeros((BDF_MAX_ORDER + 3, n))
+    mo = BDF_MAX_ORDER + 1
+    work = (np.empty((mo, mo)), np.empty((mo, mo)), np.empty((mo, mo)), np.empty((mo, n)))
+    y_pred, base, y_new = np.empty(n), np.empty(n), np.empty(n)
+    darcy = feed[0] < 0.0
+    vc_over_vs = feed[2]
+    rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
+    if dt <= 0.0:
+        dt = min(0.1 / max(np.max(np.abs(f)), 1e-12), t_end)
+    D[0, :] = v
+    for i in range(n):
+        D[1, i] = f[i] * dt
+    order, n_equal = 1, 0
+    t, steps, rejected, given = 0.0, 0, 0, 0.0
+    peak_flow = 0.0
+    hist_t[0], hist_V[0], hist_n[0], hist_inj[0] = 0.0, 0.0, 0, 0.0
+    records = 1
+    stalled = False
+    while t < t_end * (1 - 1e-12) and steps < max_steps:
+        if t + dt > t_end:
+            bdf_change_D(D, order, (t_end - t) / dt, work)
+            dt = t_end - t
+            n_equal = 0
+        alpha_k = BDF_ALPHA[order]
+        c = dt / alpha_k
+        for i in range(n):
+            yp = 0.0
+            ps = 0.0
+            for k in range(order + 1):
+                yp += D[k, i]
+            for k in range(1, order + 1):
+                ps += BDF_GAMMA[k] * D[k, i]
+            y_pred[i] = yp
+            base[i] = yp - ps / alpha_k
+            y_new[i] = max(yp, 0.0)
+        ok, s = newton(y_new, c, base, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+        if not ok:
+            counters[2] += 1
+        elif np.min(y_new) < -1e-9 * (1.0 + np.max(y_new)):
+            ok = False
+            counters[3] += 1
+        if not ok:
+            rejected += 1
+            bdf_change_D(D, order, 0.25, work)
+            dt *= 0.25
+            n_equal = 0
+            lu[-1][0] = 0.0
+            if dt < 1e-14 * max(t, 1.0):
+                return STEP_UNDERFLOW, t, steps, rejected, given, records
+            continue
+        ec = BDF_ERROR_CONST[order]
+        err = 0.0
+        for i in range(n):
+            err = max(err, abs(ec * (y_new[i] - y_pred[i])) / (rtol * abs(y_new[i]) + atol))
+        if err > 1.0:
+            counters[4] += 1
+            rejected += 1
+            factor = max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
+            bdf_change_D(D, order, factor, work)
+            dt *= factor
+            n_equal = 0
+            continue
+        gave = 0.0                                           # the method's own quadrature of
+        for i in range(n):                                   # sum(f): what the sites took in
+            gave += y_new[i] - v[i]
+        # differences: D^{j+1} y_n = D^j y_n - D^j y_{n-1}, d = y_new - y_pred = D^{k+1} y_n
+        for i in range(n):
+            d = y_new[i] - y_pred[i]
+            D[order + 2, i] = d - D[order + 1, i]
+            D[order + 1, i] = d
+        for k in range(order, -1, -1):
+            for i in range(n):
+                D[k, i] += D[k + 1, i]
+        if np.min(y_new) < 0.0:
+            for i in range(n):
+                y_new[i] = max(y_new[i], 0.0)
+                D[0, i] = y_new[i]
+            rhs(y_new, neck, site, net, feed, f, p, dp, dq, grown)
+        q_total = np.sum(f)
+        given += gave
+        t += dt
+        steps += 1
+        v[:] = y_new
+        neck[:] = grown
+        n_equal += 1
+        if steps % record_every == 0:
+            total = np.sum(v)
+            hist_t[records] = t
+            hist_V[records] = total * vc_over_vs if darcy else np.nan
+            hist_n[records] = np.sum(v > crit)
+            hist_inj[records] = total
+            records += 1
+        if darcy:
+            peak_flow = max(peak_flow, abs(q_total))
+            if abs(q_total) < stall_fraction * peak_flow:
+                stalled = True
+                break
+        if n_equal >= order + 1:                              # order and step: scipy's rule
+            e_m, e_p = np.inf, np.inf
+            if order > 1:
+                e_m = 0.0
+                for i in range(n):
+                    e_m = max(e_m, abs(BDF_ERROR_CONST[order - 1] * D[order, i]) / (rtol * abs(v[i]) + atol))
+            if order < BDF_MAX_ORDER:
+                e_p = 0.0
+                for i in range(n):
+                    e_p = max(e_p, abs(BDF_ERROR_CONST[order + 1] * D[order + 2, i]) / (rtol * abs(v[i]) + atol))
+            f_m = max(e_m, 1e-10) ** (-1.0 / order)
+            f_0 = max(err, 1e-10) ** (-1.0 / (order + 1))
+            f_p = max(e_p, 1e-10) ** (-1.0 / (order + 2))
+            best = max(f_m, f_0, f_p)
+            if best == f_m and order > 1:
+                order -= 1
+            elif best == f_p and order < BDF_MAX_ORDER and f_p > f_0:
+                order += 1
+            factor = min(10.0, 0.9 * best)
+            bdf_change_D(D, order, factor, work)
+            dt *= factor
+            n_equal = 0
     if not stalled and steps >= max_steps:
         return TOO_MANY_STEPS, t, steps, rejected, given, records
     return FINISHED, t, steps, rejected, given, records

@@ -271,7 +271,7 @@ def supernode_analysis(Lp, Li, Up, Ui):
     return tuple(np.ascontiguousarray(a, i64) for a in (start, of, Rp, Ri, Sp, srcs, Uoff))
 
 
-METHODS = ("tr-bdf2", "backward-euler")
+METHODS = ("tr-bdf2", "backward-euler", "bdf")
 
 
 def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
@@ -289,8 +289,16 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
         trapezoidal stage to t + gamma dt and a BDF2 stage to t + dt, both with
         the matrix I - (gamma/2) dt J; the error estimate from the second
         divided difference of f is filtered through that matrix, so stiff
-        components are not over-estimated.
-    Both solve their stages by chord Newton on the sparse Jacobian
+        components are not over-estimated;
+      * ``"bdf"`` (variable order 1-5, quasi-constant step: the NDF scheme of
+        scipy's solve_ivp BDF, compiled; kernel.integrate_bdf): fewer steps
+        than TR-BDF2 at tight tolerances (rtol <= 1e-4), where it is 2-3x
+        faster at equal error (docs/benchmarks.md). Not A-stable above order
+        2; while the sites are on their rising branches (p' > 0), where the
+        stiffness lies, K diag(p') is similar to a symmetric matrix and its
+        eigenvalues are real, inside every order's stability sector. No
+        ``fixed_dt``.
+    All solve their stages by chord Newton on the sparse Jacobian
     I - c (K diag(p') + diag(q')) with the Darcy term's dependence on V* as a
     rank-one update (Sherman-Morrison), and keep the error below
     rtol |v| + atol per step with a PI step controller (``fixed_dt`` turns
@@ -303,6 +311,9 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}")
+    if method == "bdf" and fixed_dt:
+        raise ValueError("bdf chooses its own steps and orders: use tr-bdf2 or backward-euler "
+                         "for fixed_dt")
     kernel = _kernel()
     atol = 0.1 * rtol if atol is None else atol              # volumes are O(1) in V_c
     newton_tol = 0.01 * rtol if newton_tol is None else newton_tol
@@ -313,12 +324,18 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     records = max_steps // max(record_every, 1) + 2
     hist = np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records)
     counters = np.zeros(5, np.int64)
-    outcome, t, steps, rejected, given, kept = kernel.integrate_loop(
-        v, neck, np.ascontiguousarray(model.critical_volume(), float), float(t_end), float(rtol),
-        float(atol), float(newton_tol), float(fixed_dt or dt0 or 0.0), bool(fixed_dt),
-        float(stall_fraction), int(max_steps), int(record_every),
-        1 if method == "backward-euler" else 2,
-        model.kernel_args, net, feed.kernel_args, work, *hist, counters)
+    crit = np.ascontiguousarray(model.critical_volume(), float)
+    if method == "bdf":
+        outcome, t, steps, rejected, given, kept = kernel.integrate_bdf(
+            v, neck, crit, float(t_end), float(rtol), float(atol), float(newton_tol),
+            float(dt0 or 0.0), float(stall_fraction), int(max_steps), int(record_every),
+            model.kernel_args, net, feed.kernel_args, work, *hist, counters)
+    else:
+        outcome, t, steps, rejected, given, kept = kernel.integrate_loop(
+            v, neck, crit, float(t_end), float(rtol), float(atol), float(newton_tol),
+            float(fixed_dt or dt0 or 0.0), bool(fixed_dt), float(stall_fraction), int(max_steps),
+            int(record_every), 1 if method == "backward-euler" else 2,
+            model.kernel_args, net, feed.kernel_args, work, *hist, counters)
     if outcome == kernel.FIXED_STEP_FAILED:
         raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the fixed step "
                                f"{fixed_dt:g}; use an adaptive step")

@@ -157,3 +157,28 @@ def test_overlap_is_flagged_only_when_neighbouring_defects_overlap():
     assert ensemble.warn_if_defects_overlap(ensemble.resolve_config(dict(SMALL)))   # 2 mm at 0.5 mm
     apart = dict(SMALL, lattice={"sites": 6, "spacing_m": 2.5e-3})
     assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(apart))
+
+
+def test_example_config_lists_every_key_with_its_default():
+    """configs/example.yaml says it holds every key with its default: check both."""
+    from pathlib import Path
+
+    from blistercli.config import validate
+    raw = yaml.safe_load((Path(__file__).parents[1] / "configs/example.yaml").read_text())
+    for section in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
+        defaults = validate({}, ensemble.SCHEMA[section].items, section)
+        assert set(raw[section]) == set(defaults), section
+        for key, value in defaults.items():
+            shown = raw[section][key]
+            assert shown == (pytest.approx(value, rel=1e-9) if isinstance(value, float) else value), \
+                f"{section}.{key}: example {shown!r}, default {value!r}"
+    for key in ("seed", "replicates", "n_jobs"):
+        assert raw[key] == ensemble.SCHEMA[key].default, key
+    ensemble.resolve_config(raw)                     # and it is a valid config
+
+
+def test_bdf_is_refused_at_loose_tolerances():
+    cfg = dict(SMALL, integrator={"method": "bdf", "rtol": 1e-3})
+    with pytest.raises(ensemble.InputError, match="integrator.rtol"):
+        ensemble.resolve_config(cfg)
+    ensemble.resolve_config(dict(SMALL, integrator={"method": "bdf", "rtol": 1e-4}))

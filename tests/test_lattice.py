@@ -66,10 +66,12 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
 
 @pytest.mark.parametrize("method", lattice.METHODS)
 def test_inflated_count_does_not_depend_on_the_tolerance(site_setup, method):
+    """Over each method's range: bdf's low orders at rtol 1e-2 let the count drift (73
+    against 62 here; 68 against 64 on another draw), so configs allow it rtol <= 1e-4."""
     model = _model(site_setup, 10, seed=5)
     K = lattice.neighbour_matrix(10)
     counts = []
-    for rtol in (1e-2, 1e-3, 1e-4):
+    for rtol in (1e-4, 1e-5, 1e-6) if method == "bdf" else (1e-2, 1e-3, 1e-4):
         res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=20.0, rtol=rtol, method=method)
         counts.append(int(np.sum(res.v > model.critical_volume())))
     assert max(counts) - min(counts) <= 2, counts
@@ -114,3 +116,22 @@ def test_no_delamination_fast_path_matches_the_general_path(curve):
     a = lattice.integrate(fast, K, lattice.Feed(alpha=1.0), t_end=10.0)
     b = lattice.integrate(general, K, lattice.Feed(alpha=1.0), t_end=10.0)
     np.testing.assert_allclose(a.v, b.v, rtol=1e-9, atol=1e-11)
+
+
+def test_bdf_beats_tr_bdf2_at_tight_tolerances_on_a_smooth_lattice(curve):
+    """No delamination kink: the higher orders pay. Counted in Newton iterations (each a
+    right-hand side and a pair of solves), not timed; measured ~1.9e-5 in 406 iterations
+    against ~9e-5 in 1202 for TR-BDF2 at rtol 1e-5."""
+    r = lattice.draw_radii(np.random.default_rng(4), 64, 0.1)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
+    K = lattice.neighbour_matrix(8)
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-9,
+                            method="tr-bdf2", newton_tol=1e-13)
+    mask = ref.v > 0.1
+
+    def run(method, rtol):
+        res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=rtol, method=method)
+        return res.newton_iterations, np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
+    (it_bdf, e_bdf), (it_tr, e_tr) = run("bdf", 1e-5), run("tr-bdf2", 1e-5)
+    assert e_bdf < e_tr and it_bdf < it_tr / 2
+    assert run("bdf", 1e-6)[1] < run("bdf", 1e-4)[1] / 10       # it converges
