@@ -402,6 +402,26 @@ def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters
     return False, s
 
 
+@njit(cache=True)
+def _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs, q_total, stall_fraction,
+                peak_flow, hist_t, hist_V, hist_n, hist_inj, records):
+    """Both time loops, after an accepted step: record the history every ``record_every``
+    steps; (Darcy) has the gel's total influx fallen below stall_fraction of its peak?
+    Returns (records, peak_flow, stalled)."""
+    if steps % record_every == 0:
+        total = np.sum(v)
+        hist_t[records] = t
+        hist_V[records] = total * vc_over_vs if darcy else np.nan
+        hist_n[records] = np.sum(v > crit)
+        hist_inj[records] = total
+        records += 1
+    stalled = False
+    if darcy:
+        peak_flow = max(peak_flow, abs(q_total))
+        stalled = abs(q_total) < stall_fraction * peak_flow
+    return records, peak_flow, stalled
+
+
 # integrate_loop() outcomes
 FINISHED, FIXED_STEP_FAILED, STEP_UNDERFLOW, TOO_MANY_STEPS = 0, 1, 2, 3
 TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
@@ -513,18 +533,11 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
         v[:] = v_new
         f_old[:] = f
         neck[:] = grown
-        if steps % record_every == 0:
-            total = np.sum(v)
-            hist_t[records] = t
-            hist_V[records] = total * vc_over_vs if darcy else np.nan
-            hist_n[records] = np.sum(v > crit)
-            hist_inj[records] = total
-            records += 1
-        if darcy:
-            peak_flow = max(peak_flow, abs(q_total))
-            if abs(q_total) < stall_fraction * peak_flow:
-                stalled = True
-                break
+        records, peak_flow, stalled = _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs,
+                                                  q_total, stall_fraction, peak_flow, hist_t, hist_V,
+                                                  hist_n, hist_inj, records)
+        if stalled:
+            break
         if not fixed:
             dt *= factor_
     if not stalled and steps >= max_steps:
@@ -677,18 +690,11 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
         v[:] = y_new
         neck[:] = grown
         n_equal += 1
-        if steps % record_every == 0:
-            total = np.sum(v)
-            hist_t[records] = t
-            hist_V[records] = total * vc_over_vs if darcy else np.nan
-            hist_n[records] = np.sum(v > crit)
-            hist_inj[records] = total
-            records += 1
-        if darcy:
-            peak_flow = max(peak_flow, abs(q_total))
-            if abs(q_total) < stall_fraction * peak_flow:
-                stalled = True
-                break
+        records, peak_flow, stalled = _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs,
+                                                  q_total, stall_fraction, peak_flow, hist_t, hist_V,
+                                                  hist_n, hist_inj, records)
+        if stalled:
+            break
         if n_equal >= order + 1:                              # order and step: scipy's rule
             e_m, e_p = np.inf, np.inf
             if order > 1:
