@@ -94,7 +94,7 @@ def resolve_config(raw):
     it = cfg["integrator"]
     if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
         # at rtol 1e-2 its low orders let the count drift (tests/test_lattice.py); at 1e-3
-        # the Darcy counts were 1-4 % off those at 1e-4, where tr-bdf2 stays within 1 %
+        # the Darcy counts were up to 3 % off those at 1e-4, where tr-bdf2 stays within 1 %
         raise InputError("integrator.rtol", f"{it['rtol']:g} is too loose for method bdf",
                          f"give rtol <= {BDF_MAX_RTOL:g}, or use method tr-bdf2")
     if not cfg["cases"] and not cfg["alpha"]:

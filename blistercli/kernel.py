@@ -552,6 +552,10 @@ _KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
 BDF_GAMMA = np.concatenate((np.zeros(1), np.cumsum(1.0 / np.arange(1, BDF_MAX_ORDER + 1))))
 BDF_ALPHA = (1.0 - _KAPPA) * BDF_GAMMA
 BDF_ERROR_CONST = _KAPPA * BDF_GAMMA + 1.0 / np.arange(1, BDF_MAX_ORDER + 2)
+# new step = BDF_SAFETY x the step the error estimate allows; scipy's 0.9 (x 9/(8 + Newton
+# iterations), ~0.8) rejected ~90 of ~550 steps of a 20 x 20 run at rtol 1e-4; 0.7 rejected
+# ~22, at the same cost and with 3-20x smaller errors (three lattices, rtol 1e-4 and 1e-5)
+BDF_SAFETY = 0.7
 
 
 @njit(cache=True)
@@ -662,7 +666,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
         if err > 1.0:
             counters[4] += 1
             rejected += 1
-            factor = max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
+            factor = max(0.2, BDF_SAFETY * err ** (-1.0 / (order + 1)))
             bdf_change_D(D, order, factor, work)
             dt *= factor
             n_equal = 0
@@ -713,7 +717,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
                 order -= 1
             elif best == f_p and order < BDF_MAX_ORDER and f_p > f_0:
                 order += 1
-            factor = min(10.0, 0.9 * best)
+            factor = min(10.0, BDF_SAFETY * best)
             bdf_change_D(D, order, factor, work)
             dt *= factor
             n_equal = 0

@@ -66,8 +66,8 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
 
 @pytest.mark.parametrize("method", lattice.METHODS)
 def test_inflated_count_does_not_depend_on_the_tolerance(site_setup, method):
-    """Over each method's range: bdf's low orders at rtol 1e-2 let the count drift (73
-    against 62 here; 68 against 64 on another draw), so configs allow it rtol <= 1e-4."""
+    """Over each method's range: bdf's low orders at rtol 1e-2 let the count drift (66
+    against 62 here; 68 against 65 on another draw), so configs allow it rtol <= 1e-4."""
     model = _model(site_setup, 10, seed=5)
     K = lattice.neighbour_matrix(10)
     counts = []
@@ -120,7 +120,7 @@ def test_no_delamination_fast_path_matches_the_general_path(curve):
 
 def test_bdf_beats_tr_bdf2_at_tight_tolerances_on_a_smooth_lattice(curve):
     """No delamination kink: the higher orders pay. Counted in Newton iterations (each a
-    right-hand side and a pair of solves), not timed; measured ~1.9e-5 in 406 iterations
+    right-hand side and a pair of solves), not timed; measured ~7e-6 in 409 iterations
     against ~9e-5 in 1202 for TR-BDF2 at rtol 1e-5."""
     r = lattice.draw_radii(np.random.default_rng(4), 64, 0.1)
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
