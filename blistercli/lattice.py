@@ -292,8 +292,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
         components are not over-estimated;
       * ``"bdf"`` (variable order 1-5, quasi-constant step: the NDF scheme of
         scipy's solve_ivp BDF, compiled; kernel.integrate_bdf): fewer steps
-        than TR-BDF2 at tight tolerances (rtol <= 1e-4), where it is 2-3x
-        faster at equal error (docs/benchmarks.md). Not A-stable above order
+        than TR-BDF2 at tight tolerances (rtol <= 1e-4; at 1e-4, 2.2x faster
+        with 10-18x smaller errors, docs/benchmarks.md). Not A-stable above order
         2; while the sites are on their rising branches (p' > 0), where the
         stiffness lies, K diag(p') is similar to a symmetric matrix and its
         eigenvalues are real, inside every order's stability sector. No
@@ -301,10 +301,11 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     All solve their stages by chord Newton on the sparse Jacobian
     I - c (K diag(p') + diag(q')) with the Darcy term's dependence on V* as a
     rank-one update (Sherman-Morrison), and keep the error below
-    rtol |v| + atol per step with a PI step controller (``fixed_dt`` turns
-    adaptivity off, for the stability tests). A step whose Newton iteration
-    fails, or that makes a volume negative, is cut by 4 and retried, never
-    accepted. The loop runs compiled (kernel.integrate_loop).
+    rtol |v| + atol per step, with a PI step controller (bdf: scipy's order
+    and step rule; ``fixed_dt`` turns adaptivity off, for the stability
+    tests). A step whose Newton iteration fails, or that makes a volume
+    negative, is cut by 4 and retried, never accepted. The loops run compiled
+    (kernel.integrate_loop, kernel.integrate_bdf).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
     below ``stall_fraction`` of its peak: the gel no longer drives flow.
