@@ -595,6 +595,15 @@ def bdf_change_D(D, order, factor, work):
 
 
 @njit(cache=True)
+def _scaled_max(coef, x, y, rtol, atol):
+    """max over sites of |coef x_i| / (rtol |y_i| + atol): the error test's norm."""
+    out = 0.0
+    for i in range(x.size):
+        out = max(out, abs(coef * x[i]) / (rtol * abs(y[i]) + atol))
+    return out
+
+
+@njit(cache=True)
 def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fraction,
                   max_steps, record_every, site, net, feed, lu,
                   hist_t, hist_V, hist_n, hist_inj, counters):
@@ -612,7 +621,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
     D = np.zeros((BDF_MAX_ORDER + 3, n))
     mo = BDF_MAX_ORDER + 1
     work = (np.empty((mo, mo)), np.empty((mo, mo)), np.empty((mo, mo)), np.empty((mo, n)))
-    y_pred, base, y_new = np.empty(n), np.empty(n), np.empty(n)
+    y_pred, base, y_new, d = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     darcy = feed[0] < 0.0
     vc_over_vs = feed[2]
     rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
@@ -659,10 +668,9 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             if dt < 1e-14 * max(t, 1.0):
                 return STEP_UNDERFLOW, t, steps, rejected, given, records
             continue
-        ec = BDF_ERROR_CONST[order]
-        err = 0.0
         for i in range(n):
-            err = max(err, abs(ec * (y_new[i] - y_pred[i])) / (rtol * abs(y_new[i]) + atol))
+            d[i] = y_new[i] - y_pred[i]                      # = D^{k+1} y_n
+        err = _scaled_max(BDF_ERROR_CONST[order], d, y_new, rtol, atol)
         if err > 1.0:
             counters[4] += 1
             rejected += 1
@@ -674,11 +682,10 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
         gave = 0.0                                           # the method's own quadrature of
         for i in range(n):                                   # sum(f): what the sites took in
             gave += y_new[i] - v[i]
-        # differences: D^{j+1} y_n = D^j y_n - D^j y_{n-1}, d = y_new - y_pred = D^{k+1} y_n
+        # differences: D^{j+1} y_n = D^j y_n - D^j y_{n-1}
         for i in range(n):
-            d = y_new[i] - y_pred[i]
-            D[order + 2, i] = d - D[order + 1, i]
-            D[order + 1, i] = d
+            D[order + 2, i] = d[i] - D[order + 1, i]
+            D[order + 1, i] = d[i]
         for k in range(order, -1, -1):
             for i in range(n):
                 D[k, i] += D[k + 1, i]
@@ -700,15 +707,11 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
         if stalled:
             break
         if n_equal >= order + 1:                              # order and step: scipy's rule
-            e_m, e_p = np.inf, np.inf
+            e_m, e_p = np.inf, np.inf                         # error estimates one order down, up
             if order > 1:
-                e_m = 0.0
-                for i in range(n):
-                    e_m = max(e_m, abs(BDF_ERROR_CONST[order - 1] * D[order, i]) / (rtol * abs(v[i]) + atol))
+                e_m = _scaled_max(BDF_ERROR_CONST[order - 1], D[order], v, rtol, atol)
             if order < BDF_MAX_ORDER:
-                e_p = 0.0
-                for i in range(n):
-                    e_p = max(e_p, abs(BDF_ERROR_CONST[order + 1] * D[order + 2, i]) / (rtol * abs(v[i]) + atol))
+                e_p = _scaled_max(BDF_ERROR_CONST[order + 1], D[order + 2], v, rtol, atol)
             f_m = max(e_m, 1e-10) ** (-1.0 / order)
             f_0 = max(err, 1e-10) ** (-1.0 / (order + 1))
             f_p = max(e_p, 1e-10) ** (-1.0 / (order + 2))
