@@ -168,14 +168,8 @@ def bench_lattice(lines):
     # by every replicate (lattice.lattice_operator); timed on their own
     t_an, analysis = timed(lambda: lattice.symbolic_analysis(K), repeats=5)
     crit = model.critical_volume()
-    ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
-                            newton_tol=1e-12, analysis=analysis)
-    mask = ref.v > 0.1
+    errors, ref = _errors_against_reference(model, K, analysis, alpha, t_end)
     n_ref = int(np.sum(ref.v > crit))
-
-    def errors(v):
-        rel = np.abs(v[mask] / ref.v[mask] - 1)
-        return np.max(rel), np.quantile(rel, 0.99)
     rtols = (3e-2, 1e-2, 3e-3, 1e-3, 1e-4)
     rows = {}
     for method in lattice.METHODS:
@@ -246,6 +240,20 @@ def bench_lattice(lines):
               f"sites^{slope:.2f} (N = 20 to 200). Times here include the symbolic analysis.", ""]
 
 
+def _errors_against_reference(model, K, analysis, alpha, t_end):
+    """(errors, ref): errors(v) = (max, 99 % quantile) of the relative error of the final
+    volumes of sites above 0.1 V_c, against TR-BDF2 at rtol 1e-8 (ref)."""
+    from blistercli import lattice
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
+                            newton_tol=1e-12, analysis=analysis)
+    mask = ref.v > 0.1
+
+    def errors(v):
+        rel = np.abs(v[mask] / ref.v[mask] - 1)
+        return np.max(rel), np.quantile(rel, 0.99)
+    return errors, ref
+
+
 def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
     """The TR-BDF2 / BDF comparison on other draws of the radii: one lattice's max error is
     set by its one or two marginal sites, so its matched ratios move with the draw."""
@@ -254,13 +262,7 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
     for seed in seeds:
         model, K = _lattice_setup(20, seed)
         analysis = lattice.symbolic_analysis(K)
-        ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
-                                newton_tol=1e-12, analysis=analysis)
-        mask = ref.v > 0.1
-
-        def errors(v):
-            rel = np.abs(v[mask] / ref.v[mask] - 1)
-            return np.max(rel), np.quantile(rel, 0.99)
+        errors, _ = _errors_against_reference(model, K, analysis, alpha, t_end)
         ours, theirs = [], []
         runs = [("tr-bdf2", r) for r in rtols + (1e-5,)] + [("bdf", r) for r in (1e-4, 3e-5, 1e-5)]
         for method, rtol in runs:
@@ -276,10 +278,10 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
         for t_b, e_max, e_q, rtol in theirs:
             pair = []
             for at, e_b in ((1, e_max), (2, e_q)):
-                ok = [p[0] for p in ours if p[at] <= e_b]
-                r = t_b / min(ok) if ok else np.nan
+                matched = matched_ratios([(p[0], p[at], "") for p in ours], [(t_b, e_b, "")])
+                r = matched[0][4] if matched else np.nan
                 by_metric[at].append(r)
-                pair.append(f"{r:.1f}x" if ok else "-")
+                pair.append(f"{r:.1f}x" if matched else "-")
             cells.append(" / ".join(pair))
         table.append(f"| {seed} | " + " | ".join(cells) + " |")
     summary = {at: np.array(r)[np.isfinite(r)] for at, r in by_metric.items()}
