@@ -14,8 +14,9 @@ measured (0.18 vs 0.89 ms at N = 20, 8.7 vs 26 ms at N = 80, 85 vs 150 ms at
 N = 160).
 
 Arguments come grouped as tuples (see lattice.py, which builds them):
-``site`` = (radii, v_c, p_c, v_d, s0, h, y, m, k_hi), ``net`` = K as CSC
-(indptr, indices, data), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
+``site`` = (v_c / r^3, 1 / (r p_c) per site, v_d, s0, h, y, m, k_hi),
+``net`` = K as CSC (indptr, indices, data) and as padded rows (columns,
+weights), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
 osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
 permuted pattern of A, L, U, the ordering, work arrays, the supernodes of L
 (:func:`refactor`), memory) with memory =
@@ -34,20 +35,21 @@ def master_eval(x, s0, h, y, m, k_hi):
     n = y.size
     vv = max(x, 1e-300)
     s = np.log(vv)
+    inv_h = 1.0 / h                  # hoisted out of the callers' loops: no division per site
     top = s0 + h * (n - 1)
     if s < s0:
         logp, dlog = y[0] + 3.0 * (s - s0), 3.0             # small-deflection law p ~ v^3
     elif s > top:
         logp, dlog = y[n - 1] + k_hi * (s - top), k_hi      # large-inflation power law
     else:
-        u = min((s - s0) / h, n - 1 - 1e-9)
+        u = min((s - s0) * inv_h, n - 1 - 1e-9)
         i = int(u)
         t = u - i
         y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
         a = 2 * y0 - 2 * y1 + m0 + m1
         b = -3 * y0 + 3 * y1 - 2 * m0 - m1
         logp = y0 + t * (m0 + t * (b + t * a))
-        dlog = (m0 + t * (2 * b + 3 * t * a)) / h
+        dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
     p = np.exp(logp)
     return p, p / vv * dlog
 
@@ -59,43 +61,45 @@ def master_eval_array(x, s0, h, y, m, k_hi, p, dp):
 
 
 @njit(cache=True)
-def site_pressures(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, p, dp, grown):
-    """Pressure, slope and grown neck of every site (lattice.SiteModel documents the scaling)."""
+def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, grown):
+    """Pressure, slope and grown neck of every site (lattice.SiteModel documents the scaling).
+
+    ``v_scale`` = v_c / r_I^3 and ``p_scale`` = 1 / (r_I p_c) per site, computed once per
+    lattice: the divisions they save were a third of this loop's time.
+    """
     peels = np.isfinite(v_d)
     for i in range(v.size):
         vi = max(v[i], 0.0)
-        r = radii[i]
-        r3 = r * r * r
-        v0 = vi * v_c / r3                                   # V / R_I^3
+        v0 = vi * v_scale[i]                                 # V / R_I^3
         if not peels:
             pm, dpm = master_eval(v0, s0, h, y, m, k_hi)
-            p[i] = pm / (r * p_c)
-            dp[i] = dpm / (r * p_c) * v_c / r3
+            p[i] = pm * p_scale[i]
+            dp[i] = dpm * p_scale[i] * v_scale[i]
             grown[i] = neck[i]
             continue
         g = np.cbrt(v0 / v_d)
         nn = max(neck[i], g)
+        inv_n = 1.0 / nn
         n3 = nn * nn * nn
-        scale = 1.0 / (r * nn * p_c)
+        scale = p_scale[i] * inv_n
         pm, dpm = master_eval(v0 / n3, s0, h, y, m, k_hi)
         p[i] = pm * scale
         if g > neck[i]:                                      # frozen shape: p ~ v^(-1/3)
             dp[i] = -p[i] / (3.0 * max(vi, 1e-300))
         else:
-            dp[i] = dpm * scale * v_c / (r3 * n3)
+            dp[i] = dpm * scale * v_scale[i] / n3
         grown[i] = nn
 
 
 @njit(cache=True)
 def grow_necks(v, neck, site, grown):
     """The necks after volumes v (the ``grown`` of :func:`site_pressures`, without pressures)."""
-    radii, v_c, v_d = site[0], site[1], site[3]
+    v_scale, v_d = site[0], site[2]
     if not np.isfinite(v_d):
         grown[:] = neck
         return
     for i in range(v.size):
-        r = radii[i]
-        grown[i] = max(neck[i], np.cbrt(max(v[i], 0.0) * v_c / (r * r * r * v_d)))
+        grown[i] = max(neck[i], np.cbrt(max(v[i], 0.0) * v_scale[i] / v_d))
 
 
 @njit(cache=True)
@@ -124,21 +128,22 @@ def gel_pressure(V_star, J_s, elastic, osmotic, chi0, chi1, P_c):
 def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
     """f = K p + q (eqs. 7-9) into ``f``; returns s, the rank-one gel coefficient dq_I/dv_J.
 
-    site = (radii, v_c, p_c, v_d, s0, h, y, m, k_hi); net = K as CSC
-    (indptr, indices, data); feed = (alpha, k, vc_over_vs, J_s, elastic,
-    osmotic, chi0, chi1, P_c): alpha >= 0 prescribed influx, alpha < 0 Darcy.
+    site = (v_scale, p_scale, v_d, s0, h, y, m, k_hi); net = K as CSC
+    (indptr, indices, data) and by rows, padded (lattice.factor_workspace);
+    feed = (alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c):
+    alpha >= 0 prescribed influx, alpha < 0 Darcy.
     """
-    radii, v_c, p_c, v_d, s0, h, y, m, k_hi = site
-    Kp, Ki, Kx = net
+    v_scale, p_scale, v_d, s0, h, y, m, k_hi = site
+    rows, weights = net[3], net[4]
     alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c = feed
-    site_pressures(v, neck, radii, v_c, p_c, v_d, s0, h, y, m, k_hi, p, dp, grown)
+    site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, grown)
     n = v.size
-    for i in range(n):
-        f[i] = 0.0
-    for j in range(n):
-        pj = p[j]
-        for t in range(Kp[j], Kp[j + 1]):
-            f[Ki[t]] += Kx[t] * pj
+    width = rows.shape[1]
+    for i in range(n):              # K p by rows, one gather per entry: half the time of a
+        acc = 0.0                   # scatter by columns, and the same sums in the same order
+        for t in range(width):
+            acc += weights[i, t] * p[rows[i, t]]
+        f[i] = acc
     if alpha >= 0.0:
         for i in range(n):
             f[i] += alpha

@@ -94,8 +94,10 @@ class SiteModel:
 
     @property
     def kernel_args(self):
-        """(radii, v_c, p_c, v_d, s0, h, y, m, k_hi): the site model as the kernels take it."""
-        return (self.radii, float(self.v_c), float(self.p_c), float(self.v_d)) + self.curve.lookup_table
+        """(v_c / r^3, 1 / (r p_c), v_d, s0, h, y, m, k_hi): the site model as the kernels
+        take it, with the per-site scales computed once."""
+        return ((float(self.v_c) / self.r3, 1.0 / (self.radii * float(self.p_c)), float(self.v_d))
+                + self.curve.lookup_table)
 
     def pressure(self, v, neck):
         """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``.
@@ -220,7 +222,8 @@ def symbolic_analysis(K):
     # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
     rows, cols = perm[K.indices], perm[col]
     order = np.lexsort((rows, cols))
-    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float))
+    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
+           *_padded_rows(K))
     sym = (col.astype(i64), diag.astype(i64),
            np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
            order.astype(i64), L.indptr.astype(i64), L.indices.astype(i64),
@@ -229,6 +232,23 @@ def symbolic_analysis(K):
     for a in net + sym[:-1] + sym[-1]:
         a.flags.writeable = False        # shared between replicates
     return net, sym
+
+
+def _padded_rows(K):
+    """K by rows as (columns, weights), each (n, widest row), for kernel.rhs's product:
+    row i's entries in ascending column order, padded with weight 0 on column i."""
+    R = K.tocsr()
+    R.sort_indices()
+    n = R.shape[0]
+    counts = np.diff(R.indptr)
+    width = int(counts.max()) if n else 0
+    cols = np.repeat(np.arange(n, dtype=np.int64)[:, None], width, axis=1)
+    weights = np.zeros((n, width))
+    slot = np.arange(R.indices.size) - np.repeat(R.indptr[:-1], counts)
+    row = np.repeat(np.arange(n), counts)
+    cols[row, slot] = R.indices
+    weights[row, slot] = R.data
+    return cols, weights
 
 
 def supernode_analysis(Lp, Li, Up, Ui):

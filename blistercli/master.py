@@ -91,14 +91,15 @@ class MasterCurve:
         v = np.asarray(v, float)
         vv = np.maximum(v, 1e-300)
         s = np.log(vv)
-        u = np.clip((s - s0) / h, 0.0, n - 1 - 1e-9)
+        inv_h = 1.0 / h                          # as kernel.master_eval: the same roundings
+        u = np.clip((s - s0) * inv_h, 0.0, n - 1 - 1e-9)
         i = u.astype(np.intp)
         t = u - i
         y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
         a = 2 * y0 - 2 * y1 + m0 + m1            # cubic in Horner form: y0 + t(m0 + t(b + t a))
         b = -3 * y0 + 3 * y1 - 2 * m0 - m1
         logp = y0 + t * (m0 + t * (b + t * a))
-        dlog = (m0 + t * (2 * b + 3 * t * a)) / h
+        dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
         lo, hi = s < s0, s > s0 + h * (n - 1)
         if lo.any():
             logp = np.where(lo, y[0] + 3.0 * (s - s0), logp)
