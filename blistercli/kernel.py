@@ -30,26 +30,33 @@ from numba import njit
 
 
 @njit(cache=True)
-def master_eval(x, s0, h, y, m, k_hi):
-    """(p, dp/dv) of the master curve at v = x (cubic Hermite in log v, power laws outside)."""
+def master_log_eval(s, s0, h, inv_h, y, m, k_hi):
+    """(log p, d log p / d log v) of the master curve at log v = s: cubic Hermite in
+    log v on the table, power laws outside it. Written with selects, not branches
+    (as master.MasterCurve.pressure_and_slope), so that a loop over sites vectorises."""
     n = y.size
-    vv = max(x, 1e-300)
-    s = np.log(vv)
-    inv_h = 1.0 / h                  # hoisted out of the callers' loops: no division per site
     top = s0 + h * (n - 1)
-    if s < s0:
-        logp, dlog = y[0] + 3.0 * (s - s0), 3.0             # small-deflection law p ~ v^3
-    elif s > top:
-        logp, dlog = y[n - 1] + k_hi * (s - top), k_hi      # large-inflation power law
-    else:
-        u = min((s - s0) * inv_h, n - 1 - 1e-9)
-        i = int(u)
-        t = u - i
-        y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
-        a = 2 * y0 - 2 * y1 + m0 + m1
-        b = -3 * y0 + 3 * y1 - 2 * m0 - m1
-        logp = y0 + t * (m0 + t * (b + t * a))
-        dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
+    u = min(max((s - s0) * inv_h, 0.0), n - 1 - 1e-9)
+    i = int(u)
+    t = u - i
+    y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
+    a = 2 * y0 - 2 * y1 + m0 + m1
+    b = -3 * y0 + 3 * y1 - 2 * m0 - m1
+    logp = y0 + t * (m0 + t * (b + t * a))
+    dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
+    lo, hi = s < s0, s > top
+    logp = y[0] + 3.0 * (s - s0) if lo else logp            # small-deflection law p ~ v^3
+    dlog = 3.0 if lo else dlog
+    logp = y[n - 1] + k_hi * (s - top) if hi else logp      # large-inflation power law
+    dlog = k_hi if hi else dlog
+    return logp, dlog
+
+
+@njit(cache=True)
+def master_eval(x, s0, h, y, m, k_hi):
+    """(p, dp/dv) of the master curve at v = x."""
+    vv = max(x, 1e-300)
+    logp, dlog = master_log_eval(np.log(vv), s0, h, 1.0 / h, y, m, k_hi)
     p = np.exp(logp)
     return p, p / vv * dlog
 
@@ -65,30 +72,38 @@ def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, gro
     """Pressure, slope and grown neck of every site (lattice.SiteModel documents the scaling).
 
     ``v_scale`` = v_c / r_I^3 and ``p_scale`` = 1 / (r_I p_c) per site, computed once per
-    lattice: the divisions they save were a third of this loop's time.
+    lattice. Three passes, with ``p`` and ``dp`` as scratch: the logs, the table lookup
+    (which then vectorises: branch-free, no calls) and the exps; about half the time
+    of one pass per site that calls :func:`master_eval`.
     """
     peels = np.isfinite(v_d)
-    for i in range(v.size):
-        vi = max(v[i], 0.0)
-        v0 = vi * v_scale[i]                                 # V / R_I^3
-        if not peels:
-            pm, dpm = master_eval(v0, s0, h, y, m, k_hi)
-            p[i] = pm * p_scale[i]
-            dp[i] = dpm * p_scale[i] * v_scale[i]
-            grown[i] = neck[i]
-            continue
-        g = np.cbrt(v0 / v_d)
-        nn = max(neck[i], g)
-        inv_n = 1.0 / nn
-        n3 = nn * nn * nn
-        scale = p_scale[i] * inv_n
-        pm, dpm = master_eval(v0 / n3, s0, h, y, m, k_hi)
-        p[i] = pm * scale
-        if g > neck[i]:                                      # frozen shape: p ~ v^(-1/3)
-            dp[i] = -p[i] / (3.0 * max(vi, 1e-300))
+    n = v.size
+    for i in range(n):
+        v0 = max(v[i], 0.0) * v_scale[i]                     # V / R_I^3
+        if peels:
+            nn = neck[i]
+            n3 = nn * nn * nn
+            if v0 > v_d * n3:                                # growing: the one cbrt needed
+                nn = np.cbrt(v0 / v_d)
+                n3 = nn * nn * nn
+            grown[i] = nn
+            v0 /= n3
         else:
-            dp[i] = dpm * scale * v_scale[i] / n3
-        grown[i] = nn
+            grown[i] = neck[i]
+        p[i] = np.log(max(v0, 1e-300))
+    inv_h = 1.0 / h
+    for i in range(n):
+        p[i], dp[i] = master_log_eval(p[i], s0, h, inv_h, y, m, k_hi)
+    for i in range(n):
+        vi = max(v[i], 1e-300)
+        q = np.exp(p[i]) * p_scale[i]
+        if peels:
+            q /= grown[i]
+        p[i] = q
+        if peels and grown[i] > neck[i]:                     # frozen shape: p ~ v^(-1/3)
+            dp[i] = -q / (3.0 * vi)
+        else:
+            dp[i] = q * dp[i] / vi
 
 
 @njit(cache=True)
@@ -99,7 +114,9 @@ def grow_necks(v, neck, site, grown):
         grown[:] = neck
         return
     for i in range(v.size):
-        grown[i] = max(neck[i], np.cbrt(max(v[i], 0.0) * v_scale[i] / v_d))
+        nn = neck[i]
+        x = max(v[i], 0.0) * v_scale[i] / v_d
+        grown[i] = np.cbrt(x) if x > nn * nn * nn else nn  # cbrt only where a neck grows
 
 
 @njit(cache=True)
