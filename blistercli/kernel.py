@@ -366,15 +366,15 @@ def solve(lu, s, r, out):
 
 
 @njit(cache=True)
-def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters):
+def newton(v, c, base, neck, tol, max_iter, reuse, site, net, feed, lu, state, counters):
     """Chord Newton for v - c f(v) = base, updating ``v`` in place; (converged, s).
 
     Stops when the error left after an update, estimated as eta |dv| with
     eta = theta/(1 - theta) from the observed contraction rate theta, is
     below tol (1 + |v|) (Hairer & Wanner's test, II.8; the first update uses
     the last eta of the previous call). The factorisation in ``lu`` is kept
-    while Newton contracts fast (theta < 0.3) and c is within 30 % of the
-    factorised one; refreshed otherwise and at iteration 8. On success
+    while Newton contracts fast (theta < 0.3) and c is within a factor
+    ``reuse`` of the factorised one; refreshed otherwise and at iteration 8. On success
     ``state`` = (f, p, dp, dq, grown, F, dv) holds f = (v - base)/c and the
     necks at the returned v (p, dp, dq are those of the last iterate).
     counters[0] += iterations, [1] += factorisations.
@@ -387,7 +387,7 @@ def newton(v, c, base, neck, tol, max_iter, site, net, feed, lu, state, counters
     s = 0.0
     for it in range(max_iter):
         s = rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
-        if refresh or memory[0] <= 0.0 or abs(c / memory[0] - 1.0) > 0.3 or it == 8:
+        if refresh or memory[0] <= 0.0 or c > reuse * memory[0] or reuse * c < memory[0] or it == 8:
             if not factor(c, dp, dq, net, lu):               # singular: the step is too long
                 return False, s
             counters[1] += 1
@@ -447,6 +447,16 @@ def _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs, q_total, sta
 # integrate_loop() outcomes
 FINISHED, FIXED_STEP_FAILED, STEP_UNDERFLOW, TOO_MANY_STEPS = 0, 1, 2, 3
 TRBDF2_GAMMA = 2.0 - np.sqrt(2.0)
+# Keep a factorisation while c = (gamma/2) dt stays within this factor of its own c.
+# Nearly every refactorisation was for a change of step, not for slow Newton
+# (which refreshes on its own): at 2 instead of 1.3, 20 x 20 runs at rtol 1e-2 to 1e-4
+# factorised 2-6x less often for 2-10 % more Newton iterations, 15-20 % less work
+# in all, with errors in the same range (five lattices; one 2x worse at 1e-2, one
+# 3x at 1e-4, the rest as good or better). Backward Euler and BDF,
+# whose error tests do not filter through the matrix, lost accuracy instead: the
+# Newton error, left closer to its tolerance by the slower contraction, adds up.
+TRBDF2_REUSE = 2.0
+BE_REUSE = 1.3
 
 
 @njit(cache=True)
@@ -468,6 +478,7 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
     vc_over_vs = feed[2]
     g = TRBDF2_GAMMA
     d = g / 2.0
+    reuse = TRBDF2_REUSE if order == 2 else BE_REUSE
     w_q = 1.0 / (2.0 * (2.0 - g))                            # TR-BDF2 quadrature weights
     err_const = abs(-3 * g * g + 4 * g - 2) / (6 * (2 - g))  # 2|C|, C the TR-BDF2 error constant
 
@@ -485,19 +496,19 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
         if order == 1:
             for i in range(n):
                 v_new[i] = max(v[i] + dt * f_old[i], 0.0)
-            ok, s = newton(v_new, dt, v, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+            ok, s = newton(v_new, dt, v, neck, newton_tol, 30, reuse, site, net, feed, lu, state, counters)
         else:
             for i in range(n):
                 base[i] = v[i] + d * dt * f_old[i]
                 vz[i] = max(v[i] + g * dt * f_old[i], 0.0)
-            ok, s = newton(vz, d * dt, base, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+            ok, s = newton(vz, d * dt, base, neck, newton_tol, 30, reuse, site, net, feed, lu, state, counters)
             if ok:
                 fz[:] = f
                 for i in range(n):
                     base[i] = (vz[i] - (1 - g) ** 2 * v[i]) / (g * (2 - g))
                     # quadratic through v, f_old (at t) and fz (at t + gamma dt), at t + dt
                     v_new[i] = max(v[i] + dt * f_old[i] + dt * (fz[i] - f_old[i]) / (2.0 * g), 0.0)
-                ok, s = newton(v_new, d * dt, base, neck, newton_tol, 30, site, net, feed, lu, state,
+                ok, s = newton(v_new, d * dt, base, neck, newton_tol, 30, reuse, site, net, feed, lu, state,
                                counters)
         if not ok:
             counters[2] += 1
@@ -578,6 +589,7 @@ BDF_ERROR_CONST = _KAPPA * BDF_GAMMA + 1.0 / np.arange(1, BDF_MAX_ORDER + 2)
 # iterations), ~0.8) rejected ~90 of ~550 steps of a 20 x 20 run at rtol 1e-4; 0.7 rejected
 # ~22, at the same cost and with 3-20x smaller errors (three lattices, rtol 1e-4 and 1e-5)
 BDF_SAFETY = 0.7
+BDF_REUSE = 1.3                      # as BE_REUSE: a wider window cost BDF accuracy
 
 
 @njit(cache=True)
@@ -675,7 +687,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             y_pred[i] = yp
             base[i] = yp - ps / alpha_k
             y_new[i] = max(yp, 0.0)
-        ok, s = newton(y_new, c, base, neck, newton_tol, 30, site, net, feed, lu, state, counters)
+        ok, s = newton(y_new, c, base, neck, newton_tol, 30, BDF_REUSE, site, net, feed, lu, state, counters)
         if not ok:
             counters[2] += 1
         elif np.min(y_new) < -1e-9 * (1.0 + np.max(y_new)):
