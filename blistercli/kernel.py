@@ -366,13 +366,19 @@ def solve(lu, s, r, out):
 
 
 @njit(cache=True)
-def newton(v, c, base, neck, tol, max_iter, reuse, site, net, feed, lu, state, counters):
+def newton(v, c, base, neck, tol, floor, max_iter, reuse, site, net, feed, lu, state, counters):
     """Chord Newton for v - c f(v) = base, updating ``v`` in place; (converged, s).
 
-    Stops when the error left after an update, estimated as eta |dv| with
+    Stops when the error left after an update, estimated as eta |dv_i| with
     eta = theta/(1 - theta) from the observed contraction rate theta, is
-    below tol (1 + |v|) (Hairer & Wanner's test, II.8; the first update uses
-    the last eta of the previous call). The factorisation in ``lu`` is kept
+    below tol min(1 + max |v|, 30 (|v_i| + floor)) at every site (Hairer &
+    Wanner's test, II.8; the first update uses the last eta of the previous
+    call). With floor = atol/rtol and tol = 0.01 rtol, the cap is 0.3 of the
+    error test's tolerance rtol |v_i| + atol. It matters beside big blisters:
+    a stage's f comes from its stage equation, so a small site's Newton error,
+    over c, enters the error estimate, and without the cap (1 + max |v| ~ 140)
+    it held the step of an alpha = 0.1 run in which nothing moved at a fifth
+    of what it could be (946 steps, 183 with the cap). The factorisation in ``lu`` is kept
     while Newton contracts fast (theta < 0.3) and c is within a factor
     ``reuse`` of the factorised one; refreshed otherwise and at iteration 8. On success
     ``state`` = (f, p, dp, dq, grown, F, dv) holds f = (v - base)/c and the
@@ -394,12 +400,17 @@ def newton(v, c, base, neck, tol, max_iter, reuse, site, net, feed, lu, state, c
         for i in range(v.size):
             F[i] = v[i] - c * f[i] - base[i]
         solve(lu, s, F, dv)
-        size = 0.0
         vmax = 0.0
         for i in range(v.size):
-            v[i] -= dv[i]
-            size = max(size, abs(dv[i]))
             vmax = max(vmax, abs(v[i]))
+        big = 1.0 + vmax
+        size = 0.0                                           # max |dv_i| / site i's weight
+        step = 0.0                                           # max |dv_i|
+        for i in range(v.size):
+            v[i] -= dv[i]
+            a = abs(dv[i])
+            size = max(size, a / min(big, 30.0 * (abs(v[i]) + floor)))
+            step = max(step, a)
         counters[0] += 1
         if not np.isfinite(size):
             return False, s
@@ -410,7 +421,7 @@ def newton(v, c, base, neck, tol, max_iter, reuse, site, net, feed, lu, state, c
             else:
                 eta = 1e300                                  # not contracting: no early stop
             refresh = theta > 0.3                            # slow contraction: fresh Jacobian next
-        if eta * size <= tol * (1.0 + vmax) or size <= 1e-15 * (1.0 + vmax):
+        if eta * size <= tol or step <= 1e-15 * (1.0 + vmax):   # or at round-off
             memory[1] = eta
             # f at the solution from the stage equation itself, not a fresh
             # evaluation: saves one right-hand side per stage, its error is
@@ -479,6 +490,7 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
     g = TRBDF2_GAMMA
     d = g / 2.0
     reuse = TRBDF2_REUSE if order == 2 else BE_REUSE
+    floor = atol / rtol                                      # Newton's weights: the error test's
     w_q = 1.0 / (2.0 * (2.0 - g))                            # TR-BDF2 quadrature weights
     err_const = abs(-3 * g * g + 4 * g - 2) / (6 * (2 - g))  # 2|C|, C the TR-BDF2 error constant
 
@@ -496,20 +508,22 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
         if order == 1:
             for i in range(n):
                 v_new[i] = max(v[i] + dt * f_old[i], 0.0)
-            ok, s = newton(v_new, dt, v, neck, newton_tol, 30, reuse, site, net, feed, lu, state, counters)
+            ok, s = newton(v_new, dt, v, neck, newton_tol, floor, 30, reuse, site, net, feed, lu, state,
+                           counters)
         else:
             for i in range(n):
                 base[i] = v[i] + d * dt * f_old[i]
                 vz[i] = max(v[i] + g * dt * f_old[i], 0.0)
-            ok, s = newton(vz, d * dt, base, neck, newton_tol, 30, reuse, site, net, feed, lu, state, counters)
+            ok, s = newton(vz, d * dt, base, neck, newton_tol, floor, 30, reuse, site, net, feed, lu,
+                           state, counters)
             if ok:
                 fz[:] = f
                 for i in range(n):
                     base[i] = (vz[i] - (1 - g) ** 2 * v[i]) / (g * (2 - g))
                     # quadratic through v, f_old (at t) and fz (at t + gamma dt), at t + dt
                     v_new[i] = max(v[i] + dt * f_old[i] + dt * (fz[i] - f_old[i]) / (2.0 * g), 0.0)
-                ok, s = newton(v_new, d * dt, base, neck, newton_tol, 30, reuse, site, net, feed, lu, state,
-                               counters)
+                ok, s = newton(v_new, d * dt, base, neck, newton_tol, floor, 30, reuse, site, net, feed,
+                               lu, state, counters)
         if not ok:
             counters[2] += 1
         elif np.min(v_new) < -1e-9 * (1.0 + np.max(v_new)):
@@ -658,6 +672,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
     y_pred, base, y_new, d = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     darcy = feed[0] < 0.0
     vc_over_vs = feed[2]
+    floor = atol / rtol
     rhs(v, neck, site, net, feed, f, p, dp, dq, grown)
     if dt <= 0.0:
         dt = min(0.1 / max(np.max(np.abs(f)), 1e-12), t_end)
@@ -687,7 +702,8 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             y_pred[i] = yp
             base[i] = yp - ps / alpha_k
             y_new[i] = max(yp, 0.0)
-        ok, s = newton(y_new, c, base, neck, newton_tol, 30, BDF_REUSE, site, net, feed, lu, state, counters)
+        ok, s = newton(y_new, c, base, neck, newton_tol, floor, 30, BDF_REUSE, site, net, feed, lu, state,
+                       counters)
         if not ok:
             counters[2] += 1
         elif np.min(y_new) < -1e-9 * (1.0 + np.max(y_new)):

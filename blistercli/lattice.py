@@ -324,7 +324,10 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     rtol |v| + atol per step, with a PI step controller (bdf: scipy's order
     and step rule; ``fixed_dt`` turns adaptivity off, for the stability
     tests). A step whose Newton iteration fails, or that makes a volume
-    negative, is cut by 4 and retried, never accepted. The loops run compiled
+    negative, is cut by 4 and retried, never accepted. Newton stops when its
+    estimated error is below ``newton_tol`` (1 + max |v|) at every site, and
+    below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernel.newton; with
+    the default 0.01 rtol, 0.3 of the error test's tolerance). The loops run compiled
     (kernel.integrate_loop, kernel.integrate_bdf).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
