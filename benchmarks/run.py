@@ -124,7 +124,10 @@ def machine_lines():
             f"h5py {h5py.__version__}", f"- cores: {__import__('os').cpu_count()}",
             f"- run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}",
             f"- speed of this machine, to compare reports from different machines: "
-            f"pure Python `sum(range(10**6))` {1e3 * _python_reference():.1f} ms (best of 5)", ""]
+            f"pure Python `sum(range(10**6))` {1e3 * _python_reference():.1f} ms (best of 5)",
+            f"- what its cores give in parallel: the same pure-Python work, 8 pieces, ran "
+            f"{_parallel_reference():.2f}x faster in 2 joblib processes than in 1 (2.0 would be "
+            f"two full cores; the ensemble speed-ups above cannot beat it)", ""]
 
 
 def _python_reference():
@@ -134,6 +137,24 @@ def _python_reference():
         sum(range(10**6))
         best = min(best, time.perf_counter() - t)
     return best
+
+
+def _busy(n):
+    return sum(range(n))
+
+
+def _parallel_reference(pieces=8, n=2 * 10**7):
+    from joblib import Parallel, delayed
+    t = time.perf_counter()
+    for _ in range(pieces):
+        _busy(n)
+    serial = time.perf_counter() - t
+    with Parallel(n_jobs=2) as par:
+        par(delayed(_busy)(10) for _ in range(2))            # start the workers first
+        t = time.perf_counter()
+        par(delayed(_busy)(n) for _ in range(pieces))
+        parallel = time.perf_counter() - t
+    return serial / parallel
 
 
 def _lattice_setup(n_side, seed=0):
