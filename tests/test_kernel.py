@@ -130,3 +130,54 @@ def test_lu_patterns_hold_every_jacobian_of_a_large_lattice():
     ours = np.repeat(np.arange(n), np.diff(Lp)) * n + Li
     theirs = np.repeat(np.arange(n), np.diff(L.indptr)) * n + L.indices
     assert theirs.size == ours.size and np.array_equal(np.sort(theirs), ours)
+
+
+def test_newton_leaves_no_site_above_a_third_of_its_error_tolerance(curve):
+    """Beside a big blister, a test on the largest volume alone (the old one) accepted the
+    small sites with Newton errors 8.7x their own error tolerance, here with a stale
+    factorisation; their stage f (from the stage equation, error over c) then polluted
+    TR-BDF2's error estimate. The cap per site (kernel.newton) keeps them below 0.3 of it."""
+    n_side, rtol = 5, 1e-3
+    atol = 0.1 * rtol
+    n = n_side**2
+    K = lattice.neighbour_matrix(n_side)
+    radii = np.random.default_rng(3).uniform(0.9, 1.1, n)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, radii)
+    v0 = np.full(n, 0.3)
+    v0[12] = 120.0                                           # one blister of 120 V_c
+    site, feed = model.kernel_args, lattice.Feed(alpha=0.1).kernel_args
+    c = 0.5                                                  # a backward-Euler stage of 0.5 tau
+    solutions = []
+    for tol in (0.01 * rtol, 1e-15):                         # the default, and converged
+        net, lu = lattice.factor_workspace(K)
+        state = tuple(np.zeros(n) for _ in range(7))
+        v = v0.copy()
+        kernel.rhs(v, np.ones(n), site, net, feed, *state[:5])
+        kernel.factor(0.35 * c, state[2], state[3], net, lu)   # factorised at another step
+        lu[-1][1] = 1e-3                                     # and the last call converged fast
+        ok, _ = kernel.newton(v, c, v0, np.ones(n), tol, atol / rtol, 30, 2.0, site, net, feed,
+                              lu, state, np.zeros(5, np.int64))
+        assert ok
+        solutions.append(v)
+    v, converged = solutions
+    scaled = np.abs(v - converged) / (rtol * np.abs(converged) + atol)
+    assert scaled.max() <= 0.3
+
+
+_CHAIN = sp.csc_matrix(np.array([[-1.0, 1, 0, 0], [1, -3, 2, 0], [0, 2, -2.5, 0.5], [0, 0, 0.5, -0.5]]))
+
+
+@pytest.mark.parametrize("K", [lattice.neighbour_matrix(2), lattice.neighbour_matrix(5, 2**-0.5),
+                               lattice.pair_matrix(0.7), _CHAIN], ids=["2x2", "5x5-geometric", "pair",
+                                                                       "chain"])
+def test_right_hand_side_is_K_p_plus_the_influx(curve, K):
+    """kernel.rhs multiplies by K from its padded rows (lattice._padded_rows); the chain's
+    rows differ in length, so its shorter ones are padded."""
+    n = K.shape[0]
+    rng = np.random.default_rng(1)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, rng.uniform(0.8, 1.2, n))
+    v, neck = rng.uniform(0.1, 5.0, n), np.ones(n)
+    net, _ = lattice.factor_workspace(K)
+    f, p, dp, dq, grown = (np.zeros(n) for _ in range(5))
+    kernel.rhs(v, neck, model.kernel_args, net, lattice.Feed(alpha=0.4).kernel_args, f, p, dp, dq, grown)
+    np.testing.assert_allclose(f, K @ model.pressure(v, neck)[0] + 0.4, rtol=1e-13, atol=1e-15)
