@@ -33,7 +33,8 @@ from numba import njit
 def master_log_eval(s, s0, h, inv_h, y, m, k_hi):
     """(log p, d log p / d log v) of the master curve at log v = s: cubic Hermite in
     log v on the table, power laws outside it. Written with selects, not branches
-    (as master.MasterCurve.pressure_and_slope), so that a loop over sites vectorises."""
+    (as master.MasterCurve.pressure_and_slope), so that a loop over sites vectorises;
+    ``inv_h`` = 1/h comes in so that the loop does not divide."""
     n = y.size
     top = s0 + h * (n - 1)
     u = min(max((s - s0) * inv_h, 0.0), n - 1 - 1e-9)
@@ -146,7 +147,7 @@ def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
     """f = K p + q (eqs. 7-9) into ``f``; returns s, the rank-one gel coefficient dq_I/dv_J.
 
     site = (v_scale, p_scale, v_d, s0, h, y, m, k_hi); net = K as CSC
-    (indptr, indices, data) and by rows, padded (lattice.factor_workspace);
+    (indptr, indices, data) and by rows, padded (lattice._padded_rows);
     feed = (alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c):
     alpha >= 0 prescribed influx, alpha < 0 Darcy.
     """
@@ -365,22 +366,26 @@ def solve(lu, s, r, out):
             out[i] -= coef * w[i]
 
 
+NEWTON_SITE_CAP = 30.0               # x newton_tol (|v_i| + atol/rtol): 0.3 of site i's error tolerance
+
+
 @njit(cache=True)
 def newton(v, c, base, neck, tol, floor, max_iter, reuse, site, net, feed, lu, state, counters):
     """Chord Newton for v - c f(v) = base, updating ``v`` in place; (converged, s).
 
     Stops when the error left after an update, estimated as eta |dv_i| with
     eta = theta/(1 - theta) from the observed contraction rate theta, is
-    below tol min(1 + max |v|, 30 (|v_i| + floor)) at every site (Hairer &
-    Wanner's test, II.8; the first update uses the last eta of the previous
-    call). With floor = atol/rtol and tol = 0.01 rtol, the cap is 0.3 of the
-    error test's tolerance rtol |v_i| + atol. It matters beside big blisters:
-    a stage's f comes from its stage equation, so a small site's Newton error,
-    over c, enters the error estimate, and without the cap (1 + max |v| ~ 140)
-    it held the step of an alpha = 0.1 run in which nothing moved at a fifth
-    of what it could be (946 steps, 183 with the cap). The factorisation in ``lu`` is kept
-    while Newton contracts fast (theta < 0.3) and c is within a factor
-    ``reuse`` of the factorised one; refreshed otherwise and at iteration 8. On success
+    below tol min(1 + max |v|, NEWTON_SITE_CAP (|v_i| + floor)) at every site
+    (Hairer & Wanner's test, II.8; the first update uses the last eta of the
+    previous call). With floor = atol/rtol and tol = 0.01 rtol, the cap is 0.3
+    of the error test's tolerance rtol |v_i| + atol. It matters beside big
+    blisters: a stage's f comes from its stage equation, so a small site's
+    Newton error, over c, enters the error estimate, and without the cap
+    (1 + max |v| ~ 140) it held the step of an alpha = 0.1 run in which nothing
+    moved at a fifth of what it could be (946 steps, 183 with the cap). The
+    factorisation in ``lu`` is kept while Newton contracts fast (theta < 0.3)
+    and c is within a factor ``reuse`` of the factorised one; refreshed
+    otherwise and at iteration 8. On success
     ``state`` = (f, p, dp, dq, grown, F, dv) holds f = (v - base)/c and the
     necks at the returned v (p, dp, dq are those of the last iterate).
     counters[0] += iterations, [1] += factorisations.
@@ -409,7 +414,7 @@ def newton(v, c, base, neck, tol, floor, max_iter, reuse, site, net, feed, lu, s
         for i in range(v.size):
             v[i] -= dv[i]
             a = abs(dv[i])
-            size = max(size, a / min(big, 30.0 * (abs(v[i]) + floor)))
+            size = max(size, a / min(big, NEWTON_SITE_CAP * (abs(v[i]) + floor)))
             step = max(step, a)
         counters[0] += 1
         if not np.isfinite(size):

@@ -326,8 +326,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     tests). A step whose Newton iteration fails, or that makes a volume
     negative, is cut by 4 and retried, never accepted. Newton stops when its
     estimated error is below ``newton_tol`` (1 + max |v|) at every site, and
-    below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernel.newton; with
-    the default 0.01 rtol, 0.3 of the error test's tolerance). The loops run compiled
+    below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernel.NEWTON_SITE_CAP;
+    with the default 0.01 rtol, 0.3 of the error test's tolerance). The loops run compiled
     (kernel.integrate_loop, kernel.integrate_bdf).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
