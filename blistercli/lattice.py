@@ -91,13 +91,14 @@ class SiteModel:
     def __post_init__(self):
         self.radii = np.ascontiguousarray(self.radii, float)
         self.r3 = self.radii**3
+        # the kernels' per-site scales, once per model: pressure() is called per f-eval
+        self._scales = (float(self.v_c) / self.r3, 1.0 / (self.radii * float(self.p_c)))
 
     @property
     def kernel_args(self):
         """(v_c / r^3, 1 / (r p_c), v_d, s0, h, y, m, k_hi): the site model as the kernels
-        take it, with the per-site scales computed once."""
-        return ((float(self.v_c) / self.r3, 1.0 / (self.radii * float(self.p_c)), float(self.v_d))
-                + self.curve.lookup_table)
+        take it."""
+        return self._scales + (float(self.v_d),) + self.curve.lookup_table
 
     def pressure(self, v, neck):
         """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``.
