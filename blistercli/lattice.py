@@ -161,7 +161,8 @@ def factor_workspace(K, analysis=None):
     n = perm.size
     lu = (col, diag, Ap, Ai, Asrc, Lp, Li, np.zeros(Li.size), Up, Ui, np.zeros(Ui.size), perm,
           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(col.size),
-          supernodes + (np.zeros(n),),   # + the block update's accumulator
+          # + the block update's accumulator and U[S, R_S] row-major (kernel.lu_solve)
+          supernodes + (np.zeros(n), np.zeros(supernodes[7][-1])),
           np.array([0.0, 1.0, 0.0]))     # [factorised c (0: none), Newton's last eta, w solved]
     return net, lu
 
@@ -253,7 +254,7 @@ def _padded_rows(K):
 
 
 def supernode_analysis(Lp, Li, Up, Ui):
-    """Supernodes of L for kernel.refactor and kernel.lu_solve: (start, of, Rp, Ri, Sp, Si, Uoff).
+    """Supernodes of L for kernel.refactor and kernel.lu_solve: (start, of, Rp, Ri, Sp, Si, Uoff, Toff).
 
     A supernode is a run of columns whose patterns below the run's diagonal
     block are one row set R_S (fundamental supernodes: column j joins j - 1
@@ -263,6 +264,8 @@ def supernode_analysis(Lp, Li, Up, Ui):
     own that update it: with symmetric patterns, U(k, j) != 0 for every column
     k of such a supernode. ``Uoff[Rp[S] + r]`` is the position in U's values
     of U[start[S], R_S[r]], the first of the supernode's rows in that column.
+    ``Toff[S]`` is where U[S, R_S], copied row-major for the backward solve,
+    starts (|S| |R_S| values; ``Toff[-1]`` in all).
     """
     n = Lp.size - 1
     count = np.diff(Lp)
@@ -288,8 +291,9 @@ def supernode_analysis(Lp, Li, Up, Ui):
     # U[S, R_S] blocks, found by (column, row) keys, which U's sorted CSC order keeps ascending
     keys = col_of_u * n + Ui
     Uoff = np.searchsorted(keys, Ri * n + np.repeat(start[:-1], np.diff(Rp)))
+    Toff = np.append(0, np.cumsum(np.diff(start) * np.diff(Rp)))
     i64 = np.int64
-    return tuple(np.ascontiguousarray(a, i64) for a in (start, of, Rp, Ri, Sp, srcs, Uoff))
+    return tuple(np.ascontiguousarray(a, i64) for a in (start, of, Rp, Ri, Sp, srcs, Uoff, Toff))
 
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")

@@ -69,9 +69,10 @@ def test_supernodes_are_runs_of_one_pattern_and_list_every_updating_column(n_sid
     """lattice.supernode_analysis against the definitions, column by column."""
     _, sym = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
     Lp, Li, Up, Ui = sym[5], sym[6], sym[7], sym[8]
-    start, of, Rp, Ri, Sp, Si, Uoff = sym[-1]
+    start, of, Rp, Ri, Sp, Si, Uoff, Toff = sym[-1]
     n = Lp.size - 1
     assert start[0] == 0 and start[-1] == n and np.all(np.diff(start) > 0)
+    np.testing.assert_array_equal(np.diff(Toff), np.diff(start) * np.diff(Rp))
     for S in range(start.size - 1):
         s0, s1 = start[S], start[S + 1]
         rows = Li[Lp[s1 - 1] + 1:Lp[s1]]
