@@ -351,6 +351,64 @@ def bench_replicates(lines):
     lines.append("")
 
 
+def _sweep_replicate(cfg, setup, curve, seed):
+    from blistercli import ensemble, lattice
+    lattice.warm_up()
+    t = time.process_time()
+    out = ensemble.run_replicate(cfg, setup, curve, seed)
+    return time.process_time() - t, int(out["inflated"].sum()), out["v"], out["skipped"]
+
+
+def bench_default(lines):
+    """The default integrator: the shipped sweeps at each candidate against tight references."""
+    import copy
+
+    from joblib import Parallel, delayed
+
+    from blistercli import ensemble, pvtable
+    curve = pvtable.load_or_build_master()
+    specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
+    replicates = 10                      # of each case: the first 10 seeds of the shipped run
+    refs = [("tr-bdf2", 1e-5), ("bdf", 1e-6)]
+    lines += ["## Choosing the default integrator", "",
+              f"The first {replicates} replicates of every case of the shipped sweeps at each "
+              "setting (2 joblib processes); CPU time summed over the integrated replicates. "
+              "Against each of two tight references: the replicates whose inflated count "
+              "differs, the total |difference| in count, and the median and 90 % quantile over "
+              "the integrated replicates of the max relative error in final volume (sites above "
+              "0.1 of the replicate's median volume).", "",
+              "| config | method | rtol | CPU [s] | reference | counts differ | sum abs(dn) "
+              "| volume error median | q90 |", "|---|---|---:|---:|---|---:|---:|---:|---:|"]
+    for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
+        base = ensemble.load_config(ROOT / path)
+        results = {}
+        for method, rtol in specs + refs:
+            cfg = copy.deepcopy(base)
+            cfg["integrator"].update(method=method, rtol=rtol)
+            setups = ensemble.case_setups(cfg, curve)
+            jobs = [(setup, ensemble.seed_for(cfg, c, r)) for c, setup in enumerate(setups)
+                    for r in range(replicates)]
+            results[method, rtol] = Parallel(n_jobs=2)(
+                delayed(_sweep_replicate)(cfg, setup, curve, seed) for setup, seed in jobs)
+        n_total = sum(r[1] for r in results[refs[0]])
+        for spec in specs:
+            run = results[spec]
+            cpu = sum(r[0] for r in run if not r[3])
+            for ref in refs:
+                dn = np.array([a[1] - b[1] for a, b in zip(run, results[ref])])
+                errs = []
+                for a, b in zip(run, results[ref]):
+                    if not b[3] and b[2].max() > 0:
+                        mask = b[2] > 0.1 * np.median(b[2][b[2] > 0])
+                        errs.append(np.max(np.abs(a[2][mask] / b[2][mask] - 1)))
+                errs = np.array(errs)
+                lines.append(f"| {path} | {spec[0]} | {spec[1]:g} | {cpu:.1f} | {ref[0]} {ref[1]:g} | "
+                             f"{int(np.sum(dn != 0))} of {dn.size} | {int(np.abs(dn).sum())} of {n_total} | "
+                             f"{np.median(errs):.1e} | {np.quantile(errs, 0.9):.1e} |")
+    lines += ["", "The default (`integrator.method: auto`, rtol 1e-4) is bdf: per config, what "
+              "tr-bdf2 at 1e-3 costs, for counts and volumes closer to both references.", ""]
+
+
 def bench_phase(lines):
     from blistercli import phase, pvtable
     curve = pvtable.load_or_build_master()
@@ -408,7 +466,7 @@ def bench_pipelines(lines):
 
 
 SECTIONS = {"master": bench_master, "lattice": bench_lattice, "replicates": bench_replicates,
-            "phase": bench_phase,
+            "default": bench_default, "phase": bench_phase,
             "scaling": bench_scaling, "pipelines": bench_pipelines}
 
 

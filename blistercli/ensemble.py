@@ -52,11 +52,17 @@ GEL_SCHEMA = {
                        help="l / l_c of eq. 9; default l / V_c^(1/3)"),
 }
 BDF_MAX_RTOL = 1e-4
+# The default: BDF at rtol 1e-4. On the shipped sweeps it costs what TR-BDF2 at 1e-3
+# costs (the same wall time, the same median replicate) and lands 4-15x closer to a
+# tight reference (docs/model.md, "Choosing the default"). A method named without an
+# rtol keeps the rtol it had before that choice.
+DEFAULT_RTOL = {"auto": 1e-4, "bdf": 1e-4, "tr-bdf2": 1e-3, "backward-euler": 1e-3}
 INTEGRATOR_SCHEMA = {
-    "method": Field(str, default="tr-bdf2", choices=lattice.METHODS,
-                    help="tr-bdf2 (2nd order, L-stable; default), backward-euler (the paper's) or "
-                         "bdf (orders 1-5; for tight tolerances, rtol <= 1e-4)"),
-    "rtol": Field(float, default=1e-3, low=1e-8, high=0.1),
+    "method": Field(str, default="auto", choices=("auto",) + lattice.METHODS,
+                    help="auto (default: bdf at rtol <= 1e-4, tr-bdf2 above), tr-bdf2 (2nd order, "
+                         "L-stable), backward-euler (the paper's) or bdf (orders 1-5; rtol <= 1e-4)"),
+    "rtol": Field(float, optional=True, low=1e-8, high=0.1,
+                  help="local error tolerance; default 1e-4 for auto and bdf, 1e-3 for the others"),
     "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6,
                                        help="alpha cases stop at this injected volume per site"),
     "stall_fraction": Field(float, default=1e-3, low=1e-9, high=0.5,
@@ -92,6 +98,10 @@ def resolve_config(raw):
         cfg[key] = validate(cfg[key], SCHEMA[key].items, key)
     check_n_jobs(cfg["n_jobs"], "n_jobs")
     it = cfg["integrator"]
+    if it["rtol"] is None:
+        it["rtol"] = DEFAULT_RTOL[it["method"]]
+    if it["method"] == "auto":                       # the resolved config names the method run
+        it["method"] = "bdf" if it["rtol"] <= BDF_MAX_RTOL else "tr-bdf2"
     if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
         # at rtol 1e-2 its low orders let the count drift (tests/test_lattice.py); at 1e-3
         # the Darcy counts were up to 3 % off those at 1e-4, where tr-bdf2 stays within 1 %

@@ -29,7 +29,8 @@ gel:
   reference_swelling: rho0   # J_s: rho0's for every rho (rho0), or each rho's own (per-rho)
   l_over_lc: null        # l / l_c of eq. 9; null: l / V_c^(1/3)
 integrator:
-  method: tr-bdf2        # tr-bdf2 (2nd order, L-stable), backward-euler (the paper's) or bdf (orders 1-5; rtol <= 1e-4)
-  rtol: 1.0e-3           # local error tolerance of the adaptive step
+  method: auto           # auto: bdf at rtol <= 1e-4, tr-bdf2 above; or tr-bdf2 (2nd order, L-stable),
+                         # backward-euler (the paper's), bdf (orders 1-5; rtol <= 1e-4)
+  rtol: null             # local error tolerance of the adaptive step; null: 1e-4 (auto, bdf), 1e-3 (others)
   stop_injected_per_site_Vc: 20.0  # alpha cases stop at this injected volume per site
   stall_fraction: 1.0e-3 # rho-T cases stop when the gel influx < this x its peak

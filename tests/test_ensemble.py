@@ -177,6 +177,17 @@ def test_example_config_lists_every_key_with_its_default():
     ensemble.resolve_config(raw)                     # and it is a valid config
 
 
+def test_auto_method_resolves_to_bdf_at_tight_and_tr_bdf2_at_loose_tolerances():
+    def resolved(integrator):
+        it = ensemble.resolve_config(dict(SMALL, integrator=integrator))["integrator"]
+        return it["method"], it["rtol"]
+    assert resolved({}) == ("bdf", 1e-4)                          # the default
+    assert resolved({"rtol": 1e-3}) == ("tr-bdf2", 1e-3)          # an rtol-only config keeps its method
+    assert resolved({"rtol": 1e-5}) == ("bdf", 1e-5)
+    assert resolved({"method": "tr-bdf2"}) == ("tr-bdf2", 1e-3)   # a named method keeps its rtol
+    assert resolved({"method": "backward-euler"}) == ("backward-euler", 1e-3)
+
+
 def test_bdf_is_refused_at_loose_tolerances():
     cfg = dict(SMALL, integrator={"method": "bdf", "rtol": 1e-3})
     with pytest.raises(ensemble.InputError, match="integrator.rtol"):

@@ -50,8 +50,9 @@ def test_20x20_and_40x40_agree_within_the_seed_spread(curve):
 
 def test_tenfold_tighter_tolerance_changes_nothing_beyond_the_seed_spread(curve):
     base = {"lattice": {"sites": 12}, "alpha": [0.5, 2.0]}
+    rtol = ensemble.resolve_config(base)["integrator"]["rtol"]
     loose = _densities(base, curve, reps=4)
-    tight = _densities(dict(base, integrator={"rtol": 1e-4}), curve, reps=4)
+    tight = _densities(dict(base, integrator={"rtol": rtol / 10}), curve, reps=4)
     for a, b in zip(loose, tight):
         spread = max(a["density_std_per_mm2"], b["density_std_per_mm2"], 0.02)
         assert abs(a["density_mean_per_mm2"] - b["density_mean_per_mm2"]) < 2 * spread
