@@ -644,6 +644,13 @@ BDF_ERROR_CONST = _KAPPA * BDF_GAMMA + 1.0 / np.arange(1, BDF_MAX_ORDER + 2)
 # ~22, at the same cost and with 3-20x smaller errors (three lattices, rtol 1e-4 and 1e-5)
 BDF_SAFETY = 0.7
 BDF_REUSE = 1.3                      # as BE_REUSE: a wider window cost BDF accuracy
+# A step growth that would leave that window by up to this factor is cut to the window's
+# edge, keeping the factorisation (one costs ~7 Newton iterations). Of a bdf run's ~53
+# factorisations, 29 had followed growths (21 rejections): on ten 20 x 20 lattices at
+# rtol 1e-4 and 1e-5 this gave 25-50 % fewer, 7-17 % more steps, 2-8 % less time over
+# five of them together (three interleaved rounds), and a smaller worst-site error in 15
+# runs of 20 (a band of 2 saved as much time but left larger errors).
+BDF_GROWTH_BAND = 3.0
 
 
 @njit(cache=True)
@@ -814,6 +821,11 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             elif best == f_p and order < BDF_MAX_ORDER and f_p > f_0:
                 order += 1
             factor = min(10.0, BDF_SAFETY * best)
+            c_fact = lu[-1][0]
+            if c_fact > 0.0 and factor > 1.0:                 # growth that would refactorise:
+                keep = BDF_REUSE * c_fact * BDF_ALPHA[order] / dt * (1.0 - 1e-12)
+                if keep < factor <= BDF_GROWTH_BAND * keep:   # take the most that keeps the LU
+                    factor = max(keep, 1.0)
             bdf_change_D(D, order, factor, work)
             dt *= factor
             n_equal = 0
