@@ -53,7 +53,7 @@ GEL_SCHEMA = {
 }
 BDF_MAX_RTOL = 1e-4
 # The default: BDF at rtol 1e-4. On the shipped sweeps it costs what TR-BDF2 at 1e-3
-# costs (the same wall time, the same median replicate) and lands 4-15x closer to a
+# costs (the same wall time, the same median replicate) and lands 5-16x closer to a
 # tight reference (docs/model.md, "Choosing the default"). A method named without an
 # rtol keeps the rtol it had before that choice.
 DEFAULT_RTOL = {"auto": 1e-4, "bdf": 1e-4, "tr-bdf2": 1e-3, "backward-euler": 1e-3}
