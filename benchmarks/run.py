@@ -352,8 +352,7 @@ def bench_replicates(lines):
 
 
 def _sweep_replicate(cfg, setup, curve, seed):
-    from blistercli import ensemble, lattice
-    lattice.warm_up()
+    from blistercli import ensemble
     t = time.process_time()
     out = ensemble.run_replicate(cfg, setup, curve, seed)
     return time.process_time() - t, int(out["inflated"].sum()), out["v"], out["skipped"]
@@ -365,8 +364,10 @@ def bench_default(lines):
 
     from joblib import Parallel, delayed
 
-    from blistercli import ensemble, pvtable
+    from blistercli import ensemble, lattice, pvtable
     curve = pvtable.load_or_build_master()
+    # load the compiled kernels in the (reused) worker processes before anything is timed
+    Parallel(n_jobs=2)(delayed(lattice.warm_up)() for _ in range(4))
     specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
     replicates = 10                      # of each case: the first 10 seeds of the shipped run
     refs = [("tr-bdf2", 1e-5), ("bdf", 1e-6)]
