@@ -371,6 +371,7 @@ def bench_default(lines):
     specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
     replicates = 10                      # of each case: the first 10 seeds of the shipped run
     refs = [("tr-bdf2", 1e-5), ("bdf", 1e-6)]
+    summary = {}
     lines += ["## Choosing the default integrator", "",
               f"The first {replicates} replicates of every case of the shipped sweeps at each "
               "setting (2 joblib processes); CPU time summed over the integrated replicates. "
@@ -392,6 +393,7 @@ def bench_default(lines):
             results[method, rtol] = Parallel(n_jobs=2)(
                 delayed(_sweep_replicate)(cfg, setup, curve, seed) for setup, seed in jobs)
         n_total = sum(r[1] for r in results[refs[0]])
+        summary[path] = {}
         for spec in specs:
             run = results[spec]
             cpu = sum(r[0] for r in run if not r[3])
@@ -403,11 +405,18 @@ def bench_default(lines):
                         mask = b[2] > 0.1 * np.median(b[2][b[2] > 0])
                         errs.append(np.max(np.abs(a[2][mask] / b[2][mask] - 1)))
                 errs = np.array(errs)
+                if ref == refs[0]:
+                    summary[path][spec] = (cpu, np.median(errs), int(np.sum(dn != 0)))
                 lines.append(f"| {path} | {spec[0]} | {spec[1]:g} | {cpu:.1f} | {ref[0]} {ref[1]:g} | "
                              f"{int(np.sum(dn != 0))} of {dn.size} | {int(np.abs(dn).sum())} of {n_total} | "
                              f"{np.median(errs):.1e} | {np.quantile(errs, 0.9):.1e} |")
-    lines += ["", "The default (`integrator.method: auto`, rtol 1e-4) is bdf: per config, what "
-              "tr-bdf2 at 1e-3 costs, for counts and volumes closer to both references.", ""]
+    lines += ["", "bdf at 1e-4 (the default, `integrator.method: auto`) against tr-bdf2 at 1e-3, "
+              f"against {refs[0][0]} {refs[0][1]:g}:"]
+    for path, rows in summary.items():
+        (c_t, e_t, n_t), (c_b, e_b, n_b) = rows[specs[0]], rows[specs[1]]
+        lines.append(f"- {path}: {c_b / c_t:.2f}x the CPU time, {e_t / e_b:.1f}x smaller median "
+                     f"volume error, counts differ in {n_b} replicates against {n_t}.")
+    lines.append("")
 
 
 def bench_phase(lines):

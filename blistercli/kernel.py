@@ -739,7 +739,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             n_equal = 0
         alpha_k = BDF_ALPHA[order]
         c = dt / alpha_k
-        # row by row (contiguous, vectorised), each sum in the order k = 0, 1, ...
+        # row by row (contiguous, vectorised), each sum in the order k = 0, 1, ...; d as scratch
         for i in range(n):
             y_pred[i] = 0.0 + D[0, i]
             d[i] = 0.0

@@ -305,7 +305,9 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     """Integrate the lattice from ``v0`` (default empty) with an implicit method.
 
     ``analysis``: :func:`symbolic_analysis` of K, if already at hand
-    (:func:`lattice_operator` keeps one per lattice).
+    (:func:`lattice_operator` keeps one per lattice). The defaults here (tr-bdf2,
+    rtol 1e-3) are the tests' and benchmarks' reference settings; ``blister
+    ensemble`` defaults to bdf at rtol 1e-4 (ensemble.DEFAULT_RTOL, docs/model.md).
 
     ``method``:
       * ``"backward-euler"`` (the paper's scheme, first order): local error
