@@ -14,7 +14,7 @@ measured (0.18 vs 0.89 ms at N = 20, 8.7 vs 26 ms at N = 80, 85 vs 150 ms at
 N = 160).
 
 Arguments come grouped as tuples (see lattice.py, which builds them):
-``site`` = (v_c / r^3, 1 / (r p_c) per site, v_d, s0, h, y, m, k_hi),
+``site`` = (v_c / r^3, 1 / (r p_c) per site, v_d, s0, h, coef, k_hi),
 ``net`` = K as CSC (indptr, indices, data) and as padded rows (columns,
 weights), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
 osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
@@ -29,53 +29,116 @@ import numpy as np
 from numba import njit
 
 
+# fdlibm's log and exp (e_log.c, e_exp.c: under 1 ulp), written branch-free on bit
+# patterns so that a loop over sites vectorises; libm's, called once per site, cannot
+# (llvmlite has no vector math library here). 1.5 2^52 added to a small integer k gives
+# a double whose low bits are k: int <-> float without a conversion AVX2 lacks.
+LN2_HI, LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10
+INV_LN2 = 1.44269504088896338700e+00
+LOG_C = (6.666666666666735130e-01, 3.999999999940941908e-01, 2.857142874366239149e-01,
+         2.222219843214978396e-01, 1.818357216161805012e-01, 1.531383769920937332e-01,
+         1.479819860511658591e-01)
+EXP_C = (1.66666666666666019037e-01, -2.77777777770155933842e-03, 6.61375632143793436117e-05,
+         -1.65339022054652515390e-06, 4.13813679705723846039e-08)
+_SQRT_HALF_BITS = np.int64(0x3fe6a09e00000000)       # mantissas reduced to [sqrt(1/2), sqrt(2))
+_ROUND = 6755399441055744.0                          # 1.5 2^52
+_ROUND_BITS = np.int64(0x4338000000000000)
+EXP_FLOOR = -708.0                                   # exp(x) = 0 below: 2^k stays a normal number
+
+
+# error_model="numpy": no zero-division check, which would keep the divisions scalar
+@njit(cache=True, error_model="numpy")
+def vector_log(x, out, scratch):
+    """out = log(x) for positive normal x (``out`` may be ``x``; ``scratch``: n floats)."""
+    xb, ob, kb = x.view(np.int64), out.view(np.int64), scratch.view(np.int64)
+    L1, L2, L3, L4, L5, L6, L7 = LOG_C
+    for i in range(x.size):                              # x = 2^k m, m in [sqrt(1/2), sqrt(2))
+        b = xb[i]
+        k = (b - _SQRT_HALF_BITS) >> 52
+        kb[i] = k + _ROUND_BITS
+        ob[i] = b - (k << 52)
+    for i in range(x.size):
+        f = out[i] - 1.0
+        dk = scratch[i] - _ROUND
+        hfsq = 0.5 * f * f
+        s = f / (2.0 + f)
+        z = s * s
+        w = z * z
+        R = z * (L1 + w * (L3 + w * (L5 + w * L7))) + w * (L2 + w * (L4 + w * L6))
+        out[i] = s * (hfsq + R) + dk * LN2_LO - hfsq + f + dk * LN2_HI
+
+
+@njit(cache=True, error_model="numpy")
+def vector_exp(x, out, scratch):
+    """out = exp(x) for x < 709, 0 below EXP_FLOOR (``out`` may be ``x``)."""
+    ob, kb = out.view(np.int64), scratch.view(np.int64)
+    P1, P2, P3, P4, P5 = EXP_C
+    for i in range(x.size):                              # x = k ln2 + r, |r| <= ln2 / 2
+        xv = x[i]
+        xi = max(xv, EXP_FLOOR)
+        tk = xi * INV_LN2 + _ROUND                       # rounds k to the nearest integer
+        kf = tk - _ROUND
+        hi = xi - kf * LN2_HI
+        lo = kf * LN2_LO
+        r = hi - lo
+        t = r * r
+        c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))))
+        y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi)
+        keep = xv >= EXP_FLOOR
+        out[i] = y if keep else 0.0
+        scratch[i] = tk if keep else _ROUND              # k = 0 for the zeros
+    for i in range(x.size):
+        ob[i] += (kb[i] - _ROUND_BITS) << 52             # times 2^k
+
+
 @njit(cache=True)
-def master_log_eval(s, s0, h, inv_h, y, m, k_hi):
+def master_log_eval(s, s0, h, inv_h, coef, k_hi):
     """(log p, d log p / d log v) of the master curve at log v = s: cubic Hermite in
     log v on the table, power laws outside it. Written with selects, not branches
-    (as master.MasterCurve.pressure_and_slope), so that a loop over sites vectorises;
-    ``inv_h`` = 1/h comes in so that the loop does not divide."""
-    n = y.size
+    (as master.MasterCurve.pressure_and_slope, with the same roundings), so that it
+    costs the same at every site; ``inv_h`` = 1/h comes in so that the loop does not
+    divide. ``coef`` row i = (y_i, h m_i, b_i, a_i): the cubic on interval i in Horner
+    form (master.MasterCurve.lookup_table); its last row starts with the last node's y."""
+    n = coef.shape[0]
     top = s0 + h * (n - 1)
     u = min(max((s - s0) * inv_h, 0.0), n - 1 - 1e-9)
     i = int(u)
     t = u - i
-    y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
-    a = 2 * y0 - 2 * y1 + m0 + m1
-    b = -3 * y0 + 3 * y1 - 2 * m0 - m1
-    logp = y0 + t * (m0 + t * (b + t * a))
-    dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
+    c0, c1, c2, c3 = coef[i, 0], coef[i, 1], coef[i, 2], coef[i, 3]
+    logp = c0 + t * (c1 + t * (c2 + t * c3))
+    dlog = (c1 + t * (2 * c2 + 3 * t * c3)) * inv_h
     lo, hi = s < s0, s > top
-    logp = y[0] + 3.0 * (s - s0) if lo else logp            # small-deflection law p ~ v^3
+    logp = coef[0, 0] + 3.0 * (s - s0) if lo else logp      # small-deflection law p ~ v^3
     dlog = 3.0 if lo else dlog
-    logp = y[n - 1] + k_hi * (s - top) if hi else logp      # large-inflation power law
+    logp = coef[n - 1, 0] + k_hi * (s - top) if hi else logp  # large-inflation power law
     dlog = k_hi if hi else dlog
     return logp, dlog
 
 
 @njit(cache=True)
-def master_eval(x, s0, h, y, m, k_hi):
+def master_eval(x, s0, h, coef, k_hi):
     """(p, dp/dv) of the master curve at v = x."""
     vv = max(x, 1e-300)
-    logp, dlog = master_log_eval(np.log(vv), s0, h, 1.0 / h, y, m, k_hi)
+    logp, dlog = master_log_eval(np.log(vv), s0, h, 1.0 / h, coef, k_hi)
     p = np.exp(logp)
     return p, p / vv * dlog
 
 
 @njit(cache=True)
-def master_eval_array(x, s0, h, y, m, k_hi, p, dp):
+def master_eval_array(x, s0, h, coef, k_hi, p, dp):
     for i in range(x.size):
-        p[i], dp[i] = master_eval(x[i], s0, h, y, m, k_hi)
+        p[i], dp[i] = master_eval(x[i], s0, h, coef, k_hi)
 
 
-@njit(cache=True)
-def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, grown):
+@njit(cache=True, error_model="numpy")
+def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, coef, k_hi, p, dp, grown, scratch):
     """Pressure, slope and grown neck of every site (lattice.SiteModel documents the scaling).
 
     ``v_scale`` = v_c / r_I^3 and ``p_scale`` = 1 / (r_I p_c) per site, computed once per
-    lattice. Three passes, with ``p`` and ``dp`` as scratch: the logs, the table lookup
-    (which then vectorises: branch-free, no calls) and the exps; about half the time
-    of one pass per site that calls :func:`master_eval`.
+    lattice; ``scratch``: n floats. In passes, with ``p`` and ``dp`` as scratch: V/R^3,
+    its log (:func:`vector_log`), the table lookup, the exp (:func:`vector_exp`) and
+    the scaling. The log and exp passes vectorise: 7.2 -> 5.3 us per call at N = 20,
+    with the coefficient table, against libm's log and exp called per site.
     """
     peels = np.isfinite(v_d)
     n = v.size
@@ -91,13 +154,15 @@ def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, gro
             v0 /= n3
         else:
             grown[i] = neck[i]
-        p[i] = np.log(max(v0, 1e-300))
+        p[i] = max(v0, 1e-300)
+    vector_log(p, p, scratch)
     inv_h = 1.0 / h
     for i in range(n):
-        p[i], dp[i] = master_log_eval(p[i], s0, h, inv_h, y, m, k_hi)
+        p[i], dp[i] = master_log_eval(p[i], s0, h, inv_h, coef, k_hi)
+    vector_exp(p, p, scratch)
     for i in range(n):
         vi = max(v[i], 1e-300)
-        q = np.exp(p[i]) * p_scale[i]
+        q = p[i] * p_scale[i]
         if peels:
             q /= grown[i]
         p[i] = q
@@ -146,15 +211,15 @@ def gel_pressure(V_star, J_s, elastic, osmotic, chi0, chi1, P_c):
 def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
     """f = K p + q (eqs. 7-9) into ``f``; returns s, the rank-one gel coefficient dq_I/dv_J.
 
-    site = (v_scale, p_scale, v_d, s0, h, y, m, k_hi); net = K as CSC
+    site = (v_scale, p_scale, v_d, s0, h, coef, k_hi); net = K as CSC
     (indptr, indices, data) and by rows, padded (lattice._padded_rows);
     feed = (alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c):
     alpha >= 0 prescribed influx, alpha < 0 Darcy.
     """
-    v_scale, p_scale, v_d, s0, h, y, m, k_hi = site
+    v_scale, p_scale, v_d, s0, h, coef, k_hi = site
     rows, weights = net[3], net[4]
     alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c = feed
-    site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, y, m, k_hi, p, dp, grown)
+    site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, coef, k_hi, p, dp, grown, f)  # f: scratch
     n = v.size
     width = rows.shape[1]
     for i in range(n):              # K p by rows, one gather per entry: half the time of a

@@ -96,7 +96,7 @@ class SiteModel:
 
     @property
     def kernel_args(self):
-        """(v_c / r^3, 1 / (r p_c), v_d, s0, h, y, m, k_hi): the site model as the kernels
+        """(v_c / r^3, 1 / (r p_c), v_d, s0, h, coef, k_hi): the site model as the kernels
         take it."""
         return self._scales + (float(self.v_d),) + self.curve.lookup_table
 
@@ -107,7 +107,8 @@ class SiteModel:
         """
         v = np.ascontiguousarray(v, float)
         p, dp, grown = np.empty_like(v), np.empty_like(v), np.empty_like(v)
-        _kernel().site_pressures(v, np.ascontiguousarray(neck, float), *self.kernel_args, p, dp, grown)
+        _kernel().site_pressures(v, np.ascontiguousarray(neck, float), *self.kernel_args, p, dp, grown,
+                                 np.empty_like(v))
         return p, dp, grown
 
     def critical_volume(self):

@@ -59,6 +59,7 @@ class MasterCurve:
     _spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
     _g_spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
     _fast: tuple = field(init=False, repr=False, default=None)
+    _table: tuple = field(init=False, repr=False, default=None)
 
     def __post_init__(self):
         lv = np.log(self.v)
@@ -112,16 +113,24 @@ class MasterCurve:
 
     @property
     def lookup_table(self):
-        """(s0, h, y, m, k_hi): the uniform table of :meth:`pressure_and_slope` for the
-        compiled lookup (kernel.master_eval, the same formulas, tested to agree)."""
+        """(s0, h, coef, k_hi): the uniform table of :meth:`pressure_and_slope` for the
+        compiled lookup (kernel.master_log_eval, the same formulas, tested to agree).
+        ``coef`` row i = (y_i, h m_i, b_i, a_i), the cubic on interval i in Horner form,
+        computed as :meth:`pressure_and_slope` computes it (so the two round alike); the
+        last row is (y_last, 0, 0, 0)."""
         if self._fast is None:
             self._build_fast()
-        s0, h, y, m, _ = self._fast
-        return float(s0), float(h), np.ascontiguousarray(y), np.ascontiguousarray(m), float(self._k_hi)
+        return self._table
 
     def _build_fast(self, n=4096):
         s = np.linspace(np.log(self.v[0]), np.log(self.v[-1]), n)
         self._fast = (s[0], s[1] - s[0], self._spline(s), self._spline(s, 1), n)
+        h, y, m = s[1] - s[0], self._fast[2], self._fast[3]
+        y0, y1, m0, m1 = y[:-1], y[1:], m[:-1] * h, m[1:] * h
+        coef = np.zeros((n, 4))
+        coef[:-1] = np.column_stack((y0, m0, -3 * y0 + 3 * y1 - 2 * m0 - m1, 2 * y0 - 2 * y1 + m0 + m1))
+        coef[-1, 0] = y[-1]
+        self._table = (float(s[0]), float(h), coef, float(self._k_hi))
 
     def energy_release_rate(self, v):
         """g = G / (mu H) at v (interpolated; zero-clamped below the table)."""

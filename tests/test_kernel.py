@@ -18,6 +18,47 @@ def test_compiled_master_lookup_is_the_numpy_lookup(curve):
     np.testing.assert_allclose(dp, dp_ref, rtol=1e-12)
 
 
+def test_vector_log_and_exp_are_within_an_ulp_of_libm():
+    """kernel.vector_log / vector_exp (fdlibm's kernels, branch-free so that they
+    vectorise) against numpy's, over the ranges site_pressures uses, in place."""
+    rng = np.random.default_rng(0)
+    x = np.concatenate([np.exp(rng.uniform(-690.0, 700.0, 20000)), rng.uniform(0.5, 2.0, 20000),
+                        [1e-300, 0.5, 1.0, 2.0, np.sqrt(0.5), np.sqrt(2.0), 1.7976931348623157e308]])
+    out = x.copy()
+    kernel.vector_log(out, out, np.empty_like(x))
+    ref = np.log(x)
+    assert np.max(np.abs(out - ref) / np.spacing(np.maximum(np.abs(ref), 1e-300))) <= 1.0
+    assert out[-5] == 0.0                                    # log 1
+    y = np.concatenate([rng.uniform(kernel.EXP_FLOOR, 709.0, 20000), rng.uniform(-1.0, 1.0, 20000),
+                        [0.0, -0.0, 1e-20, kernel.EXP_FLOOR]])
+    out = y.copy()
+    kernel.vector_exp(out, out, np.empty_like(y))
+    ref = np.exp(y)
+    assert np.max(np.abs(out - ref) / np.spacing(ref)) <= 1.0
+    assert out[-4] == 1.0 and out[-3] == 1.0
+    below = np.array([kernel.EXP_FLOOR - 1e-9, -745.0, -2000.0])
+    kernel.vector_exp(below, below, np.empty(3))
+    assert np.all(below == 0.0)                              # no power of two from a zero
+
+
+def test_compiled_site_pressures_are_the_master_curve_scaled(curve):
+    """SiteModel.pressure (kernel.site_pressures: its own log, exp and coefficient table)
+    against the numpy lookup, scaled per site, including empty and tiny sites."""
+    rng = np.random.default_rng(2)
+    n = 400
+    radii = rng.uniform(0.7, 1.3, n)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, radii)
+    v = np.exp(rng.uniform(np.log(1e-6), np.log(500.0), n))
+    v[:3] = 0.0, 1e-200, 1e-120
+    p, dp, grown = model.pressure(v, np.ones(n))
+    v0 = v * curve.v_at_max / radii**3
+    P, dP = curve.pressure_and_slope(v0)
+    np.testing.assert_allclose(p, P / (radii * curve.p_max), rtol=1e-13, atol=1e-300)
+    np.testing.assert_allclose(dp, dP * curve.v_at_max / radii**3 / (radii * curve.p_max), rtol=1e-12,
+                               atol=1e-300)
+    assert p[0] == 0.0 and dp[0] == 0.0 and np.all(grown == 1.0)
+
+
 @pytest.mark.parametrize("model_name", ["paper", "cai-suo"])
 def test_compiled_gel_pressure_is_eq1_with_its_exact_slope(model_name):
     model, c, rho, T, J_s, P_c = gel.chi_model(model_name), 3.0, 1.3 * RHO0, 318.0, 9.0, 2.0e5
