@@ -38,15 +38,13 @@ def can_inflate(cfg, setup, curve, radii, levels=128):
     highest_so_far = np.maximum.accumulate(p_g)                  # max of p_G over [0, V*]
     x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 2000)          # rising branch, V/R^3
     p_branch = curve.pressure(x) / setup.p_c                     # p of a site of radius R0
-    r_max = float(np.max(radii))
-    for m in np.linspace(0.0, 1.0 / r_max, levels + 1)[1:-1]:
-        held = np.interp(m * radii, p_branch, x) * radii**3 / setup.v_c     # v_I(m) [V_c]
-        V_eq = np.sum(held) * setup.vc_over_vs * (1 + 1e-3)     # margin for the interpolation
-        # first profile sample at or past V*_eq: the bound covers [0, V*_eq]
-        i = min(int(np.searchsorted(v_star, V_eq)), v_star.size - 1)
-        if highest_so_far[i] * (1 + 1e-6) < m:
-            return False
-    return True
+    r = np.sort(radii)                    # sorted: np.interp's searches then predict well (3x)
+    m = np.linspace(0.0, 1.0 / r[-1], levels + 1)[1:-1, None]    # the levels, one per row
+    held = np.interp(m * r, p_branch, x) * r**3 / setup.v_c      # v_I(m) [V_c]
+    V_eq = np.sum(held, axis=1) * setup.vc_over_vs * (1 + 1e-3)  # margin for the interpolation
+    # first profile sample at or past V*_eq: the bound covers [0, V*_eq]
+    i = np.minimum(np.searchsorted(v_star, V_eq), v_star.size - 1)
+    return not np.any(highest_so_far[i] * (1 + 1e-6) < m[:, 0])
 
 
 def resting_state(cfg, setup, curve, radii, levels=128):
@@ -64,20 +62,20 @@ def resting_state(cfg, setup, curve, radii, levels=128):
     g = cfg["gel"]
     x = np.geomspace(1e-9 * setup.v_c, setup.v_c, 4000)          # rising branch, V/R^3
     log_x, log_p = np.log(x), np.log(curve.pressure(x) / setup.p_c)   # log-log: p ~ x^3 at small x
-    r3 = radii**3
+    r = np.sort(radii)                    # sorted for the sums: np.interp's searches predict well
 
-    def held(p):                                                 # v_I(p) [V_c], p scalar or (k, 1)
-        return np.exp(np.interp(np.log(p * radii), log_p, log_x)) * r3 / setup.v_c
+    def held(p, r):                                              # v_I(p) [V_c], p scalar or (k, 1)
+        return np.exp(np.interp(np.log(p * r), log_p, log_x)) * r**3 / setup.v_c
 
     def excess(p):                                               # p_G(V*(p)) - p, p scalar or (k,)
         p = np.asarray(p, float)
-        V_star = np.sum(held(p[..., None]), axis=-1) * setup.vc_over_vs
+        V_star = np.sum(held(p[..., None], r), axis=-1) * setup.vc_over_vs
         J = np.maximum(setup.J_s * (1.0 - V_star), 1.0 + 1e-9)
         P = gel.gel_pressure(J, setup.T_K, setup.rho_rel * RHO0, gel.chi_model(g["chi_model"]),
                              gel.ELASTIC_PREFACTORS[g["elastic_prefactor"]])
         return P / setup.P_c_Pa - p
 
-    grid = np.linspace(0.0, 1.0 / float(np.max(radii)), levels + 1)
+    grid = np.linspace(0.0, 1.0 / r[-1], levels + 1)
     grid[0] = 1e-12 * grid[1]                                    # (log of the pressure)
     values = excess(grid)
     if values[0] <= 0.0:                                         # the gel pushes no water out
@@ -87,4 +85,4 @@ def resting_state(cfg, setup, curve, radii, levels=128):
         raise ConvergenceError("no resting state below the largest defect's peak: the case can "
                                "inflate and must be integrated")
     i = below[0]
-    return held(brentq(lambda p: float(excess(p)), grid[i - 1], grid[i], xtol=1e-14, rtol=1e-12))
+    return held(brentq(lambda p: float(excess(p)), grid[i - 1], grid[i], xtol=1e-14, rtol=1e-12), radii)
