@@ -233,7 +233,12 @@ def seed_for(cfg, case_index, replicate):
 def _task(cfg, setup, curve, case_index, rep, path, cfg_hash):
     result = run_replicate(cfg, setup, curve, seed_for(cfg, case_index, rep))
     store.save_part(path, result, cfg_hash)
-    return case_index, rep
+    return case_index, rep, {k: np.asarray(v) for k, v in result.items()}   # as a part loads
+
+
+# results kept in memory for write_outputs, up to this many bytes (past it, read back from
+# the parts): reading 480 rho-T parts back took 0.6 s
+FRESH_BUDGET_BYTES = 256 * 2**20
 
 
 def _dask_context(scheduler, n_jobs):
@@ -320,21 +325,29 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     if progress and todo:
         from tqdm import tqdm
         bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
+    fresh, kept_bytes = {}, 0
+
+    def finished(out):
+        nonlocal kept_bytes
+        c, r, result = out
+        size = sum(a.nbytes for a in result.values())
+        if kept_bytes + size <= FRESH_BUDGET_BYTES:
+            fresh[c, r] = result
+            kept_bytes += size
+        if bar:
+            bar.update()
     try:
         jobs = (delayed(_task)(cfg, setups[c], curve, c, r, store.part_path(folder, setups[c], r), cfg_hash)
                 for c, r in todo)
         if backend == "joblib" and (n_jobs == 1 or len(todo) <= 1):
             for job in jobs:
-                job[0](*job[1], **job[2])
-                if bar:
-                    bar.update()
+                finished(job[0](*job[1], **job[2]))
         else:
             with context:
                 runner = Parallel(n_jobs=n_jobs if backend == "joblib" else -1,
                                   return_as="generator_unordered")
-                for _ in runner(jobs):
-                    if bar:
-                        bar.update()
+                for out in runner(jobs):
+                    finished(out)
     finally:
         if bar:
             bar.close()
@@ -343,7 +356,7 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
         log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
         return [summarise(cfg, s, [store.load_part(store.part_path(folder, s, r), cfg_hash)
                                    for r in range(cfg["replicates"])]) for s in setups]
-    return write_outputs(cfg, folder, setups, cfg_hash)
+    return write_outputs(cfg, folder, setups, cfg_hash, fresh)
 
 
 def summarise(cfg, setup, parts):
@@ -388,13 +401,18 @@ def alpha_fit(rows, saturation=0.8):
     return S, (1.0 - ss_res / ss_tot) if ss_tot > 0 else 1.0, len(pts)
 
 
-def write_outputs(cfg, folder, setups, cfg_hash):
+def write_outputs(cfg, folder, setups, cfg_hash, fresh=None):
+    """results.h5 and summary.csv from every replicate: from ``fresh`` ({(case, replicate):
+    result}, this run's, still in memory) or else from its stored part."""
+    fresh = fresh or {}
     rows = []
+    R0 = cfg["skin"]["R0_m"]
     with io.atomic_h5(folder / "results.h5", cfg, "ensemble") as f:
         f.attrs["config_hash"] = cfg_hash
         f.attrs["seed"] = cfg["seed"]
         for c, s in enumerate(setups):
-            parts = [store.load_part(store.part_path(folder, s, r), cfg_hash) for r in range(cfg["replicates"])]
+            parts = [fresh.pop((c, r), None) or store.load_part(store.part_path(folder, s, r), cfg_hash)
+                     for r in range(cfg["replicates"])]
             if any(p is None for p in parts):
                 raise RuntimeError(f"replicate of {s.label} missing after the run")
             g = f.create_group(f"cases/{s.label}")
@@ -406,19 +424,28 @@ def write_outputs(cfg, folder, setups, cfg_hash):
             for key, value in row.items():
                 g.attrs[f"summary_{key}"] = np.nan if value is None else value
             rows.append(row)
-            for r, p in enumerate(parts):
-                rg = g.create_group(f"replicates/{r:05d}")
-                rg.attrs["seed_spawn_key"] = (c, r)
-                rg.attrs["skipped"] = bool(p["skipped"])
-                rg.attrs["steps"] = int(p["steps"])
-                io.add_dataset(rg, "volume", p["v"] * s.V_c_m3, "m^3", "final blister volumes")
-                io.add_dataset(rg, "defect_radius", p["radii"] * cfg["skin"]["R0_m"], "m", "defect radii")
-                io.add_dataset(rg, "neck_radius", p["neck"] * p["radii"] * cfg["skin"]["R0_m"], "m",
-                               "final neck radii")
-                io.add_dataset(rg, "inflated", p["inflated"].astype(float), "1",
-                               "1 where the site is past its own critical volume")
-                io.add_dataset(rg, "history", p["history"], "tau, 1, 1",
-                               "columns: time [l V_c/(kappa P_c)], V*, number inflated")
+            # one array per quantity, row r = replicate r: a few datasets per case, not five
+            # per replicate (writing 2 400 small datasets was a third of a rho-T run)
+            stack = lambda key: np.stack([np.asarray(p[key]) for p in parts])
+            radii = stack("radii")
+            io.add_dataset(g, "volume", stack("v") * s.V_c_m3, "m^3", "final blister volumes")
+            io.add_dataset(g, "defect_radius", radii * R0, "m", "defect radii")
+            io.add_dataset(g, "neck_radius", stack("neck") * radii * R0, "m", "final neck radii")
+            io.add_dataset(g, "inflated", stack("inflated"), "1",
+                           "1 where the site is past its own critical volume")
+            io.add_dataset(g, "skipped", stack("skipped"), "1",
+                           "1 where the skip rule answered the replicate without integrating",
+                           dtype=np.int8)
+            io.add_dataset(g, "steps", stack("steps"), "1", "accepted time steps", dtype=np.int64)
+            io.add_dataset(g, "seed_spawn_key", [(c, r) for r in range(len(parts))], "1",
+                           "SeedSequence(seed, spawn_key=(case, replicate)) drew the radii",
+                           dtype=np.int64)
+            offsets = np.concatenate([[0], np.cumsum([len(p["history"]) for p in parts])])
+            io.add_dataset(g, "history", np.concatenate([p["history"] for p in parts]), "tau, 1, 1",
+                           "columns: time [l V_c/(kappa P_c)], V*, number inflated; replicate r's "
+                           "rows are history_offsets[r]:history_offsets[r + 1]")
+            io.add_dataset(g, "history_offsets", offsets, "1", "where each replicate's history starts",
+                           dtype=np.int64)
         fit = alpha_fit(rows)
         if fit:
             f.attrs["alpha_fit_S_per_mm2"], f.attrs["alpha_fit_R2"], f.attrs["alpha_fit_cases"] = fit

@@ -17,7 +17,7 @@ import numpy as np
 from . import __version__
 from .errors import InputError
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 def canonical_json(obj):
@@ -87,8 +87,8 @@ def atomic_h5(path, inputs, kind):
             yield f
 
 
-def add_dataset(group, name, data, units, description):
-    ds = group.create_dataset(name, data=np.asarray(data, dtype=np.float64))
+def add_dataset(group, name, data, units, description, dtype=np.float64):
+    ds = group.create_dataset(name, data=np.asarray(data, dtype=dtype))
     ds.attrs["units"] = units
     ds.attrs["description"] = description
     return ds

@@ -272,8 +272,9 @@ def _read_ensemble(folder):
     with h5py.File(Path(folder) / "results.h5") as f:
         lat = __import__("json").loads(f.attrs["inputs"])["lattice"]
         for label, g in f["cases"].items():
-            reps = [(r["volume"][()], r["inflated"][()], r["history"][()], r["defect_radius"][()])
-                    for r in g["replicates"].values()]
+            vol, inflated, radius = g["volume"][()], g["inflated"][()], g["defect_radius"][()]
+            hist, at = g["history"][()], g["history_offsets"][()]
+            reps = [(vol[r], inflated[r], hist[at[r]:at[r + 1]], radius[r]) for r in range(len(vol))]
             cases.append({"label": label, "kind": g.attrs["kind"], "rho_rel": g.attrs["rho_rel"],
                           "T_K": g.attrs["T_K"], "alpha": g.attrs["alpha"],
                           "n": g.attrs["summary_density_mean_per_mm2"],

@@ -31,9 +31,9 @@ def test_same_numbers_with_one_or_two_workers(tmp_path):
     assert _summary(tmp_path / "a") == _summary(tmp_path / "b")
     with h5py.File(tmp_path / "a/results.h5") as fa, h5py.File(tmp_path / "b/results.h5") as fb:
         for case in fa["cases"]:
-            for rep in fa[f"cases/{case}/replicates"]:
-                a = fa[f"cases/{case}/replicates/{rep}/volume"][()]
-                assert np.array_equal(a, fb[f"cases/{case}/replicates/{rep}/volume"][()])
+            for name in ("volume", "neck_radius", "history"):
+                a = fa[f"cases/{case}/{name}"][()]
+                assert a.shape[0] >= 2 and np.array_equal(a, fb[f"cases/{case}/{name}"][()])
         assert fa.attrs["config_hash"] and fa.attrs["seed"] == 7 and fa.attrs["package_version"]
     rows = _summary(tmp_path / "a")
     assert {"case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
@@ -43,11 +43,28 @@ def test_same_numbers_with_one_or_two_workers(tmp_path):
     assert float(rows[1]["mean_volume_mm3"]) < float(rows[0]["mean_volume_mm3"])
 
 
+def _case_arrays(path):
+    """Every dataset of results.h5's cases, checked for the layout: one row per replicate."""
+    arrays = {}
+    with h5py.File(path) as f:
+        for label, g in f["cases"].items():
+            reps = int(g.attrs["summary_replicates"])
+            for name in ("volume", "defect_radius", "neck_radius", "inflated", "skipped", "steps",
+                         "seed_spawn_key"):
+                assert g[name].shape[0] == reps and g[name].attrs["units"]
+            offsets = g["history_offsets"][()]
+            assert offsets.shape == (reps + 1,) and offsets[0] == 0 and offsets[-1] == len(g["history"])
+            assert np.all(np.diff(offsets) >= 1)
+            arrays.update({(label, name): ds[()] for name, ds in g.items()})
+    return arrays
+
+
 def test_resume_recomputes_only_what_is_missing(tmp_path):
     cfg = _write(tmp_path, SMALL)
     out = tmp_path / "r"
     run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     before = _summary(out)
+    written = _case_arrays(out / "results.h5")               # every replicate from memory
     parts = sorted((out / "parts").glob("*.npz"))
     kept = {p: p.stat().st_mtime_ns for p in parts[::2]}
     for p in parts[1::2]:
@@ -57,6 +74,9 @@ def test_resume_recomputes_only_what_is_missing(tmp_path):
     assert "defects overlap (2 R0 = 4 l)" in proc.stderr     # the paper's R0 = 1 mm, l = 500 um
     assert all(p.stat().st_mtime_ns == m for p, m in kept.items())
     assert _summary(out) == before
+    resumed = _case_arrays(out / "results.h5")               # half from memory, half from parts
+    assert resumed.keys() == written.keys()
+    assert all(np.array_equal(resumed[k], written[k]) for k in written)
 
 
 def test_a_folder_with_another_config_is_refused(tmp_path):
