@@ -162,7 +162,8 @@ def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, coef, k_hi, p, dp, gro
     vector_exp(p, p, scratch)
     for i in range(n):
         vi = max(v[i], 1e-300)
-        q = p[i] * p_scale[i]
+        # + (v - v): NaN where a volume is not finite (vector_log does not propagate it)
+        q = p[i] * p_scale[i] + (v[i] - v[i])
         if peels:
             q /= grown[i]
         p[i] = q

@@ -57,6 +57,9 @@ def test_compiled_site_pressures_are_the_master_curve_scaled(curve):
     np.testing.assert_allclose(dp, dP * curve.v_at_max / radii**3 / (radii * curve.p_max), rtol=1e-12,
                                atol=1e-300)
     assert p[0] == 0.0 and dp[0] == 0.0 and np.all(grown == 1.0)
+    v[3:5] = np.nan, np.inf                                  # a diverged Newton iterate
+    p, dp, _ = model.pressure(v, np.ones(n))
+    assert np.all(np.isnan(p[3:5])) and np.all(np.isfinite(p[5:]))
 
 
 @pytest.mark.parametrize("model_name", ["paper", "cai-suo"])
