@@ -455,23 +455,30 @@ def bench_scaling(lines):
     lines += ["", f"Fitted exponent against replicates (1 worker): time ~ replicates^{k1:.2f}.", ""]
 
 
-def bench_pipelines(lines):
+def bench_pipelines(lines, cold_runs=2):
+    """Each shipped sweep through the CLI: ``cold_runs`` runs into fresh folders (the
+    machine's load moves one run by up to 1.5x: the fastest and slowest are given), then
+    a warm re-run of the last folder (every replicate stored: outputs only)."""
     import shutil
     import subprocess
     import tempfile
     blister = str(Path(sys.executable).with_name("blister"))
-    lines += ["## Whole pipelines (2 workers)", "", "| config | cold [s] | warm [s] |", "|---|---:|---:|"]
+    lines += ["## Whole pipelines (2 workers)", "",
+              f"Cold: {cold_runs} runs into fresh folders, fastest / slowest. Warm: the same command "
+              "again on the last folder.", "",
+              "| config | cold [s] | warm [s] |", "|---|---:|---:|"]
     for cfg in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
         with tempfile.TemporaryDirectory() as d:
-            out = Path(d) / "run"
-            times = []
-            for _ in range(2):
+            cold = []
+            for i in range(cold_runs + 1):
+                out = Path(d) / f"run{min(i, cold_runs - 1)}"
                 t = time.perf_counter()
                 subprocess.run([blister, "ensemble", str(ROOT / cfg), "--out", str(out), "--n-jobs", "2",
                                 "-q"], check=True, cwd=ROOT)
-                times.append(time.perf_counter() - t)
-            shutil.rmtree(out, ignore_errors=True)
-        lines.append(f"| {cfg} | {times[0]:.1f} | {times[1]:.2f} |")
+                cold.append(time.perf_counter() - t)
+            warm = cold.pop()
+            shutil.rmtree(d, ignore_errors=True)
+        lines.append(f"| {cfg} | {min(cold):.1f} / {max(cold):.1f} | {warm:.2f} |")
     lines.append("")
 
 
