@@ -44,6 +44,7 @@ _SQRT_HALF_BITS = np.int64(0x3fe6a09e00000000)       # mantissas reduced to [sqr
 _ROUND = 6755399441055744.0                          # 1.5 2^52
 _ROUND_BITS = np.int64(0x4338000000000000)
 EXP_FLOOR = -708.0                                   # exp(x) = 0 below: 2^k stays a normal number
+EXP_CEILING = 709.0                                  # exp(x) = inf above (a true overflow only past 709.78)
 
 
 # error_model="numpy": no zero-division check, which would keep the divisions scalar
@@ -70,12 +71,13 @@ def vector_log(x, out, scratch):
 
 @njit(cache=True, error_model="numpy")
 def vector_exp(x, out, scratch):
-    """out = exp(x) for x < 709, 0 below EXP_FLOOR (``out`` may be ``x``)."""
+    """out = exp(x) for x <= EXP_CEILING, 0 below EXP_FLOOR and inf above the ceiling
+    (``out`` may be ``x``)."""
     ob, kb = out.view(np.int64), scratch.view(np.int64)
     P1, P2, P3, P4, P5 = EXP_C
     for i in range(x.size):                              # x = k ln2 + r, |r| <= ln2 / 2
         xv = x[i]
-        xi = max(xv, EXP_FLOOR)
+        xi = min(max(xv, EXP_FLOOR), EXP_CEILING)
         tk = xi * INV_LN2 + _ROUND                       # rounds k to the nearest integer
         kf = tk - _ROUND
         hi = xi - kf * LN2_HI
@@ -85,8 +87,9 @@ def vector_exp(x, out, scratch):
         c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))))
         y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi)
         keep = xv >= EXP_FLOOR
-        out[i] = y if keep else 0.0
-        scratch[i] = tk if keep else _ROUND              # k = 0 for the zeros
+        big = xv > EXP_CEILING
+        out[i] = (np.inf if big else y) if keep else 0.0
+        scratch[i] = tk if keep and not big else _ROUND  # k = 0 for the zeros and infs
     for i in range(x.size):
         ob[i] += (kb[i] - _ROUND_BITS) << 52             # times 2^k
 

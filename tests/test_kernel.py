@@ -29,8 +29,8 @@ def test_vector_log_and_exp_are_within_an_ulp_of_libm():
     ref = np.log(x)
     assert np.max(np.abs(out - ref) / np.spacing(np.maximum(np.abs(ref), 1e-300))) <= 1.0
     assert out[-5] == 0.0                                    # log 1
-    y = np.concatenate([rng.uniform(kernel.EXP_FLOOR, 709.0, 20000), rng.uniform(-1.0, 1.0, 20000),
-                        [0.0, -0.0, 1e-20, kernel.EXP_FLOOR]])
+    y = np.concatenate([rng.uniform(kernel.EXP_FLOOR, kernel.EXP_CEILING, 20000),
+                        rng.uniform(-1.0, 1.0, 20000), [0.0, -0.0, 1e-20, kernel.EXP_FLOOR]])
     out = y.copy()
     kernel.vector_exp(out, out, np.empty_like(y))
     ref = np.exp(y)
@@ -39,6 +39,9 @@ def test_vector_log_and_exp_are_within_an_ulp_of_libm():
     below = np.array([kernel.EXP_FLOOR - 1e-9, -745.0, -2000.0])
     kernel.vector_exp(below, below, np.empty(3))
     assert np.all(below == 0.0)                              # no power of two from a zero
+    above = np.array([kernel.EXP_CEILING + 1e-9, 800.0, 1e300])
+    kernel.vector_exp(above, above, np.empty(3))
+    assert np.all(above == np.inf)                           # not a wrapped exponent
 
 
 def test_compiled_site_pressures_are_the_master_curve_scaled(curve):
