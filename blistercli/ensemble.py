@@ -309,7 +309,7 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     setups = case_setups(cfg, curve)
     stale = []
     todo = [(c, r) for c, s in enumerate(setups) for r in range(cfg["replicates"])
-            if store.load_part(store.part_path(folder, s, r), cfg_hash, stale) is None]
+            if not store.part_is_current(store.part_path(folder, s, r), cfg_hash, stale)]
     if stale:
         log.warning("%d stored replicate(s) were made by another version or config, or are "
                     "unreadable; they are recomputed (e.g. %s)", len(stale), stale[0])
@@ -354,9 +354,23 @@ def _run_locked(cfg, folder, n_jobs=None, force=False, progress=False, curve=Non
     if not todo and io.stamp_matches(folder / "results.h5", cfg, "ensemble") \
             and (folder / "summary.csv").exists():
         log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
-        return [summarise(cfg, s, [store.load_part(store.part_path(folder, s, r), cfg_hash)
-                                   for r in range(cfg["replicates"])]) for s in setups]
+        return stored_rows(folder / "results.h5", [s.label for s in setups])
     return write_outputs(cfg, folder, setups, cfg_hash, fresh)
+
+
+def stored_rows(path, labels):
+    """The summary rows of cases ``labels`` as :func:`write_outputs` stored them in results.h5."""
+    import h5py
+    rows = []
+    with h5py.File(path, "r") as f:
+        for g in (f["cases"][label] for label in labels):
+            row = {}
+            for key in SUMMARY_COLUMNS:
+                value = g.attrs[f"summary_{key}"]
+                value = value.item() if isinstance(value, np.generic) else value
+                row[key] = None if isinstance(value, float) and np.isnan(value) else value
+            rows.append(row)
+    return rows
 
 
 def summarise(cfg, setup, parts):

@@ -79,6 +79,20 @@ def test_resume_recomputes_only_what_is_missing(tmp_path):
     assert all(np.array_equal(resumed[k], written[k]) for k in written)
 
 
+def test_a_finished_run_is_left_as_it_is_and_reported_from_its_outputs(tmp_path):
+    """Run again with nothing missing: no replicate runs, results.h5 is not rewritten, and the
+    densities logged (read back from results.h5) are those of summary.csv."""
+    cfg = _write(tmp_path, SMALL)
+    out = tmp_path / "r"
+    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    stamp = (out / "results.h5").stat().st_mtime_ns
+    proc = run("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    assert "0 of 6 replicates to run" in proc.stderr and "is up to date" in proc.stderr
+    assert (out / "results.h5").stat().st_mtime_ns == stamp
+    for row in _summary(out):
+        assert f"{row['case']}: n = {float(row['density_mean_per_mm2']):.4g} +-" in proc.stderr
+
+
 def test_a_folder_with_another_config_is_refused(tmp_path):
     out = tmp_path / "o"
     run("ensemble", _write(tmp_path, SMALL), "--out", out, "-q", cwd=tmp_path, check=True)
