@@ -440,7 +440,8 @@ def write_outputs(cfg, folder, setups, cfg_hash, fresh=None):
             rows.append(row)
             # one array per quantity, row r = replicate r: a few datasets per case, not five
             # per replicate (writing 2 400 small datasets was a third of a rho-T run)
-            stack = lambda key: np.stack([np.asarray(p[key]) for p in parts])
+            def stack(key):
+                return np.stack([np.asarray(p[key]) for p in parts])
             radii = stack("radii")
             io.add_dataset(g, "volume", stack("v") * s.V_c_m3, "m^3", "final blister volumes")
             io.add_dataset(g, "defect_radius", radii * R0, "m", "defect radii")

@@ -26,43 +26,35 @@ def save_part(path, result, cfg_hash):
 STAMP_KEYS = ("config_hash", "package_version")
 
 
-def part_is_current(path, cfg_hash, stale=None):
-    """True if ``path`` holds a replicate this config and version made: :func:`load_part`'s
-    test, reading only the stamps (0.29 against 1.1 ms for a whole rho-T part)."""
-    from . import __version__
-    if not path.exists():
-        return False
-    try:
-        with np.load(path) as z:
-            if str(z["config_hash"]) == cfg_hash and str(z["package_version"]) == __version__:
-                return True
-    except (OSError, ValueError, KeyError, EOFError):
-        pass
-    if stale is not None:
-        stale.append(path.name)
-    return False
+def _read_part(path, cfg_hash, stale, read):
+    """read(z) of the part at ``path`` if this config and version made it, else None.
 
-
-def load_part(path, cfg_hash, stale=None):
-    """A finished replicate, or None if missing, unreadable or made otherwise.
-
-    A part from another config or package version is never reused; it is
-    counted in ``stale`` (a list) so the run can say so.
+    A part from another config or package version is never reused; it is counted in
+    ``stale`` (a list), as an unreadable one is, so the run can say so.
     """
     from . import __version__
     if not path.exists():
         return None
     try:
-        with np.load(path) as z:
-            if str(z["config_hash"]) != cfg_hash or str(z["package_version"]) != __version__:
-                if stale is not None:
-                    stale.append(path.name)
-                return None
-            return {k: z[k] for k in z.files if k not in STAMP_KEYS}
+        with np.load(path) as z:                 # lazy: only what ``read`` asks for is read
+            if str(z["config_hash"]) == cfg_hash and str(z["package_version"]) == __version__:
+                return read(z)
     except (OSError, ValueError, KeyError, EOFError):
-        if stale is not None:
-            stale.append(path.name)
-        return None          # unreadable part: recompute it
+        pass                                     # unreadable part: recompute it
+    if stale is not None:
+        stale.append(path.name)
+    return None
+
+
+def part_is_current(path, cfg_hash, stale=None):
+    """True if ``path`` holds a replicate this config and version made, reading only its
+    stamps (0.29 against 1.1 ms for a whole rho-T part)."""
+    return _read_part(path, cfg_hash, stale, lambda z: True) is not None
+
+
+def load_part(path, cfg_hash, stale=None):
+    """A finished replicate, or None if missing, unreadable or made otherwise."""
+    return _read_part(path, cfg_hash, stale, lambda z: {k: z[k] for k in z.files if k not in STAMP_KEYS})
 
 
 def prepare_folder(folder, cfg, force=False):
