@@ -1,25 +1,25 @@
 """Compiled inner loops of the lattice (numba): the master-curve lookup, site
-pressures, the right-hand side of eqs. 7-9, a numeric LU refactorisation and
-its triangular solves, chord Newton, the TR-BDF2 / backward-Euler time loop and a
-variable-order BDF time loop.
+pressures, the right-hand side of eqs. 7-9, a numeric L Delta L^T factorisation of
+the symmetrised Jacobian and its triangular solves, chord Newton, the TR-BDF2 /
+backward-Euler time loop and a variable-order BDF time loop.
 
 Why compiled: a 20 x 20 replicate takes about 10^3 Newton iterations on 400
 unknowns. In numpy each iteration was some twenty array calls whose overhead
 (~250 us an iteration) was most of the run time; here an iteration costs one
-right-hand side and one pair of triangular solves (~30 us). SuperLU is still
-used, once per lattice, for the ordering and the patterns of L and U
-(lattice.symbolic_analysis); the numbers are refactorised here, by
-supernodes, faster than SuperLU's own numeric factorisation at every size
-measured (0.18 vs 0.89 ms at N = 20, 8.7 vs 26 ms at N = 80, 85 vs 150 ms at
-N = 160).
+right-hand side and one pair of triangular solves (~25 us). SuperLU is still
+used, once per lattice, for the ordering and the pattern of L
+(lattice.symbolic_analysis); the numbers are factorised here, by supernodes,
+faster than SuperLU's own numeric LU at every size measured (0.10 vs 0.95 ms
+at N = 20, 4.2 vs 17 ms at N = 80, 30 vs 123 ms at N = 160).
 
 Arguments come grouped as tuples (see lattice.py, which builds them):
 ``site`` = (v_c / r^3, 1 / (r p_c) per site, v_d, s0, h, coef, k_hi),
 ``net`` = K as CSC (indptr, indices, data) and as padded rows (columns,
 weights), ``feed`` = (alpha, k, vc_over_vs, J_s, elastic,
-osmotic, chi0, chi1, P_c), ``lu`` = (K's column and diagonal positions, the
-permuted pattern of A, L, U, the ordering, work arrays, the supernodes of L
-(:func:`refactor`), memory) with memory =
+osmotic, chi0, chi1, P_c), ``lu`` = (K's rows and columns, its entries in the
+lower triangle and their places in L, K's largest column sum, L's pattern and
+values, the pivots, the row scaling, the ordering, w = A^-1 1, a work vector,
+the supernodes of L (:func:`ldl_refactor`), memory) with memory =
 [factorised c (0: none), Newton's last eta, 1 if w = A^-1 1 is solved for]. Every function is a plain
 function of its arguments (no global state) and writes into arrays it is
 given; ``cache=True`` keeps the compiled code on disk, so only the first run
@@ -246,107 +246,75 @@ def rhs(v, neck, site, net, feed, f, p, dp, dq, grown):
     return k * dpg * vc_over_vs
 
 
-@njit(cache=True)
-def refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, x, supernodes):
-    """Numeric LU of the permuted matrix on a known pattern (left-looking by
-    supernodes, no pivoting).
+@njit(cache=True, error_model="numpy")
+def ldl_refactor(Lp, Lx, pivots, start, Rp, Wpos, Woff, acc_work):
+    """Numeric L Delta L^T of the permuted symmetric matrix held in ``Lx`` (its lower
+    triangle on L's pattern, lattice.symbolic_analysis), in place: right-looking by
+    supernodes, no pivoting.
 
-    Column j of Pr A Pc has rows ``Ai[Ap[j]:Ap[j+1]]`` with values
-    ``data[Asrc[...]]``; the patterns of L and U are SuperLU's for this
-    pattern and ordering (lattice.symbolic_analysis), and symmetric.
-    ``supernodes`` = (start, of, Rp, Ri, Sp, Si, Uoff, Toff, acc, Ut): runs of columns of L
-    with one pattern below their diagonal block, rows R_S (``Ri[Rp[S]:Rp[S+1]]``)
-    and the supernodes that update each column j (``Si[Sp[j]:Sp[j+1]]``).
-    A supernode updates a column as a block: its triangle, then
-    x[R_S] -= L[R_S, S] x[S] as contiguous column axpys into ``acc`` and one
-    scatter per row, so most of the work is in loops that vectorise (a third
-    less time than a scalar scatter per multiply-add at N = 20).
-    ``x`` is a zeroed work vector and is left zeroed. Returns False on a zero
-    or non-finite pivot.
+    Per supernode S (columns start[S]:start[S+1], rows R_S = ``Ri[Rp[S]:Rp[S+1]]``
+    below its diagonal block): a dense right-looking L Delta L^T of its columns, each a
+    contiguous column of Lx; then its update L[R_S, S] Delta_S L[R_S, S]^T of the
+    columns R_S, column by column as contiguous axpys into ``acc_work`` and one
+    scattered subtraction per entry, at the positions ``Wpos[Woff[S]:Woff[S+1]]``
+    (column R_S[c], rows R_S[c:], c = 0, 1, ...) found once per lattice. Only the
+    lower triangle is computed, and no work vector is gathered per column: 2.3x
+    faster than the left-looking LU it replaced (104 against 240 us at N = 20).
+    L's unit diagonal is written to Lx, Delta to ``pivots``. Returns False on a
+    zero or non-finite pivot.
     """
-    start, of, Rp, Ri, Sp, Si, Uoff, Toff, acc_work, Ut = supernodes
-    n = Lp.size - 1
-    for j in range(n):
-        T = of[j]
-        t0, t1 = start[T], start[T + 1]
-        for t in range(Ap[j], Ap[j + 1]):
-            x[Ai[t]] += data[Asrc[t]]
-        for q in range(Sp[j], Sp[j + 1]):
-            S = Si[q]
-            s0, s1 = start[S], start[S + 1]
-            for k in range(s0, s1 - 1):                      # the block's own triangle
-                xk = x[k]
-                xs = x[k + 1:s1]                             # views and no branch: loops vectorise
-                ls = Lx[Lp[k] + 1:Lp[k] + s1 - k]
-                for i in range(xs.size):
-                    xs[i] -= ls[i] * xk
-            r0 = Rp[S]
-            nr = Rp[S + 1] - r0
-            if s1 - s0 == 1:                                 # a single column: scatter directly
-                xk = x[s0]
-                if xk != 0.0:
-                    base = Lp[s0] + 1
-                    for r in range(nr):
-                        x[Ri[r0 + r]] -= Lx[base + r] * xk
-                continue
-            acc = acc_work[:nr]
+    for S in range(start.size - 1):
+        s0, s1 = start[S], start[S + 1]
+        nr = Rp[S + 1] - Rp[S]
+        for k in range(s0, s1):
+            ck = Lp[k]
+            dk = Lx[ck]
+            if dk == 0.0 or not np.isfinite(dk):
+                return False
+            pivots[k] = dk
+            inv = 1.0 / dk
+            for j in range(k + 1, s1):                       # the supernode's later columns:
+                f = Lx[ck + j - k] * inv                     # column j's rows are column k's
+                cj = Lp[j]                                   # from row j on
+                dst = Lx[cj:Lp[j + 1]]
+                src = Lx[ck + j - k:ck + j - k + dst.size]
+                for i in range(dst.size):
+                    dst[i] -= f * src[i]
+            Lx[ck] = 1.0
+            col = Lx[ck + 1:Lp[k + 1]]
+            for i in range(col.size):
+                col[i] *= inv
+        at = Woff[S]
+        for c in range(nr):                                  # column R_S[c], rows R_S[c:]
+            m = nr - c
+            acc = acc_work[:m]
             acc[:] = 0.0
-            for k in range(s0, s1):                          # L[R_S, k] is contiguous in Lx
-                xk = x[k]
-                ls = Lx[Lp[k] + s1 - k:Lp[k + 1]]
-                for r in range(nr):
-                    acc[r] += ls[r] * xk
-            for r in range(nr):
-                x[Ri[r0 + r]] -= acc[r]
-        for k in range(t0, j):                               # own supernode, columns before j
-            xk = x[k]
-            base = Lp[k] + 1
-            m = t1 - k - 1
-            xs = x[k + 1:t1]
-            ls = Lx[base:base + m]
-            for i in range(m):
-                xs[i] -= ls[i] * xk
-            for q in range(base + m, Lp[k + 1]):
-                x[Li[q]] -= Lx[q] * xk
-        last = Up[j + 1] - 1
-        for t in range(Up[j], last):                         # U(:, j): rows k < j
-            k = Ui[t]
-            Ux[t] = x[k]
-            x[k] = 0.0
-        d = x[j]
-        x[j] = 0.0
-        Ux[last] = d
-        if d == 0.0 or not np.isfinite(d):
-            for q in range(Lp[j] + 1, Lp[j + 1]):
-                x[Li[q]] = 0.0
-            return False
-        Lx[Lp[j]] = 1.0
-        for q in range(Lp[j] + 1, Lp[j + 1]):
-            Lx[q] = x[Li[q]] / d
-            x[Li[q]] = 0.0
+            for k in range(s0, s1):
+                off = Lp[k] + s1 - k + c                     # L[R_S[c], k], then the rows below
+                uk = Lx[off] * pivots[k]
+                ls = Lx[off:off + m]
+                for r in range(m):
+                    acc[r] += ls[r] * uk
+            for r in range(m):
+                Lx[Wpos[at + r]] -= acc[r]
+            at += m
     return True
 
 
-@njit(cache=True)
-def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
-    """out = A^-1 b for Pr A Pc = L U (SuperLU's factors, CSC with sorted rows:
-    each column of L starts with its unit diagonal, each column of U ends with
-    its diagonal), by the supernodes of :func:`refactor`: per supernode S a
-    dense triangle, and L[R_S, S] (forward, as contiguous axpys) or U[S, R_S]
-    (backward, as dots over its row-major copy ``Ut``, filled by :func:`factor`),
-    with one scatter or gather per row of R_S. ``b`` is read
-    before ``out`` is written, so they may be one array."""
-    start, of, Rp, Ri, Sp, Si, Uoff, Toff, acc_work, Ut = supernodes
+@njit(cache=True, error_model="numpy")
+def ldl_solve(Lp, Lx, pivots, perm, scale, start, Rp, Ri, b, out, work, acc_work):
+    """out = x with (L Delta L^T) P x = P (scale b) for the factors of :func:`ldl_refactor`
+    (P = ``perm`` as SuperLU's perm_c), by supernodes: forward, L[R_S, S] as contiguous
+    axpys with one scatter per row of R_S; backward, L^T as dots over the same
+    contiguous columns with R_S gathered once. ``b`` is read before ``out`` is
+    written, so they may be one array."""
     n = b.size
     nsn = start.size - 1
     for i in range(n):
-        work[perm_r[i]] = b[i]
-    # L z = Pr b: per supernode the same block update as in refactor(), written out
-    # again on purpose: as one shared function (even with inline="always") both
-    # ran ~1.8x slower, numba's code for it no longer vectorising the axpys
-    for S in range(nsn):
+        work[perm[i]] = b[i] * scale[i]
+    for S in range(nsn):                                     # L z = P (scale b)
         s0, s1 = start[S], start[S + 1]
-        for k in range(s0, s1 - 1):
+        for k in range(s0, s1 - 1):                          # the block's own triangle
             zk = work[k]
             zs = work[k + 1:s1]
             ls = Lx[Lp[k] + 1:Lp[k] + s1 - k]
@@ -363,38 +331,24 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
             continue
         acc = acc_work[:nr]
         acc[:] = 0.0
-        for k in range(s0, s1):
+        for k in range(s0, s1):                              # L[R_S, k] is contiguous in Lx
             zk = work[k]
             ls = Lx[Lp[k] + s1 - k:Lp[k + 1]]
             for r in range(nr):
                 acc[r] += ls[r] * zk
         for r in range(nr):
             work[Ri[r0 + r]] -= acc[r]
-    for S in range(nsn - 1, -1, -1):                         # U w = z
+    for i in range(n):
+        work[i] /= pivots[i]
+    for S in range(nsn - 1, -1, -1):                         # L^T w = Delta^-1 z
         s0, s1 = start[S], start[S + 1]
         r0 = Rp[S]
         nr = Rp[S + 1] - r0
-        t0 = Toff[S]
-        if s1 - s0 == 1:                                     # a single row: one gathered dot
-            a0 = 0.0
-            a1 = 0.0
-            r = 0
-            while r + 1 < nr:
-                a0 += Ut[t0 + r] * work[Ri[r0 + r]]
-                a1 += Ut[t0 + r + 1] * work[Ri[r0 + r + 1]]
-                r += 2
-            if r < nr:
-                a0 += Ut[t0 + r] * work[Ri[r0 + r]]
-            work[s0] = (work[s0] - (a0 + a1)) / Ux[Up[s0 + 1] - 1]
-            continue
-        # w[S] -= U[S, R_S] w[R_S]: w[R_S] gathered once, then a dot per row of the
-        # row-major copy in Ut, in four partial sums (11 % less time per solve at
-        # N = 20 than axpys over the supernode's few columns, one per row of R_S)
         g = acc_work[:nr]
         for r in range(nr):
             g[r] = work[Ri[r0 + r]]
-        for i in range(s1 - s0):
-            row = Ut[t0 + i * nr:t0 + (i + 1) * nr]
+        for j in range(s1 - 1, s0 - 1, -1):
+            row = Lx[Lp[j] + s1 - j:Lp[j + 1]]              # L[R_S, j] . w[R_S], in four sums
             a0 = 0.0
             a1 = 0.0
             a2 = 0.0
@@ -409,40 +363,51 @@ def lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm_r, perm_c, b, out, work, supernodes):
             while r < nr:
                 a0 += row[r] * g[r]
                 r += 1
-            work[s0 + i] -= (a0 + a1) + (a2 + a3)
-        for j in range(s1 - 1, s0 - 1, -1):                  # the block's own triangle
-            last = Up[j + 1] - 1
-            wj = work[j] / Ux[last]
-            work[j] = wj
-            m = j - s0
-            wt = work[s0:j]
-            us = Ux[last - m:last]
-            for i in range(m):
-                wt[i] -= us[i] * wj
+            tri = Lx[Lp[j] + 1:Lp[j] + s1 - j]              # the block's own triangle
+            ws = work[j + 1:s1]
+            b0 = 0.0
+            for i in range(tri.size):
+                b0 += tri[i] * ws[i]
+            work[j] -= (a0 + a1) + (a2 + a3) + b0
     for i in range(n):
-        out[i] = work[perm_c[i]]
+        out[i] = work[perm[i]]
+
+
+# A slope below this, over c times K's largest diagonal, is taken as that in the
+# factorised matrix (its sign kept): the row scaling by diag(p') must not vanish, and
+# the iteration matrix then differs from I - c J by at most this
+SLOPE_FLOOR = 1e-12
 
 
 @njit(cache=True)
 def factor(c, dp, dq, net, lu):
-    """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular."""
+    """Factorise I - c (K diag(dp) + diag(dq)) into ``lu`` (see :func:`solve`); False if singular.
+
+    K is symmetric (lattice.symbolic_analysis checks it), so with D = diag(dp)
+    D (I - c K D - c diag(dq)) = D - c D K D - c D diag(dq)
+    is symmetric too: it is factorised as L Delta L^T (:func:`ldl_refactor`), and a
+    solve scales its right-hand side by D. Without pivoting the pivots are the
+    LU's of I - c J times the slopes, so the stability is the LU's; a slope of
+    exactly zero (an empty lattice) would zero a row, hence SLOPE_FLOOR.
+    """
     Kx = net[2]
-    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
-    for t in range(Kx.size):
-        data[t] = -c * Kx[t] * dp[Kcol[t]]
+    Krow, Kcol, Klow, Kpos, kmax, Lp, Li, Lx, pivots, scale, perm, w, work, sn, memory = lu
+    floor = SLOPE_FLOOR / (c * kmax)
+    for i in range(dp.size):
+        a = dp[i]
+        if abs(a) < floor:
+            a = floor if a >= 0.0 else -floor
+        scale[i] = a
+    Lx[:] = 0.0
+    for q in range(Klow.size):                               # D - c D K D - c D diag(dq), lower
+        t = Klow[q]
+        Lx[Kpos[q]] -= c * Kx[t] * scale[Krow[t]] * scale[Kcol[t]]
     for i in range(dq.size):
-        data[Kdiag[i]] += 1.0 - c * dq[i]
-    if not refactor(Ap, Ai, Asrc, data, Lp, Li, Lx, Up, Ui, Ux, xwork, sn):
+        Lx[Lp[perm[i]]] += scale[i] * (1.0 - c * dq[i])
+    start, Rp, Ri, Wpos, Woff, acc = sn
+    if not ldl_refactor(Lp, Lx, pivots, start, Rp, Wpos, Woff, acc):
         memory[0] = 0.0
         return False
-    start, Rp, Uoff, Toff, Ut = sn[0], sn[2], sn[6], sn[7], sn[9]
-    for S in range(start.size - 1):                          # U[S, R_S] row-major, for the solves
-        size = start[S + 1] - start[S]
-        nr = Rp[S + 1] - Rp[S]
-        for r in range(nr):
-            at = Uoff[Rp[S] + r]
-            for i in range(size):
-                Ut[Toff[S] + i * nr + r] = Ux[at + i]
     memory[0] = c
     memory[2] = 0.0                                          # w = A^-1 1 not yet solved for
     return True
@@ -451,13 +416,14 @@ def factor(c, dp, dq, net, lu):
 @njit(cache=True)
 def solve(lu, s, r, out):
     """out = (I - c J)^-1 r with J's rank-one gel coupling s 1 1^T (Sherman-Morrison)."""
-    Kcol, Kdiag, Ap, Ai, Asrc, Lp, Li, Lx, Up, Ui, Ux, perm, w, work, xwork, data, sn, memory = lu
-    lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, r, out, work, sn)
+    Krow, Kcol, Klow, Kpos, kmax, Lp, Li, Lx, pivots, scale, perm, w, work, sn, memory = lu
+    start, Rp, Ri, Wpos, Woff, acc = sn
+    ldl_solve(Lp, Lx, pivots, perm, scale, start, Rp, Ri, r, out, work, acc)
     if s != 0.0:
         if memory[2] == 0.0:                                 # once per factorisation, and only
             for i in range(w.size):                          # with a gel coupling (Darcy feed)
                 w[i] = 1.0
-            lu_solve(Lp, Li, Lx, Up, Ui, Ux, perm, perm, w, w, work, sn)   # b may be out
+            ldl_solve(Lp, Lx, pivots, perm, scale, start, Rp, Ri, w, w, work, acc)
             memory[2] = 1.0
         a = -memory[0] * s                                    # u = a w solves A u = -c s 1
         sx = 0.0

@@ -158,12 +158,11 @@ def factor_workspace(K, analysis=None):
     (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
     """
     net, sym = analysis or symbolic_analysis(K)
-    col, diag, Ap, Ai, Asrc, Lp, Li, Up, Ui, perm, supernodes = sym
+    Krow, Kcol, Klow, Kpos, kmax, Lp, Li, perm, supernodes = sym
     n = perm.size
-    lu = (col, diag, Ap, Ai, Asrc, Lp, Li, np.zeros(Li.size), Up, Ui, np.zeros(Ui.size), perm,
-          np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(col.size),
-          # + the block update's accumulator and U[S, R_S] row-major (kernel.lu_solve)
-          supernodes + (np.zeros(n), np.zeros(supernodes[7][-1])),
+    lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, np.zeros(Li.size), np.zeros(n), np.zeros(n), perm,
+          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve), the solves' work vector
+          supernodes + (np.zeros(n),),   # + the block updates' accumulator
           np.array([0.0, 1.0, 0.0]))     # [factorised c (0: none), Newton's last eta, w solved]
     return net, lu
 
@@ -177,17 +176,19 @@ def lattice_operator(n_side, diagonal_weight=1.0):
 
 
 def symbolic_analysis(K):
-    """K as kernel arrays and the ordering and LU patterns of its Jacobians (read-only).
+    """K as kernel arrays, and the ordering and the pattern of L for its Jacobians (read-only).
 
     The pattern never changes, so SuperLU runs once, on a diagonally dominant
-    matrix of that pattern, for the ordering (MMD on A + A^T) and the
-    patterns of L and U; every factorisation after that is a compiled numeric
-    refactorisation on those patterns (kernel.refactor), with the diagonal
-    pivots that SuperLU's ``diag_pivot_thresh=0`` takes.
+    matrix of that pattern, for the ordering (MMD on A + A^T) and the pattern
+    of L; every factorisation after that is a compiled numeric L Delta L^T of
+    the symmetrised Jacobian on that pattern (kernel.factor), with the diagonal
+    pivots that SuperLU's ``diag_pivot_thresh=0`` takes. K must be symmetric.
     """
     K = K.tocsc()
     K.sort_indices()
     n = K.shape[0]
+    if K.nnz and abs(K - K.T).max() > 0.0:
+        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
     col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
     diag = np.nonzero(K.indices == col)[0]                        # positions of K_ii
     assert diag.size == n, "K must store its diagonal"
@@ -214,27 +215,42 @@ def symbolic_analysis(K):
     if not (np.array_equal(perm, perm2) and np.array_equal(L.indptr, L2.indptr)
             and np.array_equal(L.indices, L2.indices) and np.array_equal(U.indices, U2.indices)):
         raise RuntimeError("the LU pattern of the lattice Jacobian is not structural")
-    # the compiled solves rely on this layout: the diagonal first in L's columns, last in U's
+    # the compiled kernels rely on this layout: the diagonal first in each column of L
     assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
-    assert np.array_equal(U.indices[U.indptr[1:] - 1], np.arange(n))
     pattern = lambda F: sp.csc_matrix((np.ones(F.indices.size), F.indices, F.indptr), shape=(n, n))
-    if (abs(pattern(L) - pattern(U).T) > 0).nnz:                   # refactor's supernodes rely on it
+    if (abs(pattern(L) - pattern(U).T) > 0).nnz:                   # L Delta L^T relies on it
         raise RuntimeError("the LU patterns are not symmetric")
     i64 = np.int64                       # one index type: one compiled specialisation
     perm = perm.astype(i64)
-    # where each stored entry of K lands in Pr A Pc: row perm[row], column perm[col]
+    Lp, Li = L.indptr.astype(i64), L.indices.astype(i64)
+    positions = _positions_in(Lp, Li)
+    # the entries of K that land in the lower triangle of P A P^T, and where in L
     rows, cols = perm[K.indices], perm[col]
-    order = np.lexsort((rows, cols))
+    lower = np.nonzero(rows >= cols)[0]
     net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
            *_padded_rows(K))
-    sym = (col.astype(i64), diag.astype(i64),
-           np.searchsorted(cols[order], np.arange(n + 1)).astype(i64), rows[order].astype(i64),
-           order.astype(i64), L.indptr.astype(i64), L.indices.astype(i64),
-           U.indptr.astype(i64), U.indices.astype(i64), perm,
-           supernode_analysis(L.indptr, L.indices, U.indptr, U.indices))
-    for a in net + sym[:-1] + sym[-1]:
+    # the largest column sum of |K|: kernel.factor's floor on the slopes is relative to it
+    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
+    sym = (K.indices.astype(i64), col.astype(i64), lower.astype(i64),
+           positions(rows[lower], cols[lower]), kmax, Lp, Li, perm,
+           supernode_analysis(Lp, Li, positions))
+    for a in net + sym[:4] + sym[5:-1] + sym[-1]:
         a.flags.writeable = False        # shared between replicates
     return net, sym
+
+
+def _positions_in(Lp, Li):
+    """positions(rows, cols): where entries (rows, cols) of L sit in its values (all must exist)."""
+    n = Lp.size - 1
+    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(Lp)) * n + Li   # ascending: CSC, sorted
+
+    def positions(rows, cols):
+        wanted = np.asarray(cols, np.int64) * n + rows
+        at = np.searchsorted(keys, wanted)
+        if wanted.size and not np.array_equal(keys[np.minimum(at, keys.size - 1)], wanted):
+            raise RuntimeError("an entry is missing from the pattern of L")
+        return at.astype(np.int64)
+    return positions
 
 
 def _padded_rows(K):
@@ -254,20 +270,18 @@ def _padded_rows(K):
     return cols, weights
 
 
-def supernode_analysis(Lp, Li, Up, Ui):
-    """Supernodes of L for kernel.refactor and kernel.lu_solve: (start, of, Rp, Ri, Sp, Si, Uoff, Toff).
+def supernode_analysis(Lp, Li, positions=None):
+    """Supernodes of L for kernel.ldl_refactor and kernel.ldl_solve: (start, Rp, Ri, Wpos, Woff).
 
     A supernode is a run of columns whose patterns below the run's diagonal
     block are one row set R_S (fundamental supernodes: column j joins j - 1
-    when j - 1's pattern is {j} plus j's). ``start`` bounds the runs, ``of``
-    maps a column to its run, ``Ri[Rp[S]:Rp[S+1]]`` = R_S, and
-    ``Si[Sp[j]:Sp[j+1]]`` lists, ascending, the supernodes before column j's
-    own that update it: with symmetric patterns, U(k, j) != 0 for every column
-    k of such a supernode. ``Uoff[Rp[S] + r]`` is the position in U's values
-    of U[start[S], R_S[r]], the first of the supernode's rows in that column.
-    ``Toff[S]`` is where U[S, R_S], copied row-major for the backward solve,
-    starts (|S| |R_S| values; ``Toff[-1]`` in all).
+    when j - 1's pattern is {j} plus j's). ``start`` bounds the runs and
+    ``Ri[Rp[S]:Rp[S+1]]`` = R_S. Supernode S's update of the later columns
+    lands on the entries (R_S[r], R_S[c]), r >= c, of L; ``Wpos[Woff[S]:Woff[S+1]]``
+    are their positions in L's values, c by c and r ascending (int32: 4.4 M of
+    them at N = 200).
     """
+    positions = positions or _positions_in(Lp, Li)
     n = Lp.size - 1
     count = np.diff(Lp)
     joins = np.zeros(n, bool)            # column j continues the supernode of j - 1
@@ -276,25 +290,20 @@ def supernode_analysis(Lp, Li, Up, Ui):
         if np.array_equal(Li[Lp[j] + 1:Lp[j + 1]], Li[Lp[j + 1]:Lp[j + 2]]):
             joins[j + 1] = True
     start = np.append(np.nonzero(~joins)[0], n)
-    of = np.repeat(np.arange(start.size - 1), np.diff(start))
     last = start[1:] - 1
-    Rp = np.append(0, np.cumsum(count[last] - 1))
+    nr = count[last] - 1
+    Rp = np.append(0, np.cumsum(nr))
     Ri = np.concatenate([Li[Lp[k] + 1:Lp[k + 1]] for k in last]) if n else np.zeros(0, Li.dtype)
-    # sources of column j: supernodes of the rows k of U(:, j) before j's own supernode
-    col_of_u = np.repeat(np.arange(n), np.diff(Up))
-    before = Ui < start[of[col_of_u]]
-    cols, srcs = col_of_u[before], of[Ui[before]]
-    keep = np.ones(cols.size, bool)      # U's rows are sorted: drop repeats within a column
-    keep[1:] = (cols[1:] != cols[:-1]) | (srcs[1:] != srcs[:-1])
-    cols, srcs = cols[keep], srcs[keep]
-    Sp = np.searchsorted(cols, np.arange(n + 1))
-    # where U[s0, c] sits for each c in R_S (rows s0..s1-1 of column c follow it): the solves'
-    # U[S, R_S] blocks, found by (column, row) keys, which U's sorted CSC order keeps ascending
-    keys = col_of_u * n + Ui
-    Uoff = np.searchsorted(keys, Ri * n + np.repeat(start[:-1], np.diff(Rp)))
-    Toff = np.append(0, np.cumsum(np.diff(start) * np.diff(Rp)))
+    # every (c, r >= c) of every R_S, flattened in the kernel's order
+    first = np.repeat(Rp[:-1], nr)                               # R_S's offset, per (S, c)
+    c_at = np.arange(Rp[-1]) - first                             # c, per (S, c)
+    lengths = np.repeat(nr, nr) - c_at                           # rows r = c .. nr - 1
+    at = np.repeat(np.arange(lengths.size), lengths)             # the (S, c) of each entry
+    r_at = c_at[at] + np.arange(at.size) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+    Wpos = positions(Ri[first[at] + r_at], Ri[first[at] + c_at[at]]).astype(np.int32)
+    Woff = np.append(0, np.cumsum(nr * (nr + 1) // 2))
     i64 = np.int64
-    return tuple(np.ascontiguousarray(a, i64) for a in (start, of, Rp, Ri, Sp, srcs, Uoff, Toff))
+    return tuple(np.ascontiguousarray(a, i64) for a in (start, Rp, Ri)) + (Wpos, Woff.astype(i64))
 
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")

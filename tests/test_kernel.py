@@ -112,28 +112,51 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side, w):
 
 
 @pytest.mark.parametrize("n_side", [2, 5, 20])
-def test_supernodes_are_runs_of_one_pattern_and_list_every_updating_column(n_side):
+def test_supernodes_are_runs_of_one_pattern_and_their_updates_land_on_their_entries(n_side):
     """lattice.supernode_analysis against the definitions, column by column."""
     _, sym = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
-    Lp, Li, Up, Ui = sym[5], sym[6], sym[7], sym[8]
-    start, of, Rp, Ri, Sp, Si, Uoff, Toff = sym[-1]
+    Lp, Li = sym[5], sym[6]
+    start, Rp, Ri, Wpos, Woff = sym[-1]
     n = Lp.size - 1
     assert start[0] == 0 and start[-1] == n and np.all(np.diff(start) > 0)
-    np.testing.assert_array_equal(np.diff(Toff), np.diff(start) * np.diff(Rp))
+    row_of = Li                                  # row and column of each stored entry of L
+    col_of = np.repeat(np.arange(n), np.diff(Lp))
     for S in range(start.size - 1):
         s0, s1 = start[S], start[S + 1]
         rows = Li[Lp[s1 - 1] + 1:Lp[s1]]
         np.testing.assert_array_equal(Ri[Rp[S]:Rp[S + 1]], rows)
         for k in range(s0, s1):                  # one pattern below the block's diagonal
             np.testing.assert_array_equal(Li[Lp[k]:Lp[k + 1]], np.r_[np.arange(k, s1), rows])
-        for r, c in enumerate(rows):             # U[s0:s1, c] sits at Uoff, in order
-            at = Uoff[Rp[S] + r]
-            np.testing.assert_array_equal(Ui[at:at + s1 - s0], np.arange(s0, s1))
-            assert Up[c] <= at < Up[c + 1]
-    for j in range(n):                           # the supernodes before j's own that update j
-        rows_u = Ui[Up[j]:Up[j + 1] - 1]
-        expected = np.unique(of[rows_u[rows_u < start[of[j]]]])
-        np.testing.assert_array_equal(Si[Sp[j]:Sp[j + 1]], expected)
+        at = Wpos[Woff[S]:Woff[S + 1]]           # (rows[r], rows[c]) for c, then r >= c
+        c, r = np.nonzero(np.triu(np.ones((rows.size, rows.size), bool)))
+        np.testing.assert_array_equal(row_of[at], rows[r])
+        np.testing.assert_array_equal(col_of[at], rows[c])
+
+
+def test_an_unsymmetric_neighbour_matrix_is_refused():
+    K = sp.csc_matrix(np.array([[-1.0, 1.0], [0.5, -0.5]]))
+    with pytest.raises(ValueError, match="symmetric"):
+        lattice.symbolic_analysis(K)
+
+
+def test_a_zero_slope_is_floored_so_the_symmetrised_matrix_keeps_its_rows():
+    """kernel.factor scales rows by the slopes; exact zeros (an empty lattice) and
+    denormal ones are floored at SLOPE_FLOOR / (c max |K| column sum), a change of at
+    most that in I - c J: the solve stays within it of the exact one."""
+    K = lattice.neighbour_matrix(5)
+    n = K.shape[0]
+    net, lu = lattice.factor_workspace(K)
+    rng = np.random.default_rng(4)
+    dp = rng.uniform(-1.0, 1.0, n)
+    dp[::3] = 0.0
+    dp[1::7] = 1e-310
+    dq = rng.uniform(-1.0, 0.0, n)
+    for c in (1e-6, 0.3, 50.0):
+        assert kernel.factor(c, dp, dq, net, lu)
+        b, out = rng.standard_normal(n), np.empty(n)
+        kernel.solve(lu, 0.0, b, out)
+        A = np.eye(n) - c * (K.toarray() @ np.diag(dp) + np.diag(dq))
+        np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-11)
 
 
 def test_large_lattice_factorisation_matches_a_sparse_direct_solve():
