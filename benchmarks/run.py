@@ -33,6 +33,20 @@ def timed(fn, repeats=3):
     return statistics.median(times), out
 
 
+def timed_interleaved(fns, repeats=3):
+    """{key: (median seconds, last result)} for ``fns`` = {key: fn}, run round-robin
+    (every fn once per round): this machine's speed drifts by up to ~1.6x over seconds,
+    so runs compared with each other are spread over the same stretch of time."""
+    times = {k: [] for k in fns}
+    out = {}
+    for _ in range(repeats):
+        for k, fn in fns.items():
+            t = time.perf_counter()
+            out[k] = fn()
+            times[k].append(time.perf_counter() - t)
+    return {k: (statistics.median(times[k]), out[k]) for k in fns}
+
+
 def matched_ratios(ours, other):
     """For each (time, error) of ``other``: its time over our cheapest run at least as accurate."""
     rows = []
@@ -192,30 +206,30 @@ def bench_lattice(lines):
     errors, ref = _errors_against_reference(model, K, analysis, alpha, t_end)
     n_ref = int(np.sum(ref.v > crit))
     rtols = (3e-2, 1e-2, 3e-3, 1e-3, 1e-4)
-    rows = {}
+    fns = {}
     for method in lattice.METHODS:
-        pts = []
         # bdf only where configs allow it (ensemble.BDF_MAX_RTOL), and one step tighter
         for rtol in (1e-4, 3e-5, 1e-5) if method == "bdf" else rtols:
-            t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
-                                                     rtol=rtol, method=method, analysis=analysis),
-                           repeats=5)
-            err, q99 = errors(res.v)
-            pts.append((t, err, f"{method} rtol={rtol:g}", res.steps, int(np.sum(res.v > crit)), q99))
-        rows[method] = pts
+            fns[method, rtol] = (lambda m=method, r=rtol: lattice.integrate(
+                model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=r, method=m, analysis=analysis))
     for method in ("BDF", "Radau"):  # scipy solve_ivp
-        pts = []
         for rtol in rtols:
-            t, (v, nfev) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, method, rtol), repeats=3)
-            err, q99 = errors(v)
-            pts.append((t, err, f"solve_ivp {method} rtol={rtol:g}", nfev, int(np.sum(v > crit)), q99))
-        rows[method] = pts
+            fns[method, rtol] = lambda m=method, r=rtol: _solve_ivp_lattice(model, K, alpha, t_end, m, r)
+    rows = {}
+    for (method, rtol), (t, res) in timed_interleaved(fns, repeats=5).items():
+        if method in lattice.METHODS:
+            v, label, steps = res.v, f"{method} rtol={rtol:g}", res.steps
+        else:
+            (v, steps), label = res, f"solve_ivp {method} rtol={rtol:g}"
+        err, q99 = errors(v)
+        rows.setdefault(method, []).append((t, err, label, steps, int(np.sum(v > crit)), q99))
     lines += ["## One lattice replicate", "",
               f"20 x 20 sites, alpha = {alpha:g}, calibrated skin (no delamination), 20 V_c injected per "
               "site. Error: max relative error of the final volumes (sites above 0.1 V_c) against "
-              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Times are medians of 5 runs "
-              "(ours) and 3 (scipy's); ours exclude the symbolic analysis of the lattice (ordering, "
-              "LU patterns and supernodes), which "
+              f"TR-BDF2 at rtol = 1e-8; reference inflated count {n_ref}. Times are medians of 5 rounds "
+              "in which every setting, ours and scipy's, runs once (round-robin: this machine's speed "
+              "drifts by up to ~1.6x over seconds); ours exclude the symbolic analysis of the lattice "
+              "(ordering, L's pattern and supernodes), which "
               f"every replicate of a run shares: {1e3 * t_an:.1f} ms, once per lattice and process.", "",
               "| method | time [s] | steps (or f-evals) | max rel. error in V | 99 % of sites within | "
               "inflated |", "|---|---:|---:|---:|---:|---:|"]
@@ -284,17 +298,16 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
         model, K = _lattice_setup(20, seed)
         analysis = lattice.symbolic_analysis(K)
         errors, _ = _errors_against_reference(model, K, analysis, alpha, t_end)
-        ours, theirs = [], []
         runs = [("tr-bdf2", r) for r in rtols + (1e-5,)] + [("bdf", r) for r in (1e-4, 3e-5, 1e-5)]
-        for method, rtol in runs:
-            t, res = timed(lambda: lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end,
-                                                     rtol=rtol, method=method, analysis=analysis),
-                           repeats=3)
-            ours.append((t, *errors(res.v), rtol))
-            if method == "tr-bdf2" and rtol in rtols:
-                t, (v, _) = timed(lambda: _solve_ivp_lattice(model, K, alpha, t_end, "BDF", rtol),
-                                  repeats=3)
-                theirs.append((t, *errors(v), rtol))
+        fns = {(m, r): (lambda m=m, r=r: lattice.integrate(model, K, lattice.Feed(alpha=alpha),
+                                                            t_end=t_end, rtol=r, method=m,
+                                                            analysis=analysis).v)
+               for m, r in runs}
+        fns.update({("BDF", r): (lambda r=r: _solve_ivp_lattice(model, K, alpha, t_end, "BDF", r)[0])
+                    for r in rtols})
+        timings = timed_interleaved(fns, repeats=3)
+        ours = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] != "BDF"]
+        theirs = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] == "BDF"]
         cells = []
         for t_b, e_max, e_q, rtol in theirs:
             pair = []
@@ -308,7 +321,7 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
     summary = {at: np.array(r)[np.isfinite(r)] for at, r in by_metric.items()}
     lines += ["", f"The same comparison on {len(seeds)} other lattices (other draws of the radii; "
               "ours: the cheapest of TR-BDF2 at rtol 3e-2 to 1e-5 and BDF at 1e-4 to 1e-5, medians of 3 "
-              "runs each): speed-up against solve_ivp BDF at matched "
+              "round-robin rounds, scipy's runs in the same rounds): speed-up against solve_ivp BDF at matched "
               "error, max error / 99 % quantile, per BDF rtol:", "",
               "| seed | " + " | ".join(f"BDF rtol={r:g}" for r in rtols) + " |",
               "|---:|" + "---:|" * len(rtols)] + table
