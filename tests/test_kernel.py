@@ -133,6 +133,25 @@ def test_supernodes_are_runs_of_one_pattern_and_their_updates_land_on_their_entr
         np.testing.assert_array_equal(col_of[at], rows[c])
 
 
+def test_the_row_scaling_by_the_slopes_costs_no_accuracy():
+    """kernel.factor factorises D (I - c K D); with slopes over 13 decades and both signs
+    (big blisters: ~0; small sites: stiff; past the peak: negative) the solves still agree
+    with LAPACK's pivoted LU to round-off times the condition number (up to ~1e8 here)."""
+    K = lattice.neighbour_matrix(20)
+    n = K.shape[0]
+    net, lu = lattice.factor_workspace(K)
+    rng = np.random.default_rng(1)
+    for _ in range(8):
+        dp = 10 ** rng.uniform(-9, 4, n) * np.where(rng.random(n) < 0.2, -1.0, 1.0)
+        c = 10 ** rng.uniform(-3, 1.5)
+        assert kernel.factor(c, dp, np.zeros(n), net, lu)
+        b, out = rng.standard_normal(n), np.empty(n)
+        kernel.solve(lu, 0.0, b, out)
+        A = np.eye(n) - c * K.toarray() @ np.diag(dp)
+        exact = np.linalg.solve(A, b)
+        assert np.linalg.norm(out - exact) <= 1e-15 * np.linalg.cond(A) * np.linalg.norm(exact) * 100
+
+
 def test_an_unsymmetric_neighbour_matrix_is_refused():
     K = sp.csc_matrix(np.array([[-1.0, 1.0], [0.5, -0.5]]))
     with pytest.raises(ValueError, match="symmetric"):
