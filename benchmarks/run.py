@@ -199,7 +199,7 @@ def bench_lattice(lines):
     from blistercli import lattice
     alpha, t_end = 1.0, 20.0
     model, K = _lattice_setup(20)
-    # the ordering and LU patterns: computed once per lattice and process, shared
+    # the ordering and the pattern of L: computed once per lattice and process, shared
     # by every replicate (lattice.lattice_operator); timed on their own
     t_an, analysis = timed(lambda: lattice.symbolic_analysis(K), repeats=5)
     crit = model.critical_volume()

@@ -859,7 +859,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
             c_fact = lu[-1][0]
             if c_fact > 0.0 and factor > 1.0:                 # growth that would refactorise:
                 keep = BDF_REUSE * c_fact * BDF_ALPHA[order] / dt * (1.0 - 1e-12)
-                if keep < factor <= BDF_GROWTH_BAND * keep:   # take the most that keeps the LU
+                if keep < factor <= BDF_GROWTH_BAND * keep:   # take the most that keeps the factors
                     factor = max(keep, 1.0)
             bdf_change_D(D, order, factor, work)
             dt *= factor
