@@ -12,7 +12,7 @@ otherwise; see docs/glossary.md):
 """
 import logging
 
-__version__ = "0.3.0"
+__version__ = "0.3.1"
 
 logger = logging.getLogger("blistercli")
 logger.addHandler(logging.NullHandler())
