@@ -387,7 +387,8 @@ def bench_default(lines):
     summary = {}
     lines += ["## Choosing the default integrator", "",
               f"The first {replicates} replicates of every case of the shipped sweeps at each "
-              "setting (2 joblib processes); CPU time summed over the integrated replicates. "
+              "setting (2 joblib processes, one replicate of each setting after another); CPU time "
+              "summed over the integrated replicates. "
               "Against each of two tight references: the replicates whose inflated count "
               "differs, the total |difference| in count, and the median and 90 % quantile over "
               "the integrated replicates of the max relative error in final volume (sites above "
@@ -396,15 +397,21 @@ def bench_default(lines):
               "| volume error median | q90 |", "|---|---|---:|---:|---|---:|---:|---:|---:|"]
     for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
         base = ensemble.load_config(ROOT / path)
-        results = {}
+        jobs = []
         for method, rtol in specs + refs:
             cfg = copy.deepcopy(base)
             cfg["integrator"].update(method=method, rtol=rtol)
-            setups = ensemble.case_setups(cfg, curve)
-            jobs = [(setup, ensemble.seed_for(cfg, c, r)) for c, setup in enumerate(setups)
-                    for r in range(replicates)]
-            results[method, rtol] = Parallel(n_jobs=2)(
-                delayed(_sweep_replicate)(cfg, setup, curve, seed) for setup, seed in jobs)
+            jobs.append([((method, rtol), cfg, setup, ensemble.seed_for(cfg, c, r))
+                         for c, setup in enumerate(ensemble.case_setups(cfg, curve))
+                         for r in range(replicates)])
+        # one replicate of every setting after another (zip), so that a slow stretch of the
+        # machine falls on all of them alike, as in the lattice comparison's rounds
+        order = [job for same_replicate in zip(*jobs) for job in same_replicate]
+        outs = Parallel(n_jobs=2)(delayed(_sweep_replicate)(cfg, setup, curve, seed)
+                                  for _, cfg, setup, seed in order)
+        results = {spec: [] for spec in specs + refs}
+        for (spec, *_), out in zip(order, outs):
+            results[spec].append(out)
         n_total = sum(r[1] for r in results[refs[0]])
         summary[path] = {}
         for spec in specs:
