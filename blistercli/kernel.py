@@ -373,7 +373,7 @@ def ldl_solve(Lp, Lx, pivots, perm, scale, start, Rp, Ri, b, out, work, acc_work
         out[i] = work[perm[i]]
 
 
-# A slope below this, over c times K's largest diagonal, is taken as that in the
+# A slope below this, over c times the largest column sum of |K|, is taken as that in the
 # factorised matrix (its sign kept): the row scaling by diag(p') must not vanish, and
 # the iteration matrix then differs from I - c J by at most this
 SLOPE_FLOOR = 1e-12
