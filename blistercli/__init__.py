@@ -12,7 +12,7 @@ otherwise; see docs/glossary.md):
 """
 import logging
 
-__version__ = "0.3.1"
+__version__ = "0.3.2"
 
 logger = logging.getLogger("blistercli")
 logger.addHandler(logging.NullHandler())

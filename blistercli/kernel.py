@@ -436,7 +436,7 @@ def solve(lu, s, r, out):
             out[i] -= coef * w[i]
 
 
-NEWTON_SITE_CAP = 30.0               # x newton_tol (|v_i| + atol/rtol): 0.3 of site i's error tolerance
+NEWTON_SITE_CAP = 30.0               # x newton_tol (|v_i| + atol/rtol): 0.3 of site i's error tolerance at 0.01 rtol
 
 
 @njit(cache=True)
@@ -447,8 +447,9 @@ def newton(v, c, base, neck, tol, floor, max_iter, reuse, site, net, feed, lu, s
     eta = theta/(1 - theta) from the observed contraction rate theta, is
     below tol min(1 + max |v|, NEWTON_SITE_CAP (|v_i| + floor)) at every site
     (Hairer & Wanner's test, II.8; the first update uses the last eta of the
-    previous call). With floor = atol/rtol and tol = 0.01 rtol, the cap is 0.3
-    of the error test's tolerance rtol |v_i| + atol. It matters beside big
+    previous call). With floor = atol/rtol and tol = 0.01 rtol (lattice.NEWTON_TOL;
+    bdf's 0.03 rtol makes it 0.9), the cap is 0.3 of the error test's tolerance
+    rtol |v_i| + atol. It matters beside big
     blisters: a stage's f comes from its stage equation, so a small site's
     Newton error, over c, enters the error estimate, and without the cap
     (1 + max |v| ~ 140) it held the step of an alpha = 0.1 run in which nothing

@@ -307,6 +307,17 @@ def supernode_analysis(Lp, Li, positions=None):
 
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
+NEWTON_TOL = 0.01                    # Newton's default tolerance, x rtol
+# bdf's at rtol <= 1e-4 (where configs allow bdf): its f comes from the accepted iterate,
+# not from a stage equation, and its chord error lies mostly in the stiff (small,
+# pre-critical) sites, which the next steps damp. On five 20 x 20 lattices x five initial
+# steps at alpha 0.1-3, 0.03 took 8-15 % fewer iterations than 0.01 at rtol 1e-4 (11-14 %
+# at 1e-5 and 3e-5) for the same volume errors within their spread; 0.1 took 23 % fewer
+# at alpha = 1 but gave 2.5x larger errors at alpha = 0.3. At rtol 1e-2, 0.03 moved the
+# count of the delamination test lattice (tests/test_stress.py) from 62 to 68 (reference
+# 63). TR-BDF2's error estimate carries a stage's Newton error over c: it keeps 0.01.
+BDF_NEWTON_TOL = 0.03
+BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 
 
 def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
@@ -344,7 +355,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     negative, is cut by 4 and retried, never accepted. Newton stops when its
     estimated error is below ``newton_tol`` (1 + max |v|) at every site, and
     below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernel.NEWTON_SITE_CAP;
-    with the default 0.01 rtol, 0.3 of the error test's tolerance). The loops run compiled
+    with the default ``NEWTON_TOL`` rtol, 0.3 of the error test's tolerance; bdf at
+    rtol <= 1e-4: ``BDF_NEWTON_TOL`` rtol, 0.9 of it). The loops run compiled
     (kernel.integrate_loop, kernel.integrate_bdf).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
@@ -357,7 +369,9 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
                          "for fixed_dt")
     kernel = _kernel()
     atol = 0.1 * rtol if atol is None else atol              # volumes are O(1) in V_c
-    newton_tol = 0.01 * rtol if newton_tol is None else newton_tol
+    if newton_tol is None:
+        loose = method == "bdf" and rtol <= BDF_NEWTON_TOL_MAX_RTOL
+        newton_tol = (BDF_NEWTON_TOL if loose else NEWTON_TOL) * rtol
     n = K.shape[0]
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
