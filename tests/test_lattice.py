@@ -135,3 +135,29 @@ def test_bdf_beats_tr_bdf2_at_tight_tolerances_on_a_smooth_lattice(curve):
     (it_bdf, e_bdf), (it_tr, e_tr) = run("bdf", 1e-5), run("tr-bdf2", 1e-5)
     assert e_bdf < e_tr and it_bdf < it_tr / 2
     assert run("bdf", 1e-6)[1] < run("bdf", 1e-4)[1] / 10       # it converges
+
+
+def test_bdf_newton_tolerance_saves_iterations_not_accuracy(curve):
+    """bdf's default Newton tolerance (lattice.BDF_NEWTON_TOL, 0.03 rtol) against the
+    0.01 rtol of the other methods. One run's error moves by several times with a 1 % change
+    of the first step (its marginal sites are ill-conditioned), so each side is the median
+    over five first steps. Measured: 10 and 14 % fewer iterations, errors 0.95x and 1.4x."""
+    r = lattice.draw_radii(np.random.default_rng(1), 100, 0.1)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
+    K = lattice.neighbour_matrix(10)
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-9,
+                            method="tr-bdf2", newton_tol=1e-13)
+    mask = ref.v > 0.1
+
+    def over_starts(rtol, newton_tol):
+        its, errors = 0, []
+        for f in (0.97, 0.99, 1.0, 1.01, 1.03):
+            res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=rtol,
+                                    method="bdf", newton_tol=newton_tol, dt0=0.1 * f)
+            its += res.newton_iterations
+            errors.append(np.quantile(np.abs(res.v[mask] / ref.v[mask] - 1), 0.99))
+        return its, np.median(errors)
+    for rtol in (1e-4, 1e-5):
+        (it_new, e_new), (it_old, e_old) = over_starts(rtol, None), over_starts(rtol, 0.01 * rtol)
+        assert it_new < 0.93 * it_old
+        assert e_new < 2.0 * e_old
