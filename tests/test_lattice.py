@@ -118,20 +118,26 @@ def test_no_delamination_fast_path_matches_the_general_path(curve):
     np.testing.assert_allclose(a.v, b.v, rtol=1e-9, atol=1e-11)
 
 
+def _smooth_lattice(curve, seed, n_side):
+    """(model, K, reference volumes, mask of sites above 0.1 V_c): no delamination, alpha =
+    1 to t = 10, the reference by TR-BDF2 at rtol 1e-9."""
+    r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
+    K = lattice.neighbour_matrix(n_side)
+    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-9,
+                            method="tr-bdf2", newton_tol=1e-13).v
+    return model, K, ref, ref > 0.1
+
+
 def test_bdf_beats_tr_bdf2_at_tight_tolerances_on_a_smooth_lattice(curve):
     """No delamination kink: the higher orders pay. Counted in Newton iterations (each a
     right-hand side and a pair of solves), not timed; measured ~7e-6 in 409 iterations
     against ~9e-5 in 1202 for TR-BDF2 at rtol 1e-5."""
-    r = lattice.draw_radii(np.random.default_rng(4), 64, 0.1)
-    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
-    K = lattice.neighbour_matrix(8)
-    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-9,
-                            method="tr-bdf2", newton_tol=1e-13)
-    mask = ref.v > 0.1
+    model, K, ref, mask = _smooth_lattice(curve, 4, 8)
 
     def run(method, rtol):
         res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=rtol, method=method)
-        return res.newton_iterations, np.max(np.abs(res.v[mask] / ref.v[mask] - 1))
+        return res.newton_iterations, np.max(np.abs(res.v[mask] / ref[mask] - 1))
     (it_bdf, e_bdf), (it_tr, e_tr) = run("bdf", 1e-5), run("tr-bdf2", 1e-5)
     assert e_bdf < e_tr and it_bdf < it_tr / 2
     assert run("bdf", 1e-6)[1] < run("bdf", 1e-4)[1] / 10       # it converges
@@ -142,12 +148,7 @@ def test_bdf_newton_tolerance_saves_iterations_not_accuracy(curve):
     0.01 rtol of the other methods. One run's error moves by several times with a 1 % change
     of the first step (its marginal sites are ill-conditioned), so each side is the median
     over five first steps. Measured: 10 and 14 % fewer iterations, errors 0.95x and 1.4x."""
-    r = lattice.draw_radii(np.random.default_rng(1), 100, 0.1)
-    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
-    K = lattice.neighbour_matrix(10)
-    ref = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=1e-9,
-                            method="tr-bdf2", newton_tol=1e-13)
-    mask = ref.v > 0.1
+    model, K, ref, mask = _smooth_lattice(curve, 1, 10)
 
     def over_starts(rtol, newton_tol):
         its, errors = 0, []
@@ -155,7 +156,7 @@ def test_bdf_newton_tolerance_saves_iterations_not_accuracy(curve):
             res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=10.0, rtol=rtol,
                                     method="bdf", newton_tol=newton_tol, dt0=0.1 * f)
             its += res.newton_iterations
-            errors.append(np.quantile(np.abs(res.v[mask] / ref.v[mask] - 1), 0.99))
+            errors.append(np.quantile(np.abs(res.v[mask] / ref[mask] - 1), 0.99))
         return its, np.median(errors)
     for rtol in (1e-4, 1e-5):
         (it_new, e_new), (it_old, e_old) = over_starts(rtol, None), over_starts(rtol, 0.01 * rtol)
