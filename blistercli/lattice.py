@@ -308,14 +308,14 @@ def supernode_analysis(Lp, Li, positions=None):
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
 NEWTON_TOL = 0.01                    # Newton's default tolerance, x rtol
-# bdf's at rtol <= 1e-4 (where configs allow bdf; its f comes from the accepted iterate,
-# not from a stage equation, so Newton's error does not enter its error estimate over c,
-# as it enters TR-BDF2's). On five 20 x 20 lattices x five initial
-# steps at alpha 0.1-3, 0.03 took 8-15 % fewer iterations than 0.01 at rtol 1e-4 (11-14 %
-# at 1e-5 and 3e-5) for the same volume errors within their spread; 0.1 took 23 % fewer
-# at alpha = 1 but gave 2.5x larger errors at alpha = 0.3. At rtol 1e-2, 0.03 moved the
-# count of the delamination test lattice (tests/test_stress.py) from 62 to 68 (reference
-# 63). TR-BDF2's error estimate carries a stage's Newton error over c: it keeps 0.01.
+# bdf's, at rtol <= 1e-4 (where configs allow bdf). Its f comes from the accepted iterate,
+# not from a stage equation, so Newton's error does not enter its error estimate over c
+# as it enters TR-BDF2's (which keeps 0.01: at 0.1 rtol its errors grew 4.5x). On five
+# 20 x 20 lattices x five first steps at alpha 0.1-3, 0.03 took 8-15 % fewer iterations
+# than 0.01 at rtol 1e-4 (11-14 % at 1e-5 and 3e-5) for the same volume errors within
+# their spread; 0.1 took 23 % fewer at alpha = 1 but gave 2.5x larger errors at alpha =
+# 0.3. At rtol 1e-2, 0.03 moved the count of the delamination test lattice
+# (tests/test_stress.py) from 62 to 68 (reference 63). docs/model.md has the rest.
 BDF_NEWTON_TOL = 0.03
 BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 
