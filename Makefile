@@ -3,8 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
+# one BLAS thread per process: tests and benchmarks run two processes on two cores
+PIN    := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: venv run test bench sensitivity paper clean distclean
+.PHONY: venv run test bench sensitivity paper check-install clean distclean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,20 +23,24 @@ run: $(STAMP)
 
 ## test: the whole test suite (what CI runs)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(PIN) $(BIN)/python -m pytest -q
 
 ## bench: measured benchmarks, written to docs/benchmarks.md
 bench: $(STAMP)
-	$(BIN)/python benchmarks/run.py
+	$(PIN) $(BIN)/python benchmarks/run.py
 
 ## sensitivity: n(rho) against the defect spread and l/l_c, written to docs/sensitivity.md
 sensitivity: $(STAMP)
-	$(BIN)/python benchmarks/sensitivity.py
+	$(PIN) $(BIN)/python benchmarks/sensitivity.py
 
 ## paper: every figure of the paper into runs/paper/figures, and docs/paper-comparison.md
 paper: $(STAMP)
 	$(BIN)/blister paper --out runs/paper
 	cp runs/paper/paper-comparison.md docs/paper-comparison.md
+
+## check-install: `pip install .` into a fresh venv, then every command from an empty folder
+check-install:
+	sh benchmarks/check_install.sh
 
 clean:
 	rm -rf runs/* .pytest_cache

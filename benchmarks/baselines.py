@@ -4,14 +4,14 @@
      parameter and continuation in v (previous solution as the next guess);
 (ii) shooting: for each pole stretch, solve_ivp from the pole and brentq on
      the pressure until the hoop stretch at the neck is 1.
-Both use the same equations as blistercli.skin (non-conservative form),
+Both use the same equations as blistercli.physics.fixed_neck (non-conservative form),
 with the pole series psi ~ x lambda^2 p / (2 t) to start off the singular point.
 """
 import numpy as np
 from scipy.integrate import solve_bvp, solve_ivp
 from scipy.optimize import brentq
 
-from blistercli.membrane import nominal_tensions, tension_jacobian
+from blistercli.physics.membrane import nominal_tensions, tension_jacobian
 
 EPS = 1e-4
 

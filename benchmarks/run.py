@@ -20,7 +20,7 @@ IMG = DOCS / "img"
 
 import baselines  # noqa: E402
 
-from blistercli import master, skin  # noqa: E402
+from blistercli.physics import fixed_neck, master  # noqa: E402
 
 
 def timed(fn, repeats=3):
@@ -60,12 +60,12 @@ def matched_ratios(ours, other):
 def bench_master(lines):
     warnings.filterwarnings("ignore", category=RuntimeWarning)
     vol = np.geomspace(0.05, 8.0, 60)
-    ref_grid = skin.Grid.build(72)
-    exact = np.array([s.p for s in skin.continuation(vol, ref_grid, 1e-13)])
+    ref_grid = fixed_neck.Grid.build(72)
+    exact = np.array([s.p for s in fixed_neck.continuation(vol, ref_grid, 1e-13)])
 
     ours = []
     for n in (8, 10, 12, 16, 24, 40):
-        t, st = timed(lambda: skin.continuation(vol, skin.Grid.build(n)))
+        t, st = timed(lambda: fixed_neck.continuation(vol, fixed_neck.Grid.build(n)))
         err = np.max(np.abs(np.array([s.p for s in st]) / exact - 1))
         ours.append((t, err, f"collocation N={n}"))
     bvp = []
@@ -73,15 +73,15 @@ def bench_master(lines):
         t, (p, failed) = timed(lambda: baselines.bvp_curve(vol, tol), repeats=1)
         err = np.max(np.abs(p / exact - 1))
         bvp.append((t, err, f"solve_bvp tol={tol:g}" + (f" ({failed} failed)" if failed else "")))
-    lams = np.array([s.pole_stretch for s in skin.continuation(vol, ref_grid, 1e-13)])
+    lams = np.array([s.pole_stretch for s in fixed_neck.continuation(vol, ref_grid, 1e-13)])
     shoot = []
     for rtol in (1e-5, 1e-7, 1e-9):
         t, (v, p) = timed(lambda: baselines.shooting_curve(lams, rtol), repeats=1)
-        ex = np.array([s.p for s in skin.continuation(v, ref_grid, 1e-13)])
+        ex = np.array([s.p for s in fixed_neck.continuation(v, ref_grid, 1e-13)])
         shoot.append((t, np.max(np.abs(p / ex - 1)), f"solve_ivp+brentq rtol={rtol:g}"))
 
     t_full, curve = timed(lambda: master.build_master_curve(), repeats=3)
-    from blistercli.skinmodel import Skin
+    from blistercli.physics.skin import Skin
     sk = Skin(1e-3, 20e-6, 8.2e5, 0.05)
     V = np.geomspace(1e-12, 1e-6, 400)
     t_case, _ = timed(lambda: (sk.loading_curve(curve, V), sk.critical(curve)), repeats=50)
@@ -172,8 +172,8 @@ def _parallel_reference(pieces=8, n=2 * 10**7):
 
 
 def _lattice_setup(n_side, seed=0):
-    from blistercli import lattice, pvtable
-    curve = pvtable.load_or_build_master()
+    from blistercli import lattice
+    curve = master.load_or_build()
     r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
     # the calibrated defaults have no delamination: a plain ODE system, fair to solve_ivp
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
@@ -333,8 +333,9 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
 
 def bench_replicates(lines):
     """One replicate as `blister ensemble` runs it (ensemble.run_replicate), per shipped config."""
-    from blistercli import ensemble, lattice, pvtable
-    curve = pvtable.load_or_build_master()
+    from blistercli import ensemble, lattice, parameters
+    from blistercli.io.resources import shipped
+    curve = master.load_or_build()
     lattice.warm_up()
     lines += ["## One replicate as the ensemble runs it", "",
               "ensemble.run_replicate on the shipped configs (radii drawn, skip rule, integration at "
@@ -344,18 +345,18 @@ def bench_replicates(lines):
               "| config | integrated | median [ms] | min [ms] | max [ms] | skipped | median skip [ms] |",
               "|---|---:|---:|---:|---:|---:|---:|"]
     for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
-        cfg = ensemble.load_config(ROOT / path)
-        setups = ensemble.case_setups(cfg, curve)
-        lat = cfg["lattice"]
-        lattice.lattice_operator(lat["sites"], 1.0 if lat["diagonal"] == "paper" else 1 / np.sqrt(2))
+        cfg = ensemble.load_config(shipped(Path(path).name))
+        setups = ensemble.setups_of(cfg, curve)
+        lat = parameters.lattice(cfg["lattice"])
+        lat.operator()
         run, skip = [], []
         for rep in range(cfg["replicates"]):
             for ci, setup in enumerate(setups):
                 if len(run) >= 30:
                     break
-                seed = ensemble.seed_for(cfg, ci, rep)
+                seed = ensemble.seed_for(cfg["seed"], ci, rep)
                 t = time.perf_counter()
-                out = ensemble.run_replicate(cfg, setup, curve, seed)
+                out = ensemble.run_replicate(setup, lat, cfg["integrator"], curve, seed)
                 (skip if out["skipped"] else run).append(time.perf_counter() - t)
         ms = 1e3 * np.array(run)
         sk = f"{1e3 * np.median(skip):.2f}" if skip else "-"
@@ -365,9 +366,9 @@ def bench_replicates(lines):
 
 
 def _sweep_replicate(cfg, setup, curve, seed):
-    from blistercli import ensemble
+    from blistercli import ensemble, parameters
     t = time.process_time()
-    out = ensemble.run_replicate(cfg, setup, curve, seed)
+    out = ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve, seed)
     return time.process_time() - t, int(out["inflated"].sum()), out["v"], out["skipped"]
 
 
@@ -377,8 +378,9 @@ def bench_default(lines):
 
     from joblib import Parallel, delayed
 
-    from blistercli import ensemble, lattice, pvtable
-    curve = pvtable.load_or_build_master()
+    from blistercli import ensemble, lattice
+    from blistercli.io.resources import shipped
+    curve = master.load_or_build()
     # load the compiled kernels in the (reused) worker processes before anything is timed
     Parallel(n_jobs=2)(delayed(lattice.warm_up)() for _ in range(4))
     specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
@@ -396,13 +398,13 @@ def bench_default(lines):
               "| config | method | rtol | CPU [s] | reference | counts differ | sum abs(dn) "
               "| volume error median | q90 |", "|---|---|---:|---:|---|---:|---:|---:|---:|"]
     for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
-        base = ensemble.load_config(ROOT / path)
+        base = ensemble.load_config(shipped(Path(path).name))
         jobs = []
         for method, rtol in specs + refs:
             cfg = copy.deepcopy(base)
             cfg["integrator"].update(method=method, rtol=rtol)
-            jobs.append([((method, rtol), cfg, setup, ensemble.seed_for(cfg, c, r))
-                         for c, setup in enumerate(ensemble.case_setups(cfg, curve))
+            jobs.append([((method, rtol), cfg, setup, ensemble.seed_for(cfg["seed"], c, r))
+                         for c, setup in enumerate(ensemble.setups_of(cfg, curve))
                          for r in range(replicates)])
         # one replicate of every setting after another (zip), so that a slow stretch of the
         # machine falls on all of them alike, as in the lattice comparison's rounds
@@ -440,12 +442,14 @@ def bench_default(lines):
 
 
 def bench_phase(lines):
-    from blistercli import phase, pvtable
-    curve = pvtable.load_or_build_master()
-    p = phase.PhaseParams()
+    from blistercli import parameters, phasediagram
+    from blistercli.physics import single_blister
+    curve = master.load_or_build()
+    p = parameters.blister_model(phasediagram.resolve({}))
     lines += ["## Phase diagram", "", "| grid | time [s] |", "|---|---:|"]
     for n in (50, 200):
-        t, _ = timed(lambda: phase.phase_grid(p, curve, np.linspace(0.5, 2.3, n), np.linspace(305, 335, n)),
+        t, _ = timed(lambda: single_blister.phase_grid(p, curve, np.linspace(0.5, 2.3, n),
+                                                       np.linspace(305, 335, n)),
                      repeats=3 if n < 200 else 1)
         lines.append(f"| {n} x {n} | {t:.3f} |")
     lines.append("")

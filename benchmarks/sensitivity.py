@@ -21,20 +21,22 @@ REPLICATES = 10
 
 def densities(cfg, curve):
     """(mean, std) blister density [1/mm^2] per case of ``cfg``."""
-    from blistercli import ensemble
-    lat = cfg["lattice"]
-    area = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
+    from blistercli import ensemble, parameters
+    lat = parameters.lattice(cfg["lattice"])
     out = []
-    for ci, setup in enumerate(ensemble.case_setups(cfg, curve)):
-        n = [ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, ci, r))["inflated"].sum()
+    setups = ensemble.setups_of(cfg, curve)
+    for ci, setup in enumerate(setups):
+        n = [ensemble.run_replicate(setup, lat, cfg["integrator"], curve,
+                                    ensemble.seed_for(cfg["seed"], ci, r))["inflated"].sum()
              for r in range(cfg["replicates"])]
-        out.append((np.mean(n) / area, np.std(n, ddof=1) / area))
-    return out, ensemble.case_setups(cfg, curve)[0].k
+        out.append((np.mean(n) / lat.area_mm2, np.std(n, ddof=1) / lat.area_mm2))
+    return out, setups[0].k
 
 
 def main():
-    from blistercli import ensemble, pvtable
-    curve = pvtable.load_or_build_master()
+    from blistercli import ensemble
+    from blistercli.physics import master
+    curve = master.load_or_build()
     t0 = time.perf_counter()
     lines = ["# Sensitivity of n(rho) to the defect spread and to l/l_c", "",
              f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, 20 x 20 "

@@ -1,18 +1,19 @@
 """blistercli: blistering of thermo-sensitive (PNIPAm) hydrogels.
 
-One physics concept per module of plain functions (SI units unless a name says
-otherwise; see docs/glossary.md):
+The layers, from the physics up (docs/model.md maps each to the paper):
 
-- :mod:`blistercli.gel`          Flory-Rehner swelling, eq. 1
-- :mod:`blistercli.membrane`     neo-Hookean skin constitutive law, eq. 3-4
-- :mod:`blistercli.skin`         axisymmetric skin equilibrium at fixed neck, eq. 2
-- :mod:`blistercli.master`       the dimensionless master P-V curve (NOTES note 4)
-- :mod:`blistercli.delamination` neck growth when G reaches G0, eq. 4
-- :mod:`blistercli.pvtable`      HDF5 P-V lookup tables (``blister pv-table``)
+- :mod:`blistercli.physics`    gel, skin, master curve, delamination, one blister, criteria
+- :mod:`blistercli.lattice`    N x N lattices of interacting blisters (compiled integrators)
+- :mod:`blistercli.ensemble`   seeded replicates, resumable runs, the results files
+- :mod:`blistercli.parameters` the shared config sections (skin, gel, lattice) and their objects
+- :mod:`blistercli.io`         config schema, atomic writes, HDF5 stamps, the cache folder
+- :mod:`blistercli.commands`   the ``blister`` command line
+- :mod:`blistercli.pvtable`, :mod:`blistercli.phasediagram`, :mod:`blistercli.paper`,
+  :mod:`blistercli.plots`      what the commands write
 """
 import logging
 
-__version__ = "0.3.2"
+__version__ = "0.4.0"
 
 logger = logging.getLogger("blistercli")
 logger.addHandler(logging.NullHandler())

@@ -1,28 +1,33 @@
 """`blister paper`: every figure of the paper, and the side-by-side table of quoted numbers.
 
-The configs are in configs/paper/ (one per figure). Ensembles and the phase
-diagram are cached by their own mechanisms (parts, input hash); a figure is
-redrawn only when its inputs changed (figures/.stamps.json), so a second run
-with nothing changed returns in seconds.
+The configs are shipped in the package (``blistercli/configs/paper``, one per
+figure). Ensembles and the phase diagram are cached by their own mechanisms
+(parts, input hash); a figure is redrawn only when its inputs changed
+(figures/.stamps.json), so a second run with nothing changed returns in seconds.
 """
 import json
 import logging
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from . import ensemble, gel, io, phase, plots, pvtable
-from .config import load_yaml
+from . import parameters, phasediagram, plots
 from .constants import RHO0
+from .ensemble import results
+from .ensemble.config import resolve_config
+from .ensemble.runner import run_ensemble
+from .io import hdf5
+from .io.atomic import write_text_atomic
+from .io.resources import shipped
+from .io.schema import load_yaml
+from .physics import delamination, gel, master
+from .physics import calibration, single_blister
 
 log = logging.getLogger("blistercli")
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs" / "paper"
-
 
 def _load(name):
-    return load_yaml(CONFIGS / f"{name}.yaml", f"configs/paper/{name}.yaml")
+    return load_yaml(shipped(f"paper/{name}.yaml"), f"configs/paper/{name}.yaml")
 
 
 class _Figures:
@@ -39,7 +44,7 @@ class _Figures:
         self.paths = []
 
     def draw(self, names, inputs, fn):
-        key = io.config_hash(inputs)
+        key = hdf5.config_hash(inputs)
         targets = [self.folder / n for n in names]
         if all(self.stamps.get(t.name) == key and t.exists() for t in targets):
             self.paths += targets
@@ -48,7 +53,7 @@ class _Figures:
         for t in targets:
             self.stamps[t.name] = key
         self.paths += targets
-        io.write_text_atomic(self.stamp_file, json.dumps(self.stamps, indent=1))
+        write_text_atomic(self.stamp_file, json.dumps(self.stamps, indent=1))
 
 
 def _mtime(path):
@@ -58,7 +63,7 @@ def _mtime(path):
 def make_paper(out="runs/paper", quick=False):
     out = Path(out)
     figs = _Figures(out / "figures")
-    curve = pvtable.load_or_build_master()
+    curve = master.load_or_build()
     from . import __version__
     stamp = {"version": __version__}
 
@@ -77,17 +82,16 @@ def make_paper(out="runs/paper", quick=False):
     figs.draw(["fig7.png"], dict(c7, **stamp), lambda: plots.two_blister_figure(
         figs.folder / "fig7.png", curve, c7["radii"], c7["alpha"]))
 
-    from . import phasecmd
     c6 = _load("fig6")
     if quick:
-        c6 = dict(c6, rho_points=20, T_points=16)
-    pd_cfg = phasecmd.resolve(c6)
+        c6 = dict(c6, grid=dict(c6.get("grid", {}), rho_points=20, T_points=16))
+    pd_cfg = phasediagram.resolve(c6)
     pd_path = out / "phase-diagram.h5"
-    phasecmd.run(pd_cfg, pd_path)
-    params = phasecmd.params_of(pd_cfg)
+    phasediagram.run(pd_cfg, pd_path)
+    model = parameters.blister_model(pd_cfg)
 
     def draw_phase():
-        plots.phase_figures(pd_path, params, curve)
+        plots.phase_figures(pd_path)
         for name in ("fig5a", "fig6a", "fig6bc"):
             (out / f"phase-diagram-{name}.png").replace(figs.folder / f"{name}.png")
     figs.draw(["fig5a.png", "fig6a.png", "fig6bc.png"], dict(pd_cfg, h5=_mtime(pd_path), **stamp), draw_phase)
@@ -97,14 +101,14 @@ def make_paper(out="runs/paper", quick=False):
         raw = _load(name)
         if quick:
             raw = dict(raw, replicates=2, lattice=dict(raw.get("lattice", {}), sites=8))
-        cfg = ensemble.resolve_config(raw)
+        cfg = resolve_config(raw)
         folder = out / cfg["name"]
-        ensemble.run_ensemble(cfg, folder)
+        run_ensemble(cfg, folder)
         runs[name] = (cfg, folder)
     # the same rho-T cases with the Cai-Suo chi model, for the comparison table
     cfg9, _ = runs["fig9"]
-    cfg9cs = ensemble.resolve_config(dict(cfg9, name="paper-fig9-cai-suo", gel=dict(cfg9["gel"], chi_model="cai-suo")))
-    ensemble.run_ensemble(cfg9cs, out / cfg9cs["name"])
+    cfg9cs = resolve_config(dict(cfg9, name="paper-fig9-cai-suo", gel=dict(cfg9["gel"], chi_model="cai-suo")))
+    run_ensemble(cfg9cs, out / cfg9cs["name"])
     runs["fig9cs"] = (cfg9cs, out / cfg9cs["name"])
 
     f8 = runs["fig8"][1]
@@ -116,8 +120,8 @@ def make_paper(out="runs/paper", quick=False):
         p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
         plots.ensemble_figures(f9, figs.folder / "ensemble", surface_cases=_surface_cases(runs["fig9"][0]))])
 
-    doc = comparison(curve, params, runs)
-    io.write_text_atomic(out / "paper-comparison.md", doc)
+    doc = comparison(curve, model, parameters.lattice(pd_cfg["lattice"]), runs)
+    write_text_atomic(out / "paper-comparison.md", doc)
     return figs.paths + [out / "paper-comparison.md"]
 
 
@@ -146,39 +150,32 @@ def _gel_numbers(chi_model, prefactor="paper", T_ref=293.0):
             "ratio": J[300.0] / J[310.0], "T_transition": float(Ts[np.argmax(np.diff(vs))] + 0.025)}
 
 
-def _summary_rows(folder):
-    import csv
-    with open(Path(folder) / "summary.csv") as fh:
-        return list(csv.DictReader(fh))
-
-
-def comparison(curve, params, runs):
+def comparison(curve, model, lattice, runs):
     g = {m: _gel_numbers(m) for m in ("paper", "cai-suo")}
-    single = {}
+    single, models = {}, {}
     for m in ("paper", "cai-suo"):
-        p = replace(params, chi_model=m)
-        v, inf = phase.reached_equilibrium(p, curve, np.array([RHO0, RHO0]), np.array([310.0, 320.0]))
-        single_m = phase.margins(p, curve, criterion="gamma")
-        lattice_m = phase.margins(p, curve, criterion="lattice")
+        p = models[m] = model.with_values({"gel.chi": gel.CHI_MODELS[m]})
+        v, inf = single_blister.reached_equilibrium(p, curve, np.array([RHO0, RHO0]), np.array([310.0, 320.0]))
+        single_m = calibration.margins(p, curve, lattice, criterion="gamma")
+        lattice_m = calibration.margins(p, curve, lattice, criterion="lattice")
         single[m] = (v, inf, int(np.sum(single_m > 0)), single_m.size, int(np.sum(lattice_m > 0)))
-    bnd = {(m, c): phase.boundary(replace(params, chi_model=m), curve, [310.0, 320.0, 330.0],
-                                  criterion=c) / RHO0
+    bnd = {(m, c): single_blister.boundary(models[m], curve, [310.0, 320.0, 330.0], criterion=c,
+                                           lattice=lattice) / RHO0
            for m in ("paper", "cai-suo") for c in ("gamma", "lattice")}
-    rows8 = _summary_rows(runs["fig8"][1])
-    fit8 = ensemble.alpha_fit([dict(r, alpha=float(r["alpha"]), density_mean_per_mm2=float(r["density_mean_per_mm2"]),
-                                    inflated_fraction=float(r["inflated_fraction"])) for r in rows8])
-    a = np.array([float(r["alpha"]) for r in rows8])
-    vol = np.array([float(r["mean_volume_mm3"] or "nan") for r in rows8])
-    frac3 = [float(r["inflated_fraction"]) for r in rows8 if abs(float(r["alpha"]) - 3.0) < 1e-9]
+    rows8 = results.read_summary(runs["fig8"][1])
+    fit8 = results.alpha_fit(rows8)
+    a = np.array([r["alpha"] for r in rows8])
+    vol = np.array([np.nan if r["mean_volume_mm3"] is None else r["mean_volume_mm3"] for r in rows8])
+    frac3 = [r["inflated_fraction"] for r in rows8 if abs(r["alpha"] - 3.0) < 1e-9]
     lin = a <= 1.0
     vslope = np.polyfit(np.log(a[lin]), np.log(vol[lin]), 1)[0] if lin.sum() > 1 else np.nan
 
     def n_table(key):
-        rows = _summary_rows(runs[key][1])
-        return {(float(r["rho_rel"]), float(r["T_K"])): float(r["density_mean_per_mm2"]) for r in rows}
+        rows = results.read_summary(runs[key][1])
+        return {(r["rho_rel"], r["T_K"]): r["density_mean_per_mm2"] for r in rows}
     n9 = {"paper": n_table("fig9"), "cai-suo": n_table("fig9cs")}
     cfg9 = runs["fig9"][0]
-    V_c = phase.critical_point(params, curve, RHO0, 320.0)[0]
+    V_c = float(single_blister.critical_point(model, curve, RHO0, 320.0)[0])
     l_over_lc = cfg9["lattice"]["spacing_m"] / np.cbrt(V_c)
 
     def trend(n, T):
@@ -203,22 +200,22 @@ def comparison(curve, params, runs):
         f"({cfg9['replicates']} replicates, {cfg9['lattice']['sites']} x {cfg9['lattice']['sites']} sites).", "",
         "| paper | quantity | quoted | tool, paper chi | tool, Cai-Suo chi | note |",
         "|---|---|---|---|---|---|",
-        f"| Sec. 2.1 | chi at 300 K | 0.51 | {g[P]['chi300']:.3f} | {g[C]['chi300']:.3f} | chi0 + chi1 T gives 0.571: the quoted value does not follow from the quoted chi0, chi1 (NOTES 5); Cai-Suo's is at the equilibrium phi |",
+        f"| Sec. 2.1 | chi at 300 K | 0.51 | {g[P]['chi300']:.3f} | {g[C]['chi300']:.3f} | chi0 + chi1 T gives 0.571: the quoted value does not follow from the quoted chi0, chi1 (docs/model.md); Cai-Suo's is at the equilibrium phi |",
         f"| Sec. 2.1 | chi at 310 K | 0.92 | {g[P]['chi310']:.3f} | {g[C]['chi310']:.3f} | as above |",
         f"| Fig. 2 | V* at 300 K | 0.06 | {g[P]['V300']:.3f} | {g[C]['V300']:.3f} | neither model keeps the gel swollen at 300 K when J_s is at 293 K; Cai-Suo is closer |",
         f"| Fig. 2 | V* at 310 K | 0.93 | {g[P]['V310']:.3f} | {g[C]['V310']:.3f} | both near; Cai-Suo has already collapsed |",
         f"| Fig. 2 | V* above the transition (330 K) | 0.98 | {g[P]['V330']:.3f} | {g[C]['V330']:.3f} | Cai-Suo settles near 0.98, as quoted |",
         f"| Sec. 2.1 | volume drop 300 K -> 310 K | > 10-fold | {g[P]['ratio']:.1f}-fold | {g[C]['ratio']:.1f}-fold | only Cai-Suo gives the sharp transition |",
         f"| Sec. 1 | LCST | 305.15 K | {g[P]['T_transition']:.1f} K (steepest) | {g[C]['T_transition']:.1f} K (jump) | Cai-Suo jumps between its three roots |",
-        f"| Sec. 3.1, Fig. 3d | P-V has a maximum P_c; larger neck: lower P_c at larger V | qualitative | p_max = {curve.p_max:.6f} at v = {curve.v_at_max:.6f}; P_c ~ 1/R, V_c ~ R^3 | same | exact by scaling (NOTES 4) |",
-        f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T; onset v = {__import__('blistercli').delamination.onset_volume(curve, 0.0091):.3f}, p = 0.078 (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
+        f"| Sec. 3.1, Fig. 3d | P-V has a maximum P_c; larger neck: lower P_c at larger V | qualitative | p_max = {curve.p_max:.6f} at v = {curve.v_at_max:.6f}; P_c ~ 1/R, V_c ~ R^3 | same | exact by scaling (docs/model.md) |",
+        f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T; onset v = {delamination.onset_volume(curve, 0.0091):.3f}, p = 0.078 (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
         f"| Fig. 5a | single blister V* at 310 K (uninflated) | 0.07, no | {single[P][0][0]:.3f}, {yes(single[P][1][0])} | {single[C][0][0]:.3f}, {yes(single[C][1][0])} | the calibration is for the paper chi; Cai-Suo with the same skin does not meet it |",
         f"| Fig. 5a | single blister V* at 320 K (inflated) | 0.93, yes | {single[P][0][1]:.3f}, {yes(single[P][1][1])} | {single[C][0][1]:.3f}, {yes(single[C][1][1])} | |",
         f"| Sec. 2.1, Sec. 3.3 | observations met by the single blister, gamma (of {single[P][3]}) | {single[P][3]} | {single[P][2]} | {single[C][2]} | none at 2.23 rho0; some at 0.54, 1.0 rho0 at 320/330 K and 1.58 rho0 at 330 K; rho0 flat at 310 K |",
         f"| Sec. 2.1, Sec. 3.3 | observations met by the lattice's largest defect, gamma_L (of {single[P][3]}) | {single[P][3]} | {single[P][4]} | {single[C][4]} | the calibration target (docs/model.md); blisters at 1.58 rho0, 320 K are not met by any parameter set |",
         f"| Fig. 6a | boundary rho_c at 310 / 320 / 330 K (rho0), one blister | not quoted | {fmt(bnd[P, 'gamma'])} | {fmt(bnd[C, 'gamma'])} | nan: no crossing in [0.05, 20] rho0 |",
         f"| Fig. 6a, Sec. 4 | boundary rho_c at 310 / 320 / 330 K (rho0), lattice's median largest defect | not quoted | {fmt(bnd[P, 'lattice'])} | {fmt(bnd[C, 'lattice'])} | 'the critical crosslink density can be found from the phase diagram' |",
-        f"| Fig. 8d | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} | (alpha cases do not involve the gel) | density depends on the spacing convention (NOTES 7): 20 x 500 um sites give at most 4 /mm^2 |" if fit8 else "| Fig. 8d | n = S alpha | 0.13 /mm^2 | too few cases | | |",
+        f"| Fig. 8d | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} | (alpha cases do not involve the gel) | density depends on the spacing convention (docs/model.md): 20 x 500 um sites give at most 4 /mm^2 |" if fit8 else "| Fig. 8d | n = S alpha | 0.13 /mm^2 | too few cases | | |",
         f"| Sec. 4 | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | | |" if frac3 else "",
         f"| Sec. 4 | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | | |",
         f"| Fig. 9a | n at 310 K, rho = 0.54 / 1.0 / 1.58 / 2.23 rho0 [/mm^2] | rises with T, falls with rho | {trend(n9[P], 310.0)} | {trend(n9[C], 310.0)} | |",

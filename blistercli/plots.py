@@ -1,9 +1,9 @@
-"""Standard figures (matplotlib, optional extra `plot`)."""
+"""Standard figures (matplotlib, the optional extra ``plot``): the paper's figures
+from the library's outputs and functions."""
 from pathlib import Path
 
 import numpy as np
 
-from . import phase
 from .constants import RHO0
 
 
@@ -19,13 +19,18 @@ def _plt():
     return plt
 
 
-def phase_figures(h5_path, params, curve):
-    """Fig. 5a (forcing and resisting pressure), Fig. 6a (beta map), Figs. 6b-c (V_eq)."""
+def phase_figures(h5_path):
+    """Fig. 5a (forcing and resisting pressure), Fig. 6a (beta map), Figs. 6b-c (V_eq) of a
+    phase-diagram file, beside it."""
     import h5py
 
-    from . import io
+    from . import parameters, phasediagram
+    from .physics import master
+    from .physics import single_blister as sb
     plt = _plt()
     h5_path = Path(h5_path)
+    model = parameters.blister_model(phasediagram.read_config(h5_path))
+    curve = master.load_or_build()
     stem = h5_path.with_suffix("")
     with h5py.File(h5_path) as f:
         rho_rel, T_K = f["grid/rho_rel"][()], f["grid/T_K"][()]
@@ -34,21 +39,19 @@ def phase_figures(h5_path, params, curve):
         b_lattice = f["boundary/rho_rel_lattice"][()] if "rho_rel_lattice" in f["boundary"] else None
 
     def save(fig, name):
-        with io.atomic_path(Path(f"{stem}-{name}.png")) as tmp:
-            fig.savefig(tmp, dpi=110, format="png")
-        plt.close(fig)
+        _save(plt, fig, Path(f"{stem}-{name}.png"))
 
     fig, ax = plt.subplots(figsize=(6, 4))
     vs = np.linspace(1e-4, 0.999, 2000)
-    J_s = float(phase.swelling_reference(params, RHO0)[0])
+    J_s = float(sb.swelling_reference(model, RHO0)[0])
     vs = vs[vs < 1 - 1 / J_s]
     for T, c in ((310.0, "tab:blue"), (320.0, "tab:red")):
-        ax.plot(vs, phase.forcing_pressure(params, vs, RHO0, T, J_s) / 1e3, c, label=f"forcing P_g, {T:g} K")
-        ax.plot(vs, phase.resisting_pressure(params, curve, vs * params.gel_volume_m3, RHO0, T) / 1e3,
+        ax.plot(vs, sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3, c, label=f"forcing P_g, {T:g} K")
+        ax.plot(vs, sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3,
                 c, ls="--", label=f"resisting P, {T:g} K")
-        for v, stable in phase.equilibria(params, curve, RHO0, T):
-            ax.plot(v, phase.forcing_pressure(params, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c)
-    top = 3 * float(np.nanmax(phase.critical_point(params, curve, RHO0, 320.0)[1])) / 1e3
+        for v, stable in sb.equilibria(model, curve, RHO0, T):
+            ax.plot(v, sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c)
+    top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, 320.0)[1])) / 1e3
     ax.set_ylim(-0.2 * top, top)
     ax.set_xlabel("reduced volume V* = V/V_g [-]")
     ax.set_ylabel("pressure [kPa]")
@@ -95,10 +98,10 @@ def phase_figures(h5_path, params, curve):
 # ---------------------------------------------------------------------------- helpers
 
 def _save(plt, fig, path):
-    from . import io
+    from .io.atomic import atomic_path
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with io.atomic_path(path) as tmp:
+    with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
     return path
@@ -117,7 +120,7 @@ def _inset(ax, box, x, y, xlabel, ylabel):
 
 def gel_figure(path, chi_model="paper", prefactor="paper", T_ref=293.0, rho=RHO0,
                temperatures=(300.0, 305.0, 310.0, 320.0)):
-    from . import gel
+    from .physics import gel
     plt = _plt()
     model = gel.chi_model(chi_model)
     c = gel.ELASTIC_PREFACTORS[prefactor]
@@ -162,18 +165,18 @@ def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
 
 def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3)):
     """Fig. 4a-b: neck radius and pressure along inflation for several g0, with profiles."""
-    from . import delamination, skin
+    from .physics import delamination, fixed_neck
     plt = _plt()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
     v0 = np.geomspace(1e-2, 200, 800)
-    grid = skin.Grid.build(40)
+    grid = fixed_neck.Grid.build(40)
     for g0 in g0_values:
         p, n = delamination.loading_curve(curve, v0, g0)
         a1.plot(v0, n, label=f"g0 = {g0:g}")
         a2.plot(v0, p, label=f"g0 = {g0:g}")
         v_d = delamination.onset_volume(curve, g0)
         if np.isfinite(v_d):
-            state = skin.continuation(np.geomspace(1e-3, v_d, 40), grid)[-1]
+            state = fixed_neck.continuation(np.geomspace(1e-3, v_d, 40), grid)[-1]
             r, z = state.profile()
             a3.plot(np.concatenate([-r[::-1], r]), np.concatenate([z[::-1], z]), label=f"g0 = {g0:g}")
     for a in (a1, a2):
@@ -197,9 +200,9 @@ def pv_table_figures(h5_path, out_stem):
     """Standard figures of a `blister pv-table` file."""
     import h5py
 
-    from .pvtable import read_master
+    from .physics.master import read_group
     with h5py.File(h5_path) as f:
-        curve = read_master(f["master"])
+        curve = read_group(f["master"])
         cases = [(name, g["V_m3"][()], g["P_Pa"][()], dict(g.attrs)) for name, g in f["cases"].items()]
     paths = [pv_neck_figure(f"{out_stem}-fig3d.png", curve), delamination_figure(f"{out_stem}-fig4.png", curve)]
     if cases:
@@ -266,30 +269,16 @@ def _two_blister_paths(ax, model, lattice, alpha):
 
 # ---------------------------------------------------------------------------- ensembles (Figs. 8, 9)
 
-def _read_ensemble(folder):
-    import h5py
-    cases = []
-    with h5py.File(Path(folder) / "results.h5") as f:
-        lat = __import__("json").loads(f.attrs["inputs"])["lattice"]
-        for label, g in f["cases"].items():
-            vol, inflated, radius = g["volume"][()], g["inflated"][()], g["defect_radius"][()]
-            hist, at = g["history"][()], g["history_offsets"][()]
-            reps = [(vol[r], inflated[r], hist[at[r]:at[r + 1]], radius[r]) for r in range(len(vol))]
-            cases.append({"label": label, "kind": g.attrs["kind"], "rho_rel": g.attrs["rho_rel"],
-                          "T_K": g.attrs["T_K"], "alpha": g.attrs["alpha"],
-                          "n": g.attrs["summary_density_mean_per_mm2"],
-                          "n_sd": g.attrs["summary_density_std_per_mm2"],
-                          "vol": g.attrs["summary_mean_volume_mm3"], "reps": reps})
-    return cases, lat
-
-
 def ensemble_figures(folder, out_stem=None, surface_cases=None):
     """Standard figures of an ensemble run: n against alpha / rho / T, n(V*), surfaces."""
     plt = _plt()
     folder = Path(folder)
     out_stem = Path(out_stem) if out_stem else folder / "figures" / "ensemble"
-    cases, lat = _read_ensemble(folder)
-    area = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
+    from . import parameters
+    from .ensemble.results import read_cases
+    cases, cfg = read_cases(folder)
+    lat = cfg["lattice"]
+    area = parameters.lattice(lat).area_mm2
     paths = []
     alpha = sorted((c for c in cases if c["kind"] == "alpha"), key=lambda c: c["alpha"])
     if alpha:
@@ -394,12 +383,7 @@ def plot_run(path, out_stem=None):
     if kind == "pv-table":
         return pv_table_figures(path, stem)
     if kind == "phase-diagram":
-        import json
-
-        from . import phase, pvtable
-        with h5py.File(path) as f:
-            params = phase.PhaseParams(**json.loads(f.attrs["params"]))
-        phase_figures(path, params, pvtable.load_or_build_master())
+        phase_figures(path)
         return sorted(Path(path).parent.glob(f"{path.stem}-fig*.png"))
     if kind == "ensemble":
         return ensemble_figures(path.parent, out_stem)

@@ -1,123 +1,99 @@
-"""P-V lookup tables in HDF5 (``blister pv-table``) and the master-curve cache.
+"""P-V lookup tables in HDF5: what ``blister pv-table`` writes.
 
 Layout::
 
     /master            the universal fixed-neck curve (dimensionless)
         v, p, dp_dv, g, pole_stretch, neck_stretch, neck_angle
         attrs: p_max, v_at_max, nodes, extension
-    /cases/<name>      one dimensional case each (optional)
+    /cases/case_NNN    one dimensional case each (optional)
         V_m3, P_Pa, neck_radius_m
-        attrs: inputs, V_c_m3, P_c_Pa, V_d_m3, P_d_Pa, E_Pa, g0
+        attrs: inputs (rho_rel, T_K and the resolved skin), V_c_m3, P_c_Pa, V_d_m3,
+               P_d_Pa, E_Pa, g0
 
-Root attributes: package version, format version, the inputs and their hash.
+Root attributes: package version, format version, the inputs and their hash. A
+case is a crosslink density and temperature with the shared ``skin`` section
+(docs/glossary.md), so the same case here, in ``phase-diagram`` and in
+``ensemble`` is the same skin with the same critical point.
 """
+import copy
 import logging
+from dataclasses import replace as _replace
+from itertools import product
 from pathlib import Path
 
-import h5py
 import numpy as np
 
-from . import io, master, skin
-from .config import Field, validate
-from .constants import RHO0, T_RANGE_K
-from .errors import InputError
-from .skinmodel import Skin, skin_modulus
+from . import parameters
+from .constants import RHO0
+from .io import hdf5
+from .io.atomic import check_writable
+from .io.schema import Field, validate
+from .physics import fixed_neck, master
 
 log = logging.getLogger("blistercli")
 
 KIND = "pv-table"
-EXTENSION = ("below v[0]: p = p[0] (v/v[0])^3 (small deflection); above v[-1]: "
-             "p = p[-1] (v/v[-1])^k with k = dlog p/dlog v at v[-1] (-> -1/3)")
-
+# a case's own skin keys replace those of the top-level skin section
+SKIN_OVERRIDES = {k: _replace(f, default=None, optional=True) for k, f in parameters.SKIN.items()}
 CASE_SCHEMA = {
-    "R0_m": Field(float, low=1e-9, high=1.0, help="defect radius [m]"),
-    "H_m": Field(float, low=1e-9, high=1.0, help="skin thickness [m]"),
-    "E_Pa": Field(float, low=1e-3, high=1e12, optional=True, help="skin Young's modulus [Pa]"),
-    "rho_rel": Field(float, low=0.01, high=100.0, optional=True, help="rho / rho0, for E = 3 rho R T"),
-    "T_K": Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], optional=True, help="temperature [K]"),
-    "G0_J_per_m2": Field(float, low=0.0, high=float("inf"), default=0.05,
-                         help="critical energy release rate [J/m^2]; .inf: no delamination"),
+    "rho_rel": _replace(parameters.CASE["rho_rel"], default=1.0),
+    "T_K": _replace(parameters.CASE["T_K"], default=320.0),
+    "skin": Field(dict, items=SKIN_OVERRIDES, help="skin keys that differ from the top-level skin"),
 }
-MASTER_SCHEMA = {
-    "nodes": Field(int, default=skin.DEFAULT_NODES, low=8, high=200, help="collocation nodes"),
-    "v_min": Field(float, default=master.V_MIN, low=1e-6, high=0.05, help="first table volume"),
-    "v_max": Field(float, default=master.V_MAX, low=8.0, high=1e4, help="last table volume"),
+SCHEMA = {
+    "nodes": Field(int, default=fixed_neck.DEFAULT_NODES, low=8, high=200, help="collocation nodes"),
+    "v_min": Field(float, default=master.V_MIN, low=1e-6, high=0.05, help="first table volume V/R^3"),
+    "v_max": Field(float, default=master.V_MAX, low=8.0, high=1e4, help="last table volume V/R^3"),
     "points_per_decade": Field(int, default=master.POINTS_PER_DECADE[0], low=5, high=2000),
+    "skin": parameters.section_fields("skin"),
+    "cases": Field(list, default=[], items=CASE_SCHEMA),
 }
-TABLE_SCHEMA = dict(MASTER_SCHEMA, cases=Field(list, default=[], items=CASE_SCHEMA))
+MOVED = {f"cases[].{k}": f"cases[].skin.{k}" for k in parameters.SKIN}
 
 
-def master_inputs(nodes=skin.DEFAULT_NODES, v_min=master.V_MIN, v_max=master.V_MAX,
-                  points_per_decade=master.POINTS_PER_DECADE[0]):
-    return {"nodes": int(nodes), "v_min": float(v_min), "v_max": float(v_max),
-            "points_per_decade": int(points_per_decade)}
+def cases_from_options(rho_rel=(), T_K=(), **skin_values):
+    """The cartesian product of repeated options as case dicts: every crosslink density
+    and temperature with every combination of the skin values given (lists per skin key,
+    e.g. ``R0_m=[1e-3, 2e-3]``)."""
+    keys = [k for k, v in skin_values.items() if v]
+    combos = product(*(skin_values[k] for k in keys)) if keys else [()]
+    return [{"rho_rel": r, "T_K": t, "skin": dict(zip(keys, combo))}
+            for combo in combos for r in (rho_rel or [1.0]) for t in (T_K or [320.0])]
 
 
-def build_master(inputs):
-    per_decade = (inputs["points_per_decade"],
-                  max(5, inputs["points_per_decade"] // 3))
-    volumes = master.default_volumes(inputs["v_min"], master.V_KNEE, inputs["v_max"], per_decade)
-    return master.build_master_curve(volumes, nodes=inputs["nodes"])
+def resolve_inputs(raw):
+    """Validated pv-table inputs; every case records its whole resolved skin."""
+    inputs = validate(raw, SCHEMA, moved=MOVED)
+    for i, case in enumerate(inputs["cases"]):
+        merged = copy.deepcopy(inputs["skin"])
+        merged.update({k: v for k, v in case["skin"].items() if v is not None})
+        case["skin"] = validate(merged, parameters.SKIN, f"cases[{i}].skin")
+    return inputs
+
+
+def master_of(inputs):
+    return master.master_inputs(**{k: inputs[k] for k in ("nodes", "v_min", "v_max", "points_per_decade")})
 
 
 def case_skin(case):
-    """The :class:`Skin` of one validated case dict."""
-    if case.get("E_Pa") is not None:
-        E = case["E_Pa"]
-    elif case.get("rho_rel") is not None and case.get("T_K") is not None:
-        E = skin_modulus(case["rho_rel"] * RHO0, case["T_K"])
-    else:
-        raise InputError("cases", "each case needs E_Pa, or rho_rel and T_K",
-                         "add E_Pa: <Pa> or rho_rel: <x> and T_K: <K>")
-    return Skin(case["R0_m"], case["H_m"], E, case["G0_J_per_m2"])
+    """The :class:`Skin` of one resolved case."""
+    return parameters.skin_params(case["skin"]).at(case["rho_rel"] * RHO0, case["T_K"])
 
 
-def write_master(group, curve):
-    io.add_dataset(group, "v", curve.v, "1", "V/R^3, volume over neck radius cubed (strictly increasing)")
-    io.add_dataset(group, "p", curve.p, "1", "P R/(mu H), pressure at fixed neck")
-    io.add_dataset(group, "dp_dv", curve.dp_dv, "1", "dp/dv along the curve (exact, from the branch tangent)")
-    io.add_dataset(group, "g", curve.g, "1", "G/(mu H), energy release rate at the neck (eq. 4)")
-    io.add_dataset(group, "pole_stretch", curve.pole_stretch, "1", "stretch at the pole")
-    io.add_dataset(group, "neck_stretch", curve.neck_stretch, "1", "meridional stretch at the neck")
-    io.add_dataset(group, "neck_angle", curve.neck_angle, "rad", "meridian angle at the neck (peel angle)")
-    group.attrs["p_max"] = curve.p_max
-    group.attrs["v_at_max"] = curve.v_at_max
-    group.attrs["nodes"] = curve.nodes
-    group.attrs["extension"] = EXTENSION
-
-
-def read_master(group):
-    return master.MasterCurve(
-        v=group["v"][()], p=group["p"][()], dp_dv=group["dp_dv"][()], g=group["g"][()],
-        pole_stretch=group["pole_stretch"][()], neck_stretch=group["neck_stretch"][()],
-        neck_angle=group["neck_angle"][()], p_max=float(group.attrs["p_max"]),
-        v_at_max=float(group.attrs["v_at_max"]), nodes=int(group.attrs["nodes"]))
-
-
-def write_case(group, case, sk, curve, n_points=400):
+def write_case(group, case, curve, n_points=400):
+    sk = case_skin(case)
     v_hi = max(curve.v[-1], 10.0)
     V = np.geomspace(curve.v[0], v_hi, n_points) * sk.R0**3
     P, neck = sk.loading_curve(curve, V)
-    io.add_dataset(group, "V_m3", V, "m^3", "blister volume")
-    io.add_dataset(group, "P_Pa", P, "Pa", "blister pressure along monotone inflation")
-    io.add_dataset(group, "neck_radius_m", neck, "m", "neck radius (grows after delamination onset)")
+    hdf5.add_dataset(group, "V_m3", V, "m^3", "blister volume")
+    hdf5.add_dataset(group, "P_Pa", P, "Pa", "blister pressure along monotone inflation")
+    hdf5.add_dataset(group, "neck_radius_m", neck, "m", "neck radius (grows after delamination onset)")
     V_c, P_c = sk.critical(curve)
     V_d, P_d = sk.onset(curve)
-    group.attrs["inputs"] = io.canonical_json(case)
+    group.attrs["inputs"] = hdf5.canonical_json(case)
     for key, value in (("E_Pa", sk.E), ("g0", sk.g0), ("V_c_m3", V_c), ("P_c_Pa", P_c),
                        ("V_d_m3", V_d), ("P_d_Pa", P_d)):
         group.attrs[key] = value
-
-
-def resolve_table_inputs(raw):
-    """Validate a pv-table config mapping (from YAML or the CLI)."""
-    inputs = validate(raw, TABLE_SCHEMA)
-    for i, case in enumerate(inputs["cases"]):
-        try:
-            case_skin(case)
-        except InputError as exc:
-            raise InputError(f"cases[{i}].{exc.field}", exc.problem, exc.fix) from None
-    return inputs
 
 
 def write_table(path, inputs, force=False):
@@ -127,52 +103,25 @@ def write_table(path, inputs, force=False):
     reused as it is unless ``force``.
     """
     path = Path(path)
-    io.check_writable(path)
-    if not force and io.stamp_matches(path, inputs, KIND):
-        log.info("%s is up to date (input hash %s); use --force to rebuild",
-                 path, io.config_hash(inputs))
+    check_writable(path)
+    why = hdf5.describe_stamp(path, inputs, KIND)
+    if not force and why is None:
+        log.info("%s is up to date (input hash %s); use --force to rebuild", path, hdf5.config_hash(inputs))
         return path, True
     if path.exists() and not force:
-        log.warning("%s exists but %s; it is rebuilt", path, io.describe_stamp(path, inputs, KIND))
-    curve = load_or_build_master(master_inputs(**{k: inputs[k] for k in MASTER_SCHEMA}))
-    with io.atomic_h5(path, inputs, KIND) as f:
-        write_master(f.create_group("master"), curve)
+        log.warning("%s exists but %s; it is rebuilt", path, why)
+    curve = master.load_or_build(master_of(inputs))
+    with hdf5.atomic_h5(path, inputs, KIND) as f:
+        master.write_group(f.create_group("master"), curve)
         cases = f.create_group("cases")
         for i, case in enumerate(inputs["cases"]):
-            write_case(cases.create_group(f"case_{i:03d}"), case, case_skin(case), curve)
+            write_case(cases.create_group(f"case_{i:03d}"), case, curve)
     log.info("wrote %s (p_max = %.10f at v = %.10f)", path, curve.p_max, curve.v_at_max)
     return path, False
 
 
-_MEMORY_CACHE = {}
-
-
-def default_cache_dir():
-    return Path("runs") / ".cache"
-
-
-def load_or_build_master(inputs=None, cache_dir=None):
-    """The master curve for ``inputs``: from memory, the on-disk cache, or a solve."""
-    inputs = inputs or master_inputs()
-    key = io.config_hash(inputs)
-    if key in _MEMORY_CACHE:
-        return _MEMORY_CACHE[key]
-    cache_dir = Path(cache_dir) if cache_dir else default_cache_dir()
-    path = cache_dir / f"master-{key}.h5"
-    curve = None
-    if io.stamp_matches(path, inputs, "master-cache"):
-        try:
-            with h5py.File(path, "r") as f:
-                curve = read_master(f["master"])
-        except (OSError, KeyError):
-            curve = None
-    if curve is None:
-        curve = build_master(inputs)
-        try:
-            cache_dir.mkdir(parents=True, exist_ok=True)
-            with io.atomic_h5(path, inputs, "master-cache") as f:
-                write_master(f.create_group("master"), curve)
-        except OSError as exc:  # a read-only cache is not an error
-            log.warning("could not write master-curve cache %s: %s", path, exc)
-    _MEMORY_CACHE[key] = curve
-    return curve
+def read_master(path):
+    """The master curve stored in a P-V table."""
+    import h5py
+    with h5py.File(path) as f:
+        return master.read_group(f["master"])

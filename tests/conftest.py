@@ -1,20 +1,40 @@
+"""Shared fixtures; BLAS threads pinned and the cache folder isolated for the session.
+
+Both variables are set before numpy is imported (pytest imports this file first),
+and reach the console-script subprocesses through the environment. Without the
+pin, BLAS's own threads fight the second test process or joblib worker for the
+two cores (the energy-minimisation tests then took 15-100 s instead of 0.5 s).
+"""
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
-import pytest
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+_CACHE = tempfile.mkdtemp(prefix="blistercli-test-cache-")
+os.environ["BLISTERCLI_CACHE_DIR"] = _CACHE
+
+import pytest  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 
 
+def pytest_unconfigure(config):
+    shutil.rmtree(_CACHE, ignore_errors=True)
+
+
 @pytest.fixture(scope="session")
 def curve():
-    """The default master curve, built once per test session."""
-    from blistercli import master
-    return master.build_master_curve()
+    """The default master curve, built once per test session (and cached on disk for
+    the commands the tests run)."""
+    from blistercli.physics import master
+    return master.load_or_build()
 
 
 @pytest.fixture(scope="session")
 def ref_curve():
     """A tighter reference: more nodes, same volumes."""
-    from blistercli import master
+    from blistercli.physics import master
     return master.build_master_curve(nodes=64, tol=1e-13)

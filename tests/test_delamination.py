@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from blistercli import delamination
-from blistercli.skinmodel import Skin, skin_modulus
+from blistercli.physics import delamination
+from blistercli.physics.skin import Skin, skin_modulus
 
 
 def test_onset_is_where_g_reaches_g0(curve):

@@ -1,4 +1,4 @@
-"""Ensembles through the real console script: reproducible, resumable, careful with folders."""
+"""Ensembles through the command line: reproducible, resumable, careful with folders."""
 import csv
 
 import h5py
@@ -7,7 +7,8 @@ import pytest
 import yaml
 
 from blistercli import ensemble
-from clihelp import assert_one_line_error, run
+from blistercli.errors import InputError
+from helpers import assert_one_line_error, invoke, run_case
 
 SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6},
          "alpha": [0.5, 4.0], "integrator": {"stop_injected_per_site_Vc": 8.0}}
@@ -26,8 +27,8 @@ def _summary(folder):
 
 def test_same_numbers_with_one_or_two_workers(tmp_path):
     cfg = _write(tmp_path, SMALL)
-    run("ensemble", cfg, "--out", tmp_path / "a", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
-    run("ensemble", cfg, "--out", tmp_path / "b", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", tmp_path / "a", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", tmp_path / "b", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
     assert _summary(tmp_path / "a") == _summary(tmp_path / "b")
     with h5py.File(tmp_path / "a/results.h5") as fa, h5py.File(tmp_path / "b/results.h5") as fb:
         for case in fa["cases"]:
@@ -62,14 +63,14 @@ def _case_arrays(path):
 def test_resume_recomputes_only_what_is_missing(tmp_path):
     cfg = _write(tmp_path, SMALL)
     out = tmp_path / "r"
-    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     before = _summary(out)
     written = _case_arrays(out / "results.h5")               # every replicate from memory
     parts = sorted((out / "parts").glob("*.npz"))
     kept = {p: p.stat().st_mtime_ns for p in parts[::2]}
     for p in parts[1::2]:
         p.unlink()
-    proc = run("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert f"{len(parts) - len(kept)} of {len(parts)} replicates to run" in proc.stderr
     assert "defects overlap (2 R0 = 4 l)" in proc.stderr     # the paper's R0 = 1 mm, l = 500 um
     assert all(p.stat().st_mtime_ns == m for p, m in kept.items())
@@ -84,9 +85,9 @@ def test_a_finished_run_is_left_as_it_is_and_reported_from_its_outputs(tmp_path)
     densities logged (read back from results.h5) are those of summary.csv."""
     cfg = _write(tmp_path, SMALL)
     out = tmp_path / "r"
-    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     stamp = (out / "results.h5").stat().st_mtime_ns
-    proc = run("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert "0 of 6 replicates to run" in proc.stderr and "is up to date" in proc.stderr
     assert (out / "results.h5").stat().st_mtime_ns == stamp
     for row in _summary(out):
@@ -95,11 +96,11 @@ def test_a_finished_run_is_left_as_it_is_and_reported_from_its_outputs(tmp_path)
 
 def test_a_folder_with_another_config_is_refused(tmp_path):
     out = tmp_path / "o"
-    run("ensemble", _write(tmp_path, SMALL), "--out", out, "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", _write(tmp_path, SMALL), "--out", out, "-q", cwd=tmp_path, check=True)
     other = dict(SMALL, seed=8)
-    proc = run("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, cwd=tmp_path)
+    proc = invoke("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, cwd=tmp_path)
     assert_one_line_error(proc, "--out", "--force")
-    run("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, "--force", "-q",
+    invoke("ensemble", _write(tmp_path, other, "d.yaml"), "--out", out, "--force", "-q",
         cwd=tmp_path, check=True)
 
 
@@ -116,7 +117,7 @@ def test_a_folder_with_another_config_is_refused(tmp_path):
 def test_bad_config_is_one_line_exit_2(tmp_path, text, words):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(text)
-    proc = run("ensemble", cfg, "--out", tmp_path / "o", cwd=tmp_path)
+    proc = invoke("ensemble", cfg, "--out", tmp_path / "o", cwd=tmp_path)
     assert_one_line_error(proc, *words)
     assert not (tmp_path / "o" / "results.h5").exists()
 
@@ -125,8 +126,8 @@ def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
     cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 4},
                                    "skin": {"E_Pa": 1e11, "G0_J_per_m2": float("inf")}})  # stiff, never peels
-    (setup,) = ensemble.case_setups(cfg, curve)
-    out = ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(1))
+    (setup,) = ensemble.setups_of(cfg, curve)
+    out = run_case(cfg, setup, curve, np.random.SeedSequence(1))
     assert out["skipped"] and out["inflated"].sum() == 0 and out["steps"] == 0
 
 
@@ -137,10 +138,10 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
         cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
                                        "integrator": {"stall_fraction": stall_fraction}})
-        (setup,) = ensemble.case_setups(cfg, curve)
-        seed = ensemble.seed_for(cfg, 0, 0)
-        rest = ensemble.run_replicate(cfg, setup, curve, seed)
-        run = ensemble.run_replicate(cfg, setup, curve, seed, allow_skip=False)
+        (setup,) = ensemble.setups_of(cfg, curve)
+        seed = ensemble.seed_for(cfg["seed"], 0, 0)
+        rest = run_case(cfg, setup, curve, seed)
+        run = run_case(cfg, setup, curve, seed, allow_skip=False)
         assert rest["skipped"] and not run["skipped"] and run["inflated"].sum() == 0
         assert np.all(rest["v"] > 0)
         np.testing.assert_allclose(run["v"], rest["v"], rtol=tol)
@@ -150,13 +151,13 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
 def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 5}, "skin": {"modulus_factor": 1.0}})
-    (setup,) = ensemble.case_setups(cfg, curve)
-    out = ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(2))
+    (setup,) = ensemble.setups_of(cfg, curve)
+    out = run_case(cfg, setup, curve, np.random.SeedSequence(2))
     assert not out["skipped"]
     assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9)
     # the gel is close to its hot equilibrium when it stops driving flow
-    from blistercli import gel
     from blistercli.constants import RHO0
+    from blistercli.physics import gel
     J_eq = gel.swelling_equilibrium(320.0, RHO0, gel.chi_model("paper"), 3.0)
     assert out["history"][-1, 1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)
 
@@ -164,15 +165,15 @@ def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
 def test_dask_local_cluster_gives_the_same_numbers(tmp_path):
     pytest.importorskip("dask.distributed")
     cfg = _write(tmp_path, SMALL)
-    run("ensemble", cfg, "--out", tmp_path / "j", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
-    run("ensemble", cfg, "--out", tmp_path / "d", "--backend", "dask", "--n-jobs", "2", "-q",
+    invoke("ensemble", cfg, "--out", tmp_path / "j", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", tmp_path / "d", "--backend", "dask", "--n-jobs", "2", "-q",
         cwd=tmp_path, check=True)
     assert _summary(tmp_path / "j") == _summary(tmp_path / "d")
 
 
 def test_unreachable_scheduler_is_a_clear_error(tmp_path):
     pytest.importorskip("dask.distributed")
-    proc = run("ensemble", _write(tmp_path, SMALL), "--out", tmp_path / "x", "--backend", "dask",
+    proc = invoke("ensemble", _write(tmp_path, SMALL), "--out", tmp_path / "x", "--backend", "dask",
                "--scheduler", "tcp://127.0.0.1:9", cwd=tmp_path)
     assert_one_line_error(proc, "--scheduler")
 
@@ -180,8 +181,8 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
 def test_reference_swelling_choice_reaches_the_cases(curve):
     """rho0: one as-prepared J_s for every case (the default); per-rho: each gel's own."""
     cases = [{"rho_rel": 0.54, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]
-    one = ensemble.case_setups(ensemble.resolve_config({"cases": cases}), curve)
-    own = ensemble.case_setups(ensemble.resolve_config({"cases": cases,
+    one = ensemble.setups_of(ensemble.resolve_config({"cases": cases}), curve)
+    own = ensemble.setups_of(ensemble.resolve_config({"cases": cases,
                                                         "gel": {"reference_swelling": "per-rho"}}), curve)
     assert one[0].J_s == one[1].J_s
     assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more
@@ -195,10 +196,9 @@ def test_overlap_is_flagged_only_when_neighbouring_defects_overlap():
 
 def test_example_config_lists_every_key_with_its_default():
     """configs/example.yaml says it holds every key with its default: check both."""
-    from pathlib import Path
-
-    from blistercli.config import validate
-    raw = yaml.safe_load((Path(__file__).parents[1] / "configs/example.yaml").read_text())
+    from blistercli.io.resources import shipped
+    from blistercli.io.schema import validate
+    raw = yaml.safe_load(shipped("example.yaml").read_text())
     for section in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
         defaults = validate({}, ensemble.SCHEMA[section].items, section)
         assert set(raw[section]) == set(defaults), section
@@ -224,6 +224,6 @@ def test_auto_method_resolves_to_bdf_at_tight_and_tr_bdf2_at_loose_tolerances():
 
 def test_bdf_is_refused_at_loose_tolerances():
     cfg = dict(SMALL, integrator={"method": "bdf", "rtol": 1e-3})
-    with pytest.raises(ensemble.InputError, match="integrator.rtol"):
+    with pytest.raises(InputError, match="integrator.rtol"):
         ensemble.resolve_config(cfg)
     ensemble.resolve_config(dict(SMALL, integrator={"method": "bdf", "rtol": 1e-4}))

@@ -7,7 +7,7 @@ stderr; never a traceback, never a partial output file.
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from blistercli.cli import main
+from blistercli.commands.main import main
 
 COUNT = {"pv-table": 0, "phase-diagram": 0, "ensemble": 0}
 numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6),

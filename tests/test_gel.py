@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from blistercli import gel
+from blistercli.physics import gel
 from blistercli.constants import GAS_CONSTANT, RHO0, WATER_MOLAR_VOLUME
 
 PAPER, CAI_SUO = gel.CHI_MODELS["paper"], gel.CHI_MODELS["cai-suo"]

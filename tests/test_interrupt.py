@@ -7,9 +7,8 @@ import time
 import h5py
 import numpy as np
 import pytest
-import yaml
 
-from clihelp import BLISTER, run
+from helpers import BLISTER, ensemble_run, invoke
 
 CFG = {"name": "k", "seed": 3, "replicates": 6, "lattice": {"sites": 10},
        "alpha": [0.5, 2.0], "integrator": {"stop_injected_per_site_Vc": 10.0}}
@@ -22,11 +21,8 @@ def _summary(folder):
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
-    d = tmp_path_factory.mktemp("ref")
-    cfg = d / "c.yaml"
-    cfg.write_text(yaml.safe_dump(CFG))
-    run("ensemble", cfg, "--out", d / "out", "-q", cwd=d, check=True)
-    return cfg, _summary(d / "out")
+    cfg, out, _ = ensemble_run(tmp_path_factory.mktemp("ref"), CFG)
+    return cfg, _summary(out)
 
 
 def _default_sigint():
@@ -58,7 +54,7 @@ def test_sigkill_at_random_points_then_resume(tmp_path, reference):
             np.load(part).close()
         if (out / "results.h5").exists():
             h5py.File(out / "results.h5", "r").close()
-    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     assert _summary(out) == ref
     assert kills >= 1
 
@@ -77,7 +73,7 @@ def test_sigint_keeps_finished_work_and_says_how_to_resume(tmp_path, reference):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
     assert "interrupted" in err and "resume" in err and "Traceback" not in err
-    run("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
     assert _summary(out) == ref
 
 

@@ -3,7 +3,9 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from blistercli import gel, kernel, lattice
+from blistercli import lattice
+from blistercli.lattice import kernel
+from blistercli.physics import gel
 from blistercli.constants import GAS_CONSTANT, RHO0, WATER_MOLAR_VOLUME
 
 
@@ -113,7 +115,7 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side, w):
 
 @pytest.mark.parametrize("n_side", [2, 5, 20])
 def test_supernodes_are_runs_of_one_pattern_and_their_updates_land_on_their_entries(n_side):
-    """lattice.supernode_analysis against the definitions, column by column."""
+    """network.supernode_analysis against the definitions, column by column."""
     _, sym = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
     Lp, Li = sym[5], sym[6]
     start, Rp, Ri, Wpos, Woff = sym[-1]
@@ -261,7 +263,7 @@ _CHAIN = sp.csc_matrix(np.array([[-1.0, 1, 0, 0], [1, -3, 2, 0], [0, 2, -2.5, 0.
                                lattice.pair_matrix(0.7), _CHAIN], ids=["2x2", "5x5-geometric", "pair",
                                                                        "chain"])
 def test_right_hand_side_is_K_p_plus_the_influx(curve, K):
-    """kernel.rhs multiplies by K from its padded rows (lattice._padded_rows); the chain's
+    """kernel.rhs multiplies by K from its padded rows (network._padded_rows); the chain's
     rows differ in length, so its shorter ones are padded."""
     n = K.shape[0]
     rng = np.random.default_rng(1)

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from blistercli import delamination, lattice
+from blistercli import lattice
+from blistercli.physics import delamination
 
 
 @pytest.fixture(scope="module")

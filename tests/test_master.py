@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from blistercli import skin
+from blistercli.physics import fixed_neck
 
 
 def test_table_spans_what_the_lattice_needs(curve):
@@ -13,9 +13,9 @@ def test_table_spans_what_the_lattice_needs(curve):
 
 
 def test_cubic_spline_through_samples_is_within_1e_6(curve):
-    grid = skin.Grid.build(64)
+    grid = fixed_neck.Grid.build(64)
     v_test = np.geomspace(0.05, 8.0, 120)[1:-1] * 1.0007   # between samples
-    exact = np.array([s.p for s in skin.continuation(v_test, grid, 1e-13)])
+    exact = np.array([s.p for s in fixed_neck.continuation(v_test, grid, 1e-13)])
     spline = CubicSpline(curve.v, curve.p)
     assert np.max(np.abs(spline(v_test) / exact - 1)) < 1e-6
     assert np.max(np.abs(curve.pressure(v_test) / exact - 1)) < 1e-6
@@ -34,7 +34,7 @@ def test_pinned_regression_values(curve):
     # computed with this solver (40 nodes) and confirmed with 64 nodes; a change means the physics moved
     assert curve.p_max == pytest.approx(1.8791734687564, rel=1e-9)
     assert curve.v_at_max == pytest.approx(2.7966723467645, rel=1e-8)
-    exact = skin.continuation(np.geomspace(1e-3, 1.0, 30), skin.Grid.build(40))[-1].p
+    exact = fixed_neck.continuation(np.geomspace(1e-3, 1.0, 30), fixed_neck.Grid.build(40))[-1].p
     assert exact == pytest.approx(1.0668735684398, rel=1e-11)
     assert float(curve.pressure(1.0)) == pytest.approx(exact, rel=1e-8)
 

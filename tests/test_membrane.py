@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from blistercli import membrane
+from blistercli.physics import membrane
 
 
 @pytest.mark.parametrize("ls, lp", [(1.0, 1.0), (1.3, 0.9), (2.5, 1.7), (4.0, 1.0)])

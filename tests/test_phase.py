@@ -1,94 +1,97 @@
 """Single-blister equilibrium, beta, the calibrated defaults and the boundary (eqs. 5-6)."""
-from dataclasses import replace
-
 import h5py
 import numpy as np
 import pytest
 
-from blistercli import gel, phase
+from blistercli import parameters, phasediagram
 from blistercli.constants import RHO0
-from clihelp import assert_one_line_error, run
+from blistercli.physics import calibration, gel, lattice_criterion
+from blistercli.physics import single_blister as sb
+from helpers import assert_one_line_error, invoke
 
-DEFAULT = phase.PhaseParams()
+_DEFAULTS = phasediagram.resolve({})
+DEFAULT = parameters.blister_model(_DEFAULTS)
+LATTICE = parameters.lattice(_DEFAULTS["lattice"])
 
 
-@pytest.mark.parametrize("rho_rel, T, inflated", phase.PAPER_OBSERVATIONS)
+@pytest.mark.parametrize("rho_rel, T, inflated", calibration.PAPER_OBSERVATIONS)
 def test_calibrated_defaults_meet_the_observations(curve, rho_rel, T, inflated):
     """Both the single blister and the lattice's largest defect agree with each observation."""
-    _, got = phase.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
+    _, got = sb.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
     assert bool(got[0]) is inflated
-    assert phase.margins(DEFAULT, curve, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
+    assert calibration.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
 
 
 def test_the_unmet_observation_is_really_unmet(curve):
-    assert np.all(phase.margins(DEFAULT, curve, phase.UNMET_OBSERVATIONS) < 0)
+    assert np.all(calibration.margins(DEFAULT, curve, LATTICE, calibration.UNMET_OBSERVATIONS) < 0)
 
 
 def test_largest_defect_quantiles_match_sampled_maxima():
     """The order statistic behind the lattice criterion, against 4000 sampled lattices."""
     rng = np.random.default_rng(3)
     maxima = np.max(1.0 + 0.1 * rng.standard_normal((4000, 400)), axis=1)
-    assert np.median(maxima) == pytest.approx(phase.largest_defect(0.5), abs=0.003)
-    assert np.mean(maxima < phase.largest_defect(0.999)) > 0.995
+    assert np.median(maxima) == pytest.approx(lattice_criterion.largest_defect(0.5, 400, 0.1), abs=0.003)
+    assert np.mean(maxima < lattice_criterion.largest_defect(0.999, 400, 0.1)) > 0.995
 
 
 def test_lattice_criterion_of_identical_defects_is_the_single_blister_gamma(curve):
     """With every radius R0 the equal-pressure lattice is the single blister."""
     rho, T = np.array([0.8, 1.3, 2.0]) * RHO0, np.array([315.0, 325.0, 330.0])
-    g1 = phase.inflation_ratio(DEFAULT, curve, rho, T, samples=4000)
-    gl = phase.lattice_inflation_ratio(DEFAULT, curve, rho, T, np.ones(5), samples=4000)
+    g1 = sb.inflation_ratio(DEFAULT, curve, rho, T, samples=4000)
+    gl = lattice_criterion.lattice_inflation_ratio(DEFAULT, curve, rho, T, np.ones(5), samples=4000)
     np.testing.assert_allclose(gl, g1, rtol=2e-3)
 
 
 def test_fig5a_statements(curve):
     """310 K: small V*, flat; 320 K: inflated to near the gel's hot equilibrium."""
-    v310, i310 = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
-    v320, i320 = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([320.0]))
+    v310, i310 = sb.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
+    v320, i320 = sb.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([320.0]))
     assert not i310[0] and v310[0] < 0.3
-    hot = gel.equilibrium_reduced_volume(320.0, RHO0, DEFAULT.model, DEFAULT.prefactor, DEFAULT.T_ref_K)
+    hot = DEFAULT.gel.equilibrium_reduced_volume(320.0, RHO0)
     assert i320[0] and v320[0] == pytest.approx(hot, abs=0.06)
 
 
 def test_equilibria_alternate_stable_unstable_and_reached_is_first(curve):
-    eqs = phase.equilibria(DEFAULT, curve, RHO0, 310.0)
+    eqs = sb.equilibria(DEFAULT, curve, RHO0, 310.0)
     assert len(eqs) == 3 and [s for _, s in eqs] == [True, False, True]
-    v, _ = phase.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
+    v, _ = sb.reached_equilibrium(DEFAULT, curve, np.array([RHO0]), np.array([310.0]))
     assert v[0] == pytest.approx(eqs[0][0], rel=1e-6)
     # at each equilibrium forcing equals resisting pressure
-    J_s = float(phase.swelling_reference(DEFAULT, RHO0)[0])
+    J_s = float(sb.swelling_reference(DEFAULT, RHO0)[0])
     for vs, _ in eqs:
-        Pg = phase.forcing_pressure(DEFAULT, vs, RHO0, 310.0, J_s)
-        P = phase.resisting_pressure(DEFAULT, curve, vs * DEFAULT.gel_volume_m3, RHO0, 310.0)
+        Pg = sb.forcing_pressure(DEFAULT, vs, RHO0, 310.0, J_s)
+        P = sb.resisting_pressure(DEFAULT, curve, vs * DEFAULT.gel_volume_m3, RHO0, 310.0)
         assert Pg == pytest.approx(P, rel=1e-8)
 
 
 def test_gamma_equals_beta_where_forcing_falls_and_resisting_rises(curve):
     # large V_g: V*_c small, P_g nearly constant and falling on [0, V*_c]
-    p = replace(DEFAULT, gel_volume_m3=DEFAULT.gel_volume_m3 * 1e4, skin_modulus_factor=1.0)
+    p = DEFAULT.with_values({"gel.volume_per_site_m3": DEFAULT.gel_volume_m3 * 1e4, "skin.modulus_factor": 1.0})
     rho, T = np.array([RHO0, 2 * RHO0]), np.array([320.0, 330.0])
-    b = phase.beta(p, curve, rho, T)[0]
-    g = phase.inflation_ratio(p, curve, rho, T, samples=2000)
+    b = sb.beta(p, curve, rho, T)[0]
+    g = sb.inflation_ratio(p, curve, rho, T, samples=2000)
     np.testing.assert_allclose(g, b, rtol=1e-6)
 
 
 def test_beta_falls_with_rho_and_rises_with_T(curve):
     rho_rel = np.linspace(0.5, 2.3, 25)
     T = np.linspace(310.0, 335.0, 26)
-    b, _, _, gamma = phase.phase_grid(DEFAULT, curve, rho_rel, T)
+    b, _, _, gamma = sb.phase_grid(DEFAULT, curve, rho_rel, T)
     assert np.all(np.diff(b, axis=0) < 0) and np.all(np.diff(b, axis=1) > 0)
 
 
 def test_paper_model_beta_is_exactly_linear_in_1_over_rho_and_T_over_rho(curve):
     """With J_c and f fixed (one J_s, no delamination), eq. 5 holds to round-off."""
-    p = replace(DEFAULT, chi_model="paper", reference_swelling="rho0", G0_J_per_m2=np.inf)
+    p = DEFAULT.with_values({"gel.chi": gel.CHI_MODELS["paper"], "gel.reference_swelling": "rho0",
+                             "skin.G0_J_per_m2": np.inf})
     rho_rel, T = np.linspace(0.5, 2.3, 15), np.linspace(305.0, 335.0, 13)
     R, TT = np.meshgrid(rho_rel * RHO0, T, indexing="ij")
-    b = phase.beta(p, curve, R, TT)[0]
-    coef, rms, worst = phase.fit_eq5(R, TT, b)
+    b = sb.beta(p, curve, R, TT)[0]
+    coef, rms, worst = sb.fit_eq5(R, TT, b)
     assert worst < 1e-9 * np.max(np.abs(b))
     # boundary beta = 1 against eq. 6
     Ts = np.array([312.0, 320.0, 330.0])
-    rho_c = phase.boundary(p, curve, Ts, criterion="beta")
+    rho_c = sb.boundary(p, curve, Ts, criterion="beta")
     eq6 = (coef[1] + coef[2] * Ts) / (1.0 - coef[0])
     ok = np.isfinite(rho_c)
     assert ok.any()
@@ -100,25 +103,25 @@ def test_linearity_needs_one_swelling_reference(curve, chi_model):
     """chi linear in T keeps eq. 5 exact at fixed J_c (both models); a J_s that
     depends on rho (the default, each gel swells to its own J_s) breaks it."""
     R, TT = np.meshgrid(np.linspace(0.5, 2.3, 10) * RHO0, np.linspace(310.0, 335.0, 10), indexing="ij")
-    fixed = replace(DEFAULT, chi_model=chi_model, reference_swelling="rho0")
-    b = phase.beta(fixed, curve, R, TT)[0]
-    assert phase.fit_eq5(R, TT, b)[2] < 1e-9 * np.max(np.abs(b))
-    b = phase.beta(replace(fixed, reference_swelling="per-rho"), curve, R, TT)[0]
-    assert phase.fit_eq5(R, TT, b)[1] > 1e-3 * np.max(np.abs(b))
+    fixed = DEFAULT.with_values({"gel.chi": gel.CHI_MODELS[chi_model], "gel.reference_swelling": "rho0"})
+    b = sb.beta(fixed, curve, R, TT)[0]
+    assert sb.fit_eq5(R, TT, b)[2] < 1e-9 * np.max(np.abs(b))
+    b = sb.beta(fixed.with_values({"gel.reference_swelling": "per-rho"}), curve, R, TT)[0]
+    assert sb.fit_eq5(R, TT, b)[1] > 1e-3 * np.max(np.abs(b))
 
 
 def test_calibration_recovers_the_default_modulus_from_a_perturbed_start(curve):
-    start = replace(DEFAULT, skin_modulus_factor=100.0)
-    assert phase.margins(start, curve).min() < 0
-    fitted, m = phase.calibrate(start, curve)
+    start = DEFAULT.with_values({"skin.modulus_factor": 100.0})
+    assert calibration.margins(start, curve, LATTICE).min() < 0
+    fitted, m = calibration.calibrate(start, curve, LATTICE)
     assert m.min() > 0.12
-    assert fitted.skin_modulus_factor == pytest.approx(DEFAULT.skin_modulus_factor, rel=0.01)
+    assert fitted.skin.modulus_factor == pytest.approx(DEFAULT.skin.modulus_factor, rel=0.01)
 
 
 def test_phase_diagram_command(tmp_path):
     out = tmp_path / "pd.h5"
-    run("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
-        cwd=tmp_path, check=True)
+    invoke("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
+           cwd=tmp_path, check=True)
     with h5py.File(out) as f:
         assert f["grid/beta"].shape == (20, 16)
         assert f["grid/V_eq_star"].shape == (20, 16)
@@ -136,14 +139,15 @@ def test_phase_diagram_command(tmp_path):
 
 
 @pytest.mark.parametrize("yaml_text, words", [
-    ("rho_rel_min: 3\nrho_rel_max: 2\n", ["rho_rel_min", "rho_rel_max"]),
-    ("T_min_K: 200\n", ["T_min_K", "273.15"]),
-    ("chi_model: paperr\n", ["chi_model", "paper"]),
-    ("gel_volume_m3: -1\n", ["gel_volume_m3"]),
+    ("grid: {rho_rel_min: 3, rho_rel_max: 2}\n", ["grid.rho_rel_min", "grid.rho_rel_max"]),
+    ("grid: {T_min_K: 200}\n", ["grid.T_min_K", "273.15"]),
+    ("gel: {chi_model: paperr}\n", ["gel.chi_model", "paper"]),
+    ("gel: {volume_per_site_m3: -1}\n", ["gel.volume_per_site_m3"]),
+    ("gel_volume_m3: 1e-9\n", ["gel_volume_m3", "gel.volume_per_site_m3"]),   # the layout before 0.4
 ])
 def test_phase_diagram_bad_input(tmp_path, yaml_text, words):
     cfg = tmp_path / "p.yaml"
     cfg.write_text(yaml_text)
     out = tmp_path / "pd.h5"
-    assert_one_line_error(run("phase-diagram", "--config", cfg, "--out", out, cwd=tmp_path), *words)
+    assert_one_line_error(invoke("phase-diagram", "--config", cfg, "--out", out, cwd=tmp_path), *words)
     assert not out.exists()

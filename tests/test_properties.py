@@ -7,8 +7,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from blistercli import delamination, ensemble, lattice
+from blistercli import ensemble, lattice
 from blistercli.errors import InputError
+from blistercli.physics import delamination
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -85,7 +86,7 @@ def test_fuzzed_configs_are_accepted_or_rejected_with_a_named_field(doc):
 @settings(max_examples=150, deadline=None)
 @given(raw=st.binary(max_size=200))
 def test_fuzzed_bytes_as_yaml(tmp_path_factory, raw):
-    from blistercli.config import load_yaml
+    from blistercli.io.schema import load_yaml
     path = tmp_path_factory.mktemp("fz") / "c.yaml"
     path.write_bytes(raw)
     try:

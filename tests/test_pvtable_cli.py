@@ -1,16 +1,16 @@
-"""`blister pv-table` through the real console script."""
+"""`blister pv-table` through the command line."""
 import h5py
 import numpy as np
 import pytest
 
-from clihelp import assert_one_line_error, run
+from helpers import assert_one_line_error, invoke
 
 
 @pytest.fixture(scope="module")
 def table(tmp_path_factory):
     d = tmp_path_factory.mktemp("pv")
     out = d / "pv.h5"
-    proc = run("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
+    proc = invoke("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
                "--T-K", "320", cwd=d, check=True)
     return out, proc
 
@@ -41,19 +41,19 @@ def test_layout_units_and_stamp(table):
 def test_rerun_with_same_inputs_is_cached(table):
     out, _ = table
     mtime = out.stat().st_mtime_ns
-    proc = run("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
+    proc = invoke("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
                "--T-K", "320", cwd=out.parent, check=True)
     assert "cached" in proc.stdout and out.stat().st_mtime_ns == mtime
-    proc = run("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
+    proc = invoke("pv-table", "--out", out, "--R0-m", "1e-3", "--rho-rel", "1", "--T-K", "310",
                "--T-K", "320", "--force", cwd=out.parent, check=True)
     assert "cached" not in proc.stdout and out.stat().st_mtime_ns != mtime
 
 
 def test_yaml_config(tmp_path):
     cfg = tmp_path / "t.yaml"
-    cfg.write_text("cases:\n  - {R0_m: 2.0e-3, H_m: 2.0e-5, E_Pa: 1.0e6, G0_J_per_m2: .inf}\n")
+    cfg.write_text("cases:\n  - {skin: {R0_m: 2.0e-3, H_m: 2.0e-5, E_Pa: 1.0e6, G0_J_per_m2: .inf}}\n")
     out = tmp_path / "t.h5"
-    run("pv-table", "--config", cfg, "--out", out, cwd=tmp_path, check=True)
+    invoke("pv-table", "--config", cfg, "--out", out, cwd=tmp_path, check=True)
     with h5py.File(out) as f:
         c = f["cases/case_000"]
         assert np.isinf(c.attrs["V_d_m3"])             # never delaminates
@@ -72,7 +72,7 @@ def test_yaml_config(tmp_path):
 ])
 def test_bad_input_is_one_line_exit_2_no_file(tmp_path, args, words):
     out = tmp_path / "bad.h5"
-    proc = run("pv-table", "--out", out, *args, cwd=tmp_path)
+    proc = invoke("pv-table", "--out", out, *args, cwd=tmp_path)
     assert_one_line_error(proc, *words)
     assert not out.exists() and not list(tmp_path.glob(".bad.h5*"))
 
@@ -82,21 +82,28 @@ def test_unwritable_output(tmp_path):
     ro.mkdir()
     ro.chmod(0o500)
     try:
-        proc = run("pv-table", "--out", ro / "x.h5", cwd=tmp_path)
+        proc = invoke("pv-table", "--out", ro / "x.h5", cwd=tmp_path)
         if proc.returncode == 0:      # root ignores permission bits
             pytest.skip("running as a user who can write anywhere")
         assert_one_line_error(proc, "--out")
     finally:
         ro.chmod(0o700)
-    proc = run("pv-table", "--out", tmp_path, cwd=tmp_path)
+    proc = invoke("pv-table", "--out", tmp_path, cwd=tmp_path)
     assert_one_line_error(proc, "--out", "directory")
 
 
 def test_yaml_errors(tmp_path):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text("cases:\n  - {R0_m: 1e-3\n")
-    assert_one_line_error(run("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
+    assert_one_line_error(invoke("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
                           "line")
     cfg.write_text("nodez: 30\n")
-    assert_one_line_error(run("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
+    assert_one_line_error(invoke("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
                           "nodez", "nodes")
+
+
+def test_a_case_in_the_old_flat_layout_says_where_its_keys_went(tmp_path):
+    cfg = tmp_path / "old.yaml"
+    cfg.write_text("cases:\n  - {R0_m: 2.0e-3, E_Pa: 1.0e6}\n")
+    assert_one_line_error(invoke("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
+                          "cases[0].R0_m", "cases[0].skin.R0_m")

@@ -2,16 +2,18 @@
 import numpy as np
 import pytest
 
-from blistercli import ensemble
+from blistercli import ensemble, parameters
+from blistercli.constants import RHO0
+from helpers import run_case
 
 
 def _densities(cfg_raw, curve, reps):
     cfg = ensemble.resolve_config(dict(cfg_raw, replicates=reps))
     out = []
-    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
-        parts = [ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, r))
+    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
+        parts = [run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, r))
                  for r in range(reps)]
-        out.append(ensemble.summarise(cfg, setup, parts))
+        out.append(ensemble.summarise(parameters.lattice(cfg["lattice"]), setup, parts))
     return out
 
 
@@ -78,11 +80,11 @@ def test_no_blister_at_2p23_rho0_from_310_to_330_K(curve):
     rule proves n = 0 for 20 seeds per T, and integrating 2 of them anyway agrees."""
     cfg = ensemble.resolve_config({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]})
-    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
-        assert all(ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, r))["skipped"]
+    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
+        assert all(run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, r))["skipped"]
                    for r in range(20))
         for r in range(2):
-            part = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, r), allow_skip=False)
+            part = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, r), allow_skip=False)
             assert part["steps"] > 0 and part["inflated"].sum() == 0
 
 
@@ -93,10 +95,10 @@ def test_skip_rule_is_never_wrong_near_the_boundary(curve):
     cfg = ensemble.resolve_config({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     skipped = zero = 0
-    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
         for rep in range(3):
-            full = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep), allow_skip=False)
-            quick = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep))
+            full = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep), allow_skip=False)
+            quick = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep))
             zero += full["inflated"].sum() == 0
             if quick["skipped"]:
                 skipped += 1
@@ -113,16 +115,16 @@ def test_lattice_criterion_predicts_the_integrated_lattice(curve):
     integrated at finite flow rates, so only cases clear of gamma_L = 1 by
     5 % are asserted (all of these are).
     """
-    from blistercli import phase
+    from blistercli.physics import lattice_criterion
     cases = [(0.54, 310.0), (1.0, 310.0), (1.0, 320.0), (1.58, 320.0), (1.58, 330.0), (2.0, 330.0)]
     cfg = ensemble.resolve_config({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
-    params = phase.PhaseParams()
+    model = parameters.blister_model(cfg)
     checked = 0
-    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
         for rep in range(2):
-            part = ensemble.run_replicate(cfg, setup, curve, ensemble.seed_for(cfg, c, rep))
-            g = phase.lattice_inflation_ratio(params, curve, setup.rho_rel * ensemble.RHO0, setup.T_K,
+            part = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep))
+            g = lattice_criterion.lattice_inflation_ratio(model, curve, setup.rho_rel * RHO0, setup.T_K,
                                               part["radii"])
             if abs(np.log(g)) > 0.05:
                 assert bool(part["inflated"].any()) is bool(g > 1), (cases[c], rep, g)

@@ -1,21 +1,22 @@
-"""Skin equilibrium: spectral convergence, a second method, the small-deflection limit."""
+"""The skin at fixed neck: spectral convergence, a second method, the small-deflection limit."""
 import numpy as np
 import pytest
 
-from blistercli import energymin, skin
+from blistercli.physics import energymin
+from blistercli.physics import fixed_neck
 from blistercli.errors import ConvergenceError
 from foppl import hencky_constant
 
 
 def _p(v, nodes, tol=1e-12):
-    grid = skin.Grid.build(nodes)
-    return skin.continuation(np.geomspace(1e-3, v, 40), grid, tol)[-1]
+    grid = fixed_neck.Grid.build(nodes)
+    return fixed_neck.continuation(np.geomspace(1e-3, v, 40), grid, tol)[-1]
 
 
 def test_chebyshev_nodes_differentiate_and_integrate_polynomials():
-    x, D = skin.chebyshev_nodes(12)
+    x, D = fixed_neck.chebyshev_nodes(12)
     np.testing.assert_allclose(D @ x**5, 5 * x**4, atol=1e-11)
-    w = skin.clenshaw_curtis_weights(12)
+    w = fixed_neck.clenshaw_curtis_weights(12)
     assert w @ x**6 == pytest.approx(1 / 7, rel=1e-13)
 
 
@@ -53,10 +54,10 @@ def test_foppl_reference_reproduces_hencky():
 def test_small_deflection_limit_is_hencky():
     """w0/R -> K(1/2) (P R/(E H))^(1/3), with a correction that falls like v^2."""
     K = hencky_constant(0.5)
-    grid = skin.Grid.build(40)
+    grid = fixed_neck.Grid.build(40)
     vs = np.array([1e-3, 1e-2, 3e-2])
     dev = []
-    for s in skin.continuation(vs, grid):
+    for s in fixed_neck.continuation(vs, grid):
         _, z = s.profile()
         dev.append(z[0] / (s.p / 3.0) ** (1 / 3) / K - 1)   # E = 3 mu
     dev = np.abs(dev)
@@ -66,7 +67,7 @@ def test_small_deflection_limit_is_hencky():
 
 def test_volume_constraint_and_boundary_conditions_hold():
     s = _p(5.0, 40)
-    assert skin.volume(s.grid, s.a, s.b, s.psi) == pytest.approx(5.0, rel=1e-12)
+    assert fixed_neck.volume(s.grid, s.a, s.b, s.psi) == pytest.approx(5.0, rel=1e-12)
     assert s.b[-1] == pytest.approx(1.0, abs=1e-12)
     assert s.psi[0] == pytest.approx(0.0, abs=1e-12)
     r, z = s.profile()
@@ -75,4 +76,4 @@ def test_volume_constraint_and_boundary_conditions_hold():
 
 def test_non_convergence_is_reported():
     with pytest.raises(ConvergenceError, match="did not converge"):
-        skin.solve_at_volume(50.0, skin.Grid.build(20), max_iter=2)
+        fixed_neck.solve_at_volume(50.0, fixed_neck.Grid.build(20), max_iter=2)

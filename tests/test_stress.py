@@ -2,14 +2,17 @@
 import numpy as np
 import pytest
 
-from blistercli import delamination, ensemble, lattice
+from blistercli import ensemble, lattice
 from blistercli.errors import ConvergenceError, InputError
+from blistercli.physics import delamination
 
 
 def _replicate(curve, raw, seed=1):
+    from blistercli import parameters
     cfg = ensemble.resolve_config(dict(raw, replicates=1))
-    (setup,) = ensemble.case_setups(cfg, curve)
-    return ensemble.run_replicate(cfg, setup, curve, np.random.SeedSequence(seed))
+    (setup,) = ensemble.setups_of(cfg, curve)
+    return ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve,
+                                  np.random.SeedSequence(seed))
 
 
 def _sane(out):
@@ -27,8 +30,8 @@ def test_extreme_rho_and_T(curve, rho_rel, T):
         # the gel cannot give more than its water: V* stays at or below the dry
         # state, up to the step tolerance (with a flat cap on eq. 1 it ran off to 1e7)
         cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
-        (setup,) = ensemble.case_setups(cfg, curve)
-        J_s = ensemble.gel_terms(cfg, setup)[0]
+        (setup,) = ensemble.setups_of(cfg, curve)
+        J_s = setup.J_s
         assert np.max(out["history"][:, 1]) < 1.0 - 1.0 / J_s + cfg["integrator"]["rtol"]
 
 

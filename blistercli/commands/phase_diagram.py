@@ -1,0 +1,42 @@
+"""``blister phase-diagram``: beta(rho, T), the boundaries and the eq. 5 fit."""
+import logging
+
+import click
+
+from .options import verbosity
+
+log = logging.getLogger("blistercli")
+
+
+@click.command("phase-diagram")
+@click.option("--out", type=click.Path(), default="runs/phase-diagram/phase-diagram.h5", show_default=True)
+@click.option("--config", "config_path", type=click.Path(),
+              help="YAML with grid, skin, gel and lattice sections.")
+@click.option("--chi-model", type=click.Choice(["paper", "cai-suo"]), help="gel.chi_model.")
+@click.option("--rho-points", type=int, help="grid.rho_points.")
+@click.option("--T-points", "T_points", type=int, help="grid.T_points.")
+@click.option("--calibrate", is_flag=True,
+              help="Refit skin.modulus_factor to the paper's statements on the lattice's criterion.")
+@click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
+@click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs.")
+@verbosity
+def command(out, config_path, chi_model, rho_points, T_points, calibrate, plot, force):
+    """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
+    from .. import phasediagram
+    from ..io.schema import load_yaml
+    raw = load_yaml(config_path, "--config") if config_path else {}
+    for section, key, value in (("gel", "chi_model", chi_model), ("grid", "rho_points", rho_points),
+                                ("grid", "T_points", T_points)):
+        if value is not None:
+            raw.setdefault(section, {})
+            if not isinstance(raw[section], dict):
+                break                         # validation names the section
+            raw[section][key] = value
+    cfg = phasediagram.resolve(raw)
+    path, r = phasediagram.run(cfg, out, calibrate_first=calibrate, plot=plot, force=force)
+    if r is not None:
+        b0, b1, b2 = r["coef"]
+        log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, r["rms"])
+        for T, one, lat in zip(r["boundary_T_K"], r["rho_rel_gamma"], r["rho_rel_lattice"]):
+            log.info("boundary at %g K: rho_c = %.4g rho0 (one blister), %.4g rho0 (lattice)", T, one, lat)
+    click.echo(str(path))

@@ -1,0 +1,44 @@
+"""``blister pv-table``: the master P-V curve and dimensional cases, into HDF5."""
+import click
+
+from .options import verbosity
+
+
+def _many(name, help, *aliases):
+    return click.option(name, *aliases, multiple=True, type=float, help=help + " (repeatable)")
+
+
+@click.command("pv-table")
+@click.option("--out", default="runs/pv-table/pv-table.h5", show_default=True, type=click.Path(),
+              help="HDF5 file to write.")
+@click.option("--config", "config_path", type=click.Path(),
+              help="YAML with nodes, v_min, v_max, points_per_decade, skin and cases.")
+@_many("--rho-rel", "rho_rel = rho/rho0 of a case; default 1", "rho_rel")
+@_many("--T-K", "Temperature [K] of a case; default 320", "T_K")
+@_many("--R0-m", "skin.R0_m: defect radius [m]", "R0_m")
+@_many("--H-m", "skin.H_m: skin thickness [m]", "H_m")
+@_many("--G0-J-per-m2", "skin.G0_J_per_m2: adhesion energy [J/m^2]; inf: none", "G0_J_per_m2", "--G0")
+@_many("--modulus-factor", "skin.modulus_factor: E = factor x 3 rho R T", "modulus_factor")
+@_many("--E-Pa", "skin.E_Pa: a fixed Young's modulus [Pa]", "E_Pa")
+@click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
+@click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
+@click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs.")
+@verbosity
+def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, nodes,
+            v_max, force):
+    """Write the P-V master curve and dimensional cases to HDF5.
+
+    Repeated options form the cartesian product of cases; skin values not given
+    are the shared defaults (docs/glossary.md), as in every other command.
+    """
+    from .. import pvtable
+    from ..io.schema import load_yaml
+    raw = load_yaml(config_path, "--config") if config_path else {}
+    for key, value in (("nodes", nodes), ("v_max", v_max)):
+        if value is not None:
+            raw[key] = value
+    skin = dict(R0_m=R0_m, H_m=H_m, G0_J_per_m2=G0_J_per_m2, modulus_factor=modulus_factor, E_Pa=E_Pa)
+    if rho_rel or T_K or any(skin.values()):
+        raw["cases"] = list(raw.get("cases") or []) + pvtable.cases_from_options(rho_rel, T_K, **skin)
+    path, cached = pvtable.write_table(out, pvtable.resolve_inputs(raw), force=force)
+    click.echo(f"{path}{' (cached)' if cached else ''}")

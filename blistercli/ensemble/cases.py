@@ -1,0 +1,78 @@
+"""A run's cases, resolved once: what every replicate of a case shares.
+
+A case is one (rho, T) pair (Darcy influx from the gel, eq. 9) or one alpha value
+(prescribed influx, eq. 8). :func:`case_setups` takes the model objects;
+:func:`setups_of` resolves them from a config first.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import parameters
+from ..constants import RHO0
+from ..lattice.integrate import Feed, SiteModel
+from ..physics.gel import Gel
+
+
+@dataclass(frozen=True)
+class CaseSetup:
+    """Everything one case's replicates share (computed once per case)."""
+
+    label: str
+    kind: str               # "rho-T" or "alpha"
+    rho_rel: float
+    T_K: float
+    alpha: float
+    v_c: float              # critical V/R0^3 of the mean defect
+    p_c: float              # critical P R0/(mu H)
+    v_d: float              # delamination onset V/R^3 (inf: none)
+    V_c_m3: float
+    P_c_Pa: float
+    k: float                # l / l_c
+    vc_over_vs: float       # V_c / V_s, V_s = N^2 V_g: the sites share one gel
+    J_s: float
+    t_end: float
+    gel: Gel = None         # rho-T cases: the gel that feeds the sites
+
+    def feed(self):
+        """How the gel feeds the sites (lattice.integrate.Feed)."""
+        if self.kind == "alpha":
+            return Feed(alpha=self.alpha)
+        terms = self.gel.kernel_terms(self.rho_rel * RHO0, self.T_K, self.J_s, self.P_c_Pa)
+        return Feed(k=self.k, vc_over_vs=self.vc_over_vs, gel=terms)
+
+    def site_model(self, curve, radii):
+        return SiteModel(curve, self.v_c, self.p_c, self.v_d, radii)
+
+
+def case_setups(model, lattice, cases, alphas, alpha_reference, stop_injected_per_site_Vc, curve,
+                l_over_lc=None):
+    """One :class:`CaseSetup` per rho-T case (``cases``: dicts with rho_rel, T_K) and
+    per alpha value; ``model`` a :class:`BlisterModel`, ``lattice`` a :class:`Lattice`."""
+    out = []
+
+    def critical(rho_rel, T):
+        V_c, P_c, v_d, mu = model.skin.critical(curve, rho_rel * RHO0, T)
+        V_c, P_c, v_d, mu = (float(np.ravel(x)[0]) for x in (V_c, P_c, v_d, mu))
+        R0, H = model.skin.R0_m, model.skin.H_m
+        return V_c / R0**3, P_c * R0 / (mu * H), v_d, V_c, P_c
+
+    for i, case in enumerate(cases):
+        rho_rel, T = case["rho_rel"], case["T_K"]
+        v_c, p_c, v_d, V_c, P_c = critical(rho_rel, T)
+        k = l_over_lc if l_over_lc is not None else lattice.spacing_m / np.cbrt(V_c)
+        J_s = float(model.gel.swollen_ratio(rho_rel * RHO0)[0])
+        out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", rho_rel, T, np.nan, v_c, p_c, v_d, V_c, P_c, k,
+                             V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf, model.gel))
+    v_c, p_c, v_d, V_c, P_c = critical(alpha_reference["rho_rel"], alpha_reference["T_K"])
+    for i, a in enumerate(alphas):
+        out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
+                             1.0, 0.0, np.nan, stop_injected_per_site_Vc / a))
+    return out
+
+
+def setups_of(cfg, curve):
+    """The case setups of a resolved ensemble config."""
+    return case_setups(parameters.blister_model(cfg), parameters.lattice(cfg["lattice"]),
+                       cfg["cases"], cfg["alpha"], cfg["alpha_reference"],
+                       cfg["integrator"]["stop_injected_per_site_Vc"], curve, cfg["gel"]["l_over_lc"])

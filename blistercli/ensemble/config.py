@@ -1,0 +1,80 @@
+"""The ensemble config: what ``blister ensemble CONFIG.yaml`` reads.
+
+Shared sections (``skin``, ``gel``, ``lattice``) come from :mod:`blistercli.parameters`;
+the rest is the ensemble's own: the cases, the seeds and the integrator. The
+resolved config (every default filled in) is what ``config.yaml`` of a run records
+and what its hash stamps on every output.
+"""
+from .. import parameters
+from ..constants import T_RANGE_K
+from ..errors import InputError
+from ..io.schema import Field, load_yaml, validate
+
+METHODS = ("tr-bdf2", "backward-euler", "bdf")
+BDF_MAX_RTOL = 1e-4
+# The default: BDF at rtol 1e-4. On the shipped sweeps it costs what TR-BDF2 at 1e-3
+# costs and lands closer to a tight reference (docs/benchmarks.md, "Choosing the default
+# integrator"). A method named without an rtol keeps the rtol it had before that choice.
+DEFAULT_RTOL = {"auto": 1e-4, "bdf": 1e-4, "tr-bdf2": 1e-3, "backward-euler": 1e-3}
+INTEGRATOR = {
+    "method": Field(str, default="auto", choices=("auto",) + METHODS,
+                    help="auto (bdf at rtol <= 1e-4, tr-bdf2 above), tr-bdf2 (2nd order, "
+                         "L-stable), backward-euler (the paper's) or bdf (orders 1-5; rtol <= 1e-4)"),
+    "rtol": Field(float, optional=True, low=1e-8, high=0.1, unit="1",
+                  help="local error tolerance; default 1e-4 for auto and bdf, 1e-3 for the others"),
+    "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6, unit="V_c",
+                                       help="alpha cases stop at this injected volume per site"),
+    "stall_fraction": Field(float, default=1e-3, low=1e-9, high=0.5, unit="1",
+                            help="rho-T cases stop when the gel influx falls below this fraction of its peak"),
+}
+ALPHA_REFERENCE = {
+    "rho_rel": Field(float, default=1.0, low=0.01, high=100.0, unit="1"),
+    "T_K": Field(float, default=320.0, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K"),
+}
+SCHEMA = {
+    "name": Field(str, default="default", help="outputs go to runs/<name>/ unless --out is given"),
+    "seed": Field(int, default=12345, low=0, high=2**63 - 1,
+                  help="replicate k of case c draws from SeedSequence(seed, spawn_key=(c, k))"),
+    "replicates": Field(int, default=20, low=1, high=100000, help="seeds per case"),
+    "n_jobs": Field(int, default=1, low=-1, high=1024, help="joblib workers (-1: all cores)"),
+    "lattice": parameters.section_fields("lattice"),
+    "cases": Field(list, default=[], items=parameters.CASE, help="rho-T cases: Darcy influx from the gel (eq. 9)"),
+    "alpha": Field(list, default=[], items=Field(float, low=1e-4, high=1e4),
+                   help="prescribed-influx cases (eq. 8)"),
+    "alpha_reference": Field(dict, items=ALPHA_REFERENCE,
+                             help="the skin state that sets P_c and g0 for the alpha cases"),
+    "skin": parameters.section_fields("skin"),
+    "gel": parameters.section_fields("gel"),
+    "integrator": Field(dict, items=INTEGRATOR),
+}
+# keys of the layout before 0.4, with where they are now
+MOVED = {"gel.gel_volume_per_site_m3": "gel.volume_per_site_m3"}
+
+
+def resolve_config(raw):
+    """Validated config with every default filled in (what ``config.yaml`` records)."""
+    cfg = validate(raw, SCHEMA, moved=MOVED)
+    check_n_jobs(cfg["n_jobs"], "n_jobs")
+    it = cfg["integrator"]
+    if it["rtol"] is None:
+        it["rtol"] = DEFAULT_RTOL[it["method"]]
+    if it["method"] == "auto":                       # the resolved config names the method run
+        it["method"] = "bdf" if it["rtol"] <= BDF_MAX_RTOL else "tr-bdf2"
+    if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
+        # its low orders let the count drift at loose tolerances (tests/test_lattice.py)
+        raise InputError("integrator.rtol", f"{it['rtol']:g} is too loose for method bdf",
+                         f"give rtol <= {BDF_MAX_RTOL:g}, or use method tr-bdf2")
+    if not cfg["cases"] and not cfg["alpha"]:
+        raise InputError("cases", "no cases and no alpha values", "add cases: [...] or alpha: [...]")
+    return cfg
+
+
+def check_n_jobs(n_jobs, field):
+    if n_jobs == 0 or n_jobs < -1:
+        raise InputError(field, f"{n_jobs} workers is not a number joblib can use",
+                         "give 1 or more, or -1 for all cores")
+    return n_jobs
+
+
+def load_config(path):
+    return resolve_config(load_yaml(path, "config"))

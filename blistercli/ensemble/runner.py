@@ -1,0 +1,201 @@
+"""Seeded lattice ensembles: cases x replicates, in parallel, resumable.
+
+Replicate k of case c draws its defect radii from ``SeedSequence(seed,
+spawn_key=(c, k))``, so its numbers do not depend on how many workers run or in
+what order. Every finished replicate is written at once (atomically) to
+``parts/`` (store.py); a re-run computes only what is missing. The parallel map
+is injected (``mapper``): joblib processes by default, a Dask cluster, or any
+callable ``mapper(fn, arg_tuples)`` that yields ``fn(*args)`` in any order.
+"""
+import contextlib
+import logging
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .. import parameters
+from ..errors import InputError
+from ..io.atomic import check_writable
+from . import cases, replicate, results, store
+from .config import check_n_jobs
+
+log = logging.getLogger("blistercli")
+
+# results kept in memory for write_outputs, up to this many bytes (past it, they are
+# read back from the parts)
+FRESH_BUDGET_BYTES = 256 * 2**20
+
+
+def _task(setup, lattice, integrator, curve, seed, case_index, rep, path, ident):
+    result = replicate.run_replicate(setup, lattice, integrator, curve,
+                                     replicate.seed_for(seed, case_index, rep))
+    store.save_part(path, result, ident)
+    return case_index, rep, {k: np.asarray(v) for k, v in result.items()}   # as a part loads
+
+
+def serial_map(fn, arg_tuples):
+    for args in arg_tuples:
+        yield fn(*args)
+
+
+def joblib_map(n_jobs):
+    """A mapper on joblib's process pool, results as they finish."""
+    def mapper(fn, arg_tuples):
+        from joblib import Parallel, delayed
+        yield from Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
+            delayed(fn)(*args) for args in arg_tuples)
+    return mapper
+
+
+def dask_map(scheduler, n_jobs):
+    """A mapper on a Dask cluster at ``scheduler`` (or a local one), through joblib's
+    Dask backend; its workers must see the output folder."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("--backend", "dask is not installed",
+                         "pip install 'blistercli[dask]' or use --backend joblib") from None
+    if scheduler:
+        _check_reachable(scheduler)
+
+    def mapper(fn, arg_tuples):
+        import joblib
+        with contextlib.ExitStack() as stack:
+            if scheduler:
+                try:
+                    client = stack.enter_context(Client(scheduler, timeout="5s"))
+                except (OSError, TimeoutError) as exc:
+                    raise InputError("--scheduler", f"cannot reach {scheduler}: {exc}",
+                                     "check the address, or omit it for a local cluster") from None
+            else:
+                workers = n_jobs if n_jobs and n_jobs > 0 else (os.cpu_count() or 1)
+                cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1,
+                                                           processes=True, dashboard_address=None))
+                client = stack.enter_context(Client(cluster))
+            log.info("dask backend: %s", scheduler or client.dashboard_link)
+            stack.enter_context(joblib.parallel_config(backend="dask"))
+            yield from joblib_map(-1)(fn, arg_tuples)
+    return mapper
+
+
+def _check_reachable(scheduler):
+    """Refuse at once an address nothing listens on (the client would retry until its
+    timeout); a reachable one is then left to the client."""
+    import socket
+    from urllib.parse import urlparse
+    where = urlparse(scheduler if "://" in scheduler else f"tcp://{scheduler}")
+    try:
+        with socket.create_connection((where.hostname, where.port or 8786), timeout=5):
+            pass
+    except (OSError, ValueError) as exc:
+        raise InputError("--scheduler", f"cannot reach {scheduler}: {getattr(exc, 'strerror', None) or exc}",
+                         "check the address, or omit it for a local cluster") from None
+
+
+def _kernels_compiled(method):
+    """Whether numba's on-disk cache already holds this method's time loop for the
+    current kernel source (then workers load it; else one process compiles first)."""
+    from ..lattice import kernel
+    loop = kernel.integrate_bdf if method == "bdf" else kernel.integrate_loop
+    try:
+        index = Path(loop._cache._cache_file._index_path)
+        return index.exists() and index.stat().st_mtime >= Path(kernel.__file__).stat().st_mtime
+    except (AttributeError, OSError):
+        return False
+
+
+def warn_if_defects_overlap(cfg):
+    """Say so when neighbouring mean defects overlap (2 R0 > l): the lattice never uses a
+    site's footprint (each is a pressure-volume reservoir, eq. 7), so it still runs, but
+    not as a film of separate blisters."""
+    R0, l = cfg["skin"]["R0_m"], cfg["lattice"]["spacing_m"]
+    if 2.0 * R0 > l:
+        log.warning("skin.R0_m = %g m is more than half lattice.spacing_m = %g m: neighbouring "
+                    "defects overlap (2 R0 = %.3g l); each site is treated as a point reservoir, "
+                    "as in the paper (docs/model.md)", R0, l, 2.0 * R0 / l)
+        return True
+    return False
+
+
+def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
+                 backend="joblib", scheduler=None, mapper=None):
+    """Run every missing replicate of ``cfg`` into ``folder``, then write results.h5 and
+    summary.csv; returns the per-case summary rows.
+
+    Holds the folder's lock, so two runs never mix files. ``backend``: "joblib"
+    (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
+    ``mapper`` replaces both.
+    """
+    folder = Path(folder)
+    check_writable(folder / "config.yaml", "--out")
+    n_jobs = cfg["n_jobs"] if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
+    with store.lock(folder):
+        return _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler, mapper)
+
+
+def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler, mapper):
+    from ..physics import master
+    cfg_hash = store.prepare_folder(folder, cfg, force)
+    curve = curve or master.load_or_build()
+    setups = cases.setups_of(cfg, curve)
+    lattice = parameters.lattice(cfg["lattice"])
+    reps = cfg["replicates"]
+
+    def ident(c, r):
+        return store.identity(cfg_hash, setups[c].label, r, (c, r))
+
+    todo, unusable = [], {reason: [] for reason in store.REASONS}
+    for c, s in enumerate(setups):
+        for r in range(reps):
+            path = store.part_path(folder, s.label, r)
+            status, _ = store.check_part(path, ident(c, r))
+            if status != "ok":
+                todo.append((c, r))
+                unusable.get(status, []).append(path.name)
+    store.report_unusable(unusable)
+    total = len(setups) * reps
+    if mapper is None and todo:
+        # connect first: a bad scheduler address is an input error, reported before any work
+        parallel = backend == "dask" or (n_jobs != 1 and len(todo) > 1)
+        mapper = (dask_map(scheduler, n_jobs) if backend == "dask" else
+                  joblib_map(n_jobs) if parallel else serial_map)
+        if parallel and not _kernels_compiled(cfg["integrator"]["method"]):
+            from ..lattice.integrate import warm_up
+            log.info("compiling the lattice kernels once, before the workers start")
+            warm_up((cfg["integrator"]["method"],))
+    if todo:
+        warn_if_defects_overlap(cfg)
+    log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
+             total - len(todo))
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+        bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
+    fresh, kept_bytes = {}, 0
+    try:
+        args = ((setups[c], lattice, cfg["integrator"], curve, cfg["seed"], c, r,
+                 store.part_path(folder, setups[c].label, r), ident(c, r)) for c, r in todo)
+        for c, r, result in (mapper(_task, args) if todo else ()):
+            size = sum(a.nbytes for a in result.values())
+            if kept_bytes + size <= FRESH_BUDGET_BYTES:
+                fresh[c, r] = result
+                kept_bytes += size
+            if bar:
+                bar.update()
+    finally:
+        if bar:
+            bar.close()
+    from ..io.hdf5 import stamp_matches
+    if not todo and stamp_matches(folder / "results.h5", cfg, "ensemble") \
+            and (folder / "summary.csv").exists():
+        log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
+        return results.stored_rows(folder / "results.h5", [s.label for s in setups])
+
+    def parts_of(c, s):
+        parts = [fresh.pop((c, r), None) or store.load_part(store.part_path(folder, s.label, r), ident(c, r))
+                 for r in range(reps)]
+        if any(p is None for p in parts):
+            raise RuntimeError(f"replicate of {s.label} missing after the run")
+        return parts
+    return results.write_outputs(cfg, folder, setups, cfg_hash, parts_of)

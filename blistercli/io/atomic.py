@@ -1,0 +1,45 @@
+"""Atomic writes: every output is written to a temporary name in its destination
+folder and renamed over the target (``os.replace`` is atomic on POSIX), so an
+interrupted or failed write never leaves a partial file and never damages the
+previous one (as pooch's ``stream_download``)."""
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+
+from ..errors import InputError
+
+
+def check_writable(path, field="--out"):
+    """Fail early, before any computation, if ``path`` cannot be written."""
+    path = Path(path)
+    if path.exists() and path.is_dir():
+        raise InputError(field, f"{path} is a directory", "give a file path")
+    parent = path.parent if str(path.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(field, f"cannot create folder {parent}: {exc.strerror}",
+                         "choose a writable location") from None
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(field, f"folder {parent} is not writable", "choose a writable location")
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path beside ``path``; rename it over ``path`` on success."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_text_atomic(path, text):
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)

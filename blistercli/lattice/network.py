@@ -1,0 +1,237 @@
+"""The network of eq. 7: an N x N periodic lattice of defects, 8 neighbours each.
+
+:class:`Lattice` is the ``lattice`` config section, resolved; :func:`neighbour_matrix`
+its weighted Laplacian K, and :func:`symbolic_analysis` everything about K's
+Jacobians that does not change during a run (the ordering, the pattern of L and
+its supernodes), computed once per lattice and process (:func:`lattice_operator`)
+and shared, read-only, by every replicate.
+"""
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+SQRT2 = np.sqrt(2.0)
+DIAGONALS = {"paper": 1.0, "geometric": 1.0 / SQRT2}
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """The ``lattice`` config section, resolved.
+
+    Parameters
+    ----------
+    sites : int           N, for an N x N lattice [-]
+    spacing_m : float     defect spacing l [m]
+    diagonal : str        "paper" (all 8 neighbours at l) or "geometric" (diagonals at sqrt(2) l)
+    defect_spread : float standard deviation of R/R0 [-]
+    """
+
+    sites: int
+    spacing_m: float
+    diagonal: str = "paper"
+    defect_spread: float = 0.1
+
+    @property
+    def n_sites(self):
+        return self.sites * self.sites
+
+    @property
+    def diagonal_weight(self):
+        return DIAGONALS[self.diagonal]
+
+    @property
+    def area_mm2(self):
+        """The lattice's area, sites x spacing squared [mm^2]."""
+        return (self.sites * self.spacing_m * 1e3) ** 2
+
+    @property
+    def area_per_site_m2(self):
+        return self.spacing_m**2
+
+    def operator(self):
+        """(K, symbolic_analysis(K)), computed once per process."""
+        return lattice_operator(self.sites, self.diagonal_weight)
+
+
+def neighbour_matrix(n_side, diagonal_weight=1.0):
+    """Sparse symmetric weighted Laplacian K, (K p)_I = sum_J w_IJ (p_J - p_I).
+
+    Periodic N x N lattice, 8 neighbours. Rows sum to zero, so the network
+    conserves water exactly. For N = 2 a neighbour appears twice across the
+    periodic boundary; the weights then add up, as the two paths do.
+    """
+    idx = np.arange(n_side * n_side).reshape(n_side, n_side)
+    rows, cols, vals = [], [], []
+    for di, dj, w in ((0, 1, 1.0), (1, 0, 1.0), (0, -1, 1.0), (-1, 0, 1.0),
+                      (1, 1, diagonal_weight), (1, -1, diagonal_weight),
+                      (-1, 1, diagonal_weight), (-1, -1, diagonal_weight)):
+        rows.append(idx.ravel())
+        cols.append(np.roll(np.roll(idx, -di, 0), -dj, 1).ravel())
+        vals.append(np.full(idx.size, w))
+    rows, cols, vals = map(np.concatenate, (rows, cols, vals))
+    K = sp.csr_matrix((vals, (rows, cols)), shape=(idx.size, idx.size))
+    K = K - sp.diags(np.asarray(K.sum(axis=1)).ravel())
+    return K.tocsc()
+
+
+def pair_matrix(weight=1.0):
+    """Two neighbouring blisters (Fig. 7): the same network, two sites, one segment."""
+    return sp.csc_matrix(np.array([[-weight, weight], [weight, -weight]]))
+
+
+@functools.lru_cache(maxsize=8)
+def lattice_operator(n_side, diagonal_weight=1.0):
+    """(K, symbolic_analysis(K)) of one lattice, computed once per process: every
+    replicate of a case shares them (both are read-only)."""
+    K = neighbour_matrix(n_side, diagonal_weight)
+    return K, symbolic_analysis(K)
+
+
+def factor_workspace(K, analysis=None):
+    """Everything kernel.factor and kernel.solve need for I - c (K diag(dp) + diag(dq)):
+    (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
+    """
+    net, sym = analysis or symbolic_analysis(K)
+    Krow, Kcol, Klow, Kpos, kmax, Lp, Li, perm, supernodes = sym
+    n = perm.size
+    lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, np.zeros(Li.size), np.zeros(n), np.zeros(n), perm,
+          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve), the solves' work vector
+          supernodes + (np.zeros(n),),   # + the block updates' accumulator
+          np.array([0.0, 1.0, 0.0]))     # [factorised c (0: none), Newton's last eta, w solved]
+    return net, lu
+
+
+def symbolic_analysis(K):
+    """K as kernel arrays, and the ordering and the pattern of L for its Jacobians (read-only).
+
+    The pattern never changes, so SuperLU runs once, on a diagonally dominant
+    matrix of that pattern, for the ordering (MMD on A + A^T) and the pattern
+    of L; every factorisation after that is a compiled numeric L Delta L^T of
+    the symmetrised Jacobian on that pattern (kernel.factor), with the diagonal
+    pivots that SuperLU's ``diag_pivot_thresh=0`` takes. K must be symmetric.
+    """
+    K = K.tocsc()
+    K.sort_indices()
+    n = K.shape[0]
+    if K.nnz and abs(K - K.T).max() > 0.0:
+        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
+    col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
+    diag = np.nonzero(K.indices == col)[0]                        # positions of K_ii
+    assert diag.size == n, "K must store its diagonal"
+    def factor_probe(seed):
+        # scipy's factors leave out exact zeros, which would hide fill from the
+        # pattern: random weights (K's equal ones cancel some fill exactly) and a
+        # diagonal that only just dominates (fill decays like off/diag per level
+        # of elimination, and must not underflow on large lattices)
+        w = np.random.default_rng(seed).uniform(0.5, 1.0, n)
+        probe = K.data * w[col]
+        probe[diag] = 0.0
+        probe[diag] = -1.05 * np.bincount(col, weights=np.abs(probe), minlength=n) - 1e-3
+        lu = splu(sp.csc_matrix((probe, K.indices, K.indptr), shape=(n, n)),
+                  permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        if not np.array_equal(lu.perm_r, lu.perm_c):
+            raise RuntimeError("SuperLU did not pivot on the diagonal")
+        L, U = lu.L.tocsc(), lu.U.tocsc()
+        L.sort_indices()
+        U.sort_indices()
+        return lu.perm_c, L, U
+
+    perm, L, U = factor_probe(1)
+    perm2, L2, U2 = factor_probe(2)     # a second probe must give the same patterns
+    if not (np.array_equal(perm, perm2) and np.array_equal(L.indptr, L2.indptr)
+            and np.array_equal(L.indices, L2.indices) and np.array_equal(U.indices, U2.indices)):
+        raise RuntimeError("the LU pattern of the lattice Jacobian is not structural")
+    # the compiled kernels rely on this layout: the diagonal first in each column of L
+    assert np.array_equal(L.indices[L.indptr[:-1]], np.arange(n))
+    pattern = lambda F: sp.csc_matrix((np.ones(F.indices.size), F.indices, F.indptr), shape=(n, n))
+    if (abs(pattern(L) - pattern(U).T) > 0).nnz:                   # L Delta L^T relies on it
+        raise RuntimeError("the LU patterns are not symmetric")
+    i64 = np.int64                       # one index type: one compiled specialisation
+    perm = perm.astype(i64)
+    Lp, Li = L.indptr.astype(i64), L.indices.astype(i64)
+    positions = _positions_in(Lp, Li)
+    # the entries of K that land in the lower triangle of P A P^T, and where in L
+    rows, cols = perm[K.indices], perm[col]
+    lower = np.nonzero(rows >= cols)[0]
+    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
+           *_padded_rows(K))
+    # the largest column sum of |K|: kernel.factor's floor on the slopes is relative to it
+    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
+    sym = (K.indices.astype(i64), col.astype(i64), lower.astype(i64),
+           positions(rows[lower], cols[lower]), kmax, Lp, Li, perm,
+           supernode_analysis(Lp, Li, positions))
+    for a in net + sym[:4] + sym[5:-1] + sym[-1]:
+        a.flags.writeable = False        # shared between replicates
+    return net, sym
+
+
+def _positions_in(Lp, Li):
+    """positions(rows, cols): where entries (rows, cols) of L sit in its values (all must exist)."""
+    n = Lp.size - 1
+    keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(Lp)) * n + Li   # ascending: CSC, sorted
+
+    def positions(rows, cols):
+        wanted = np.asarray(cols, np.int64) * n + rows
+        at = np.searchsorted(keys, wanted)
+        if wanted.size and not np.array_equal(keys[np.minimum(at, keys.size - 1)], wanted):
+            raise RuntimeError("an entry is missing from the pattern of L")
+        return at.astype(np.int64)
+    return positions
+
+
+def _padded_rows(K):
+    """K by rows as (columns, weights), each (n, widest row), for kernel.rhs's product:
+    row i's entries in ascending column order, padded with weight 0 on column i."""
+    R = K.tocsr()
+    R.sort_indices()
+    n = R.shape[0]
+    counts = np.diff(R.indptr)
+    width = int(counts.max()) if n else 0
+    cols = np.repeat(np.arange(n, dtype=np.int64)[:, None], width, axis=1)
+    weights = np.zeros((n, width))
+    slot = np.arange(R.indices.size) - np.repeat(R.indptr[:-1], counts)
+    row = np.repeat(np.arange(n), counts)
+    cols[row, slot] = R.indices
+    weights[row, slot] = R.data
+    return cols, weights
+
+
+def supernode_analysis(Lp, Li, positions=None):
+    """Supernodes of L for kernel.ldl_refactor and kernel.ldl_solve: (start, Rp, Ri, Wpos, Woff).
+
+    A supernode is a run of columns whose patterns below the run's diagonal
+    block are one row set R_S (fundamental supernodes: column j joins j - 1
+    when j - 1's pattern is {j} plus j's). ``start`` bounds the runs and
+    ``Ri[Rp[S]:Rp[S+1]]`` = R_S. Supernode S's update of the later columns
+    lands on the entries (R_S[r], R_S[c]), r >= c, of L; ``Wpos[Woff[S]:Woff[S+1]]``
+    are their positions in L's values, c by c and r ascending (int32: 4.4 M of
+    them at N = 200).
+    """
+    positions = positions or _positions_in(Lp, Li)
+    n = Lp.size - 1
+    count = np.diff(Lp)
+    joins = np.zeros(n, bool)            # column j continues the supernode of j - 1
+    for j in np.nonzero((count[:-1] == count[1:] + 1) & (count[:-1] > 1))[0]:
+        # j + 1 joins j when j's pattern below its diagonal is j + 1's (which starts at j + 1)
+        if np.array_equal(Li[Lp[j] + 1:Lp[j + 1]], Li[Lp[j + 1]:Lp[j + 2]]):
+            joins[j + 1] = True
+    start = np.append(np.nonzero(~joins)[0], n)
+    last = start[1:] - 1
+    nr = count[last] - 1
+    Rp = np.append(0, np.cumsum(nr))
+    Ri = np.concatenate([Li[Lp[k] + 1:Lp[k + 1]] for k in last]) if n else np.zeros(0, Li.dtype)
+    # every (c, r >= c) of every R_S, flattened in the kernel's order
+    first = np.repeat(Rp[:-1], nr)                               # R_S's offset, per (S, c)
+    c_at = np.arange(Rp[-1]) - first                             # c, per (S, c)
+    lengths = np.repeat(nr, nr) - c_at                           # rows r = c .. nr - 1
+    at = np.repeat(np.arange(lengths.size), lengths)             # the (S, c) of each entry
+    r_at = c_at[at] + np.arange(at.size) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+    Wpos = positions(Ri[first[at] + r_at], Ri[first[at] + c_at[at]]).astype(np.int32)
+    Woff = np.append(0, np.cumsum(nr * (nr + 1) // 2))
+    i64 = np.int64
+    return tuple(np.ascontiguousarray(a, i64) for a in (start, Rp, Ri)) + (Wpos, Woff.astype(i64))
+
+

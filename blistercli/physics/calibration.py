@@ -1,0 +1,78 @@
+"""Fitting parameters to yes/no statements with a quasi-static criterion.
+
+The signed log-margin of a criterion (gamma_L of the lattice's largest defect,
+or the single blister's gamma) is > 0 where the model agrees with a statement
+"blisters appear / do not appear at (rho, T)"; :func:`calibrate` maximises the
+worst margin over named parameters (dotted config keys). This is the fast,
+smooth criterion; ``blister calibrate`` fits on the lattice ensembles
+themselves.
+"""
+import numpy as np
+
+from ..constants import RHO0
+from . import lattice_criterion, single_blister
+
+# Observations used by ``blister phase-diagram --calibrate``: (rho_rel, T, blisters appear)
+PAPER_OBSERVATIONS = tuple([(2.23, T, False) for T in (310.0, 320.0, 330.0)]
+                           + [(r, T, True) for r in (0.54, 1.0) for T in (320.0, 330.0)]
+                           + [(1.58, 330.0, True), (1.0, 310.0, False)])
+# Read from the experiments too, but no parameter set of this model meets it
+# together with the others under the lattice criterion (docs/model.md)
+UNMET_OBSERVATIONS = ((1.58, 320.0, True),)
+CRITERIA = ("lattice", "gamma")
+
+# Physically sensible search box (log-uniform). R0 >= 5 H keeps the skin thin
+# against the defect: a membrane.
+BOUNDS = {"gel.volume_per_site_m3": (1e-13, 1e-5), "skin.modulus_factor": (0.1, 1e3),
+          "skin.R0_m": (1e-4, 5e-3)}
+
+
+def margins(model, curve, lattice, observations=PAPER_OBSERVATIONS, criterion="lattice"):
+    """Signed log-margins, > 0 where the model agrees with an observation.
+
+    ``criterion``: "lattice" (gamma_L of the largest defect of ``lattice``, at the
+    quantiles of lattice_criterion) or "gamma" (one blister of radius R0 fed by V_g).
+    """
+    rho = np.array([o[0] for o in observations]) * RHO0
+    T = np.array([o[1] for o in observations])
+    want = np.array([o[2] for o in observations])
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        if criterion == "lattice":
+            b = np.array([lattice_criterion.lattice_inflation_ratio(
+                model, curve, r, t, lattice_criterion.representative_radii(
+                    lattice_criterion.QUANTILE_INFLATES if w else lattice_criterion.QUANTILE_NONE,
+                    lattice.n_sites, lattice.defect_spread))[()]
+                for r, t, w in zip(rho, T, want)])
+        else:
+            b = single_blister.inflation_ratio(model, curve, rho, T)
+        lb = np.clip(np.log(np.where(b > 0, b, 1e-300)), -5.0, 5.0)   # beyond e^5 is just "sure"
+    return np.where(want, lb, -lb)
+
+
+def calibrate(model, curve, lattice, observations=PAPER_OBSERVATIONS, fit=("skin.modulus_factor",),
+              criterion="lattice"):
+    """Fit the named parameters (log-scale) to maximise the worst margin.
+
+    A coarse grid search then Nelder-Mead on -min(margins). Returns the new
+    model and the margins; all margins > 0 means every observation is met.
+    """
+    from scipy.optimize import minimize
+
+    def make(x):
+        return model.with_values({k: float(np.exp(v)) for k, v in zip(fit, x)})
+
+    lo = np.log([BOUNDS[k][0] for k in fit])
+    hi = np.log([BOUNDS[k][1] for k in fit])
+
+    def cost(x):
+        if np.any(x < lo) or np.any(x > hi):
+            return 1e3
+        m = margins(make(x), curve, lattice, observations, criterion)
+        return -np.min(m) if np.all(np.isfinite(m)) else 1e3
+
+    spans = [np.linspace(a, b, {1: 60, 2: 25}.get(len(fit), 13)) for a, b in zip(lo, hi)]
+    grid = np.array(np.meshgrid(*spans, indexing="ij")).reshape(len(fit), -1).T
+    best = min(grid, key=cost)
+    res = minimize(cost, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
+    out = make(res.x)
+    return out, margins(out, curve, lattice, observations, criterion)

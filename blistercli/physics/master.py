@@ -1,0 +1,265 @@
+"""The dimensionless master P-V curve of the fixed-neck skin, and its cache.
+
+Nothing in eqs. 2-4 carries a length, so p = P R/(mu H) is one function of
+v = V/R^3: one curve serves every defect radius R, shear modulus mu and
+thickness H. This module builds it once (by continuation with
+:mod:`blistercli.physics.fixed_neck`), locates its pressure maximum by a solve,
+and evaluates it anywhere, also past the table:
+
+* below ``v[0]``: the small-deflection (Hencky) law p ~ v^3, matched at v[0];
+* above ``v[-1]``: the large-inflation law p ~ v^k with the local slope k at
+  v[-1] (k -> -1/3, a bubble whose pressure falls like a sphere's, 1/radius).
+
+:func:`load_or_build` keeps the curve in memory and in the user's cache folder
+(:mod:`blistercli.io.cache`), keyed by its inputs and the package version, so
+every command and every folder share one solve.
+"""
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+
+from ..errors import ConvergenceError
+from . import fixed_neck
+
+log = logging.getLogger("blistercli")
+
+V_MIN, V_KNEE, V_MAX = 1e-3, 8.0, 1000.0
+# Points per decade below and above V_KNEE: chosen so that a cubic spline
+# through (v, p) is within 1e-6 relative of the exact curve on [0.05, 8]
+# (tests/test_master.py measures it).
+POINTS_PER_DECADE = (90, 30)
+
+
+def default_volumes(v_min=V_MIN, v_knee=V_KNEE, v_max=V_MAX, per_decade=POINTS_PER_DECADE):
+    """Log-spaced volumes, denser below ``v_knee`` where the table must be exact."""
+    n1 = int(np.ceil(per_decade[0] * np.log10(v_knee / v_min))) + 1
+    lo = np.geomspace(v_min, v_knee, n1)
+    if v_max <= v_knee:
+        return lo[lo <= v_max]
+    n2 = int(np.ceil(per_decade[1] * np.log10(v_max / v_knee))) + 1
+    return np.concatenate([lo, np.geomspace(v_knee, v_max, n2)[1:]])
+
+
+@dataclass
+class MasterCurve:
+    """Fixed-neck P-V curve in dimensionless form (R = neck radius).
+
+    Attributes are arrays over the samples: ``v`` = V/R^3, ``p`` = P R/(mu H),
+    ``dp_dv`` (exact, from the branch tangent), ``g`` = G/(mu H),
+    ``pole_stretch``, ``neck_stretch``, ``neck_angle`` [rad]; ``p_max`` and
+    ``v_at_max`` locate the pressure maximum (by a solve, not from samples).
+    """
+
+    v: np.ndarray
+    p: np.ndarray
+    dp_dv: np.ndarray
+    g: np.ndarray
+    pole_stretch: np.ndarray
+    neck_stretch: np.ndarray
+    neck_angle: np.ndarray
+    p_max: float
+    v_at_max: float
+    nodes: int
+    _spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+    _g_spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+    _fast: tuple = field(init=False, repr=False, default=None)
+    _table: tuple = field(init=False, repr=False, default=None)
+
+    def __post_init__(self):
+        lv = np.log(self.v)
+        # Hermite in (log v, log p) with exact slopes: the curve is smooth there
+        # (power laws at both ends), so few samples give high accuracy.
+        self._spline = CubicHermiteSpline(lv, np.log(self.p), self.dp_dv * self.v / self.p)
+        self._k_hi = float(self.dp_dv[-1] * self.v[-1] / self.p[-1])
+        gl = np.gradient(self.g, self.v)
+        self._g_spline = CubicHermiteSpline(self.v, self.g, gl)
+
+    def pressure(self, v):
+        """p = P R / (mu H) at v = V / R^3 (vectorised; extended past the table)."""
+        return self.pressure_and_slope(v)[0]
+
+    def pressure_slope(self, v):
+        """dp/dv [-] at v."""
+        return self.pressure_and_slope(v)[1]
+
+    def pressure_and_slope(self, v):
+        """(p, dp/dv) at once: the one evaluation path of the curve.
+
+        Cubic Hermite on 4096 uniform nodes of log v, sampled from the Hermite
+        spline through the solved samples (the two agree to ~2e-11), with the
+        power laws of the module docstring past the table. Uniform nodes make
+        the lookup an index computation: about ten array operations a call.
+        """
+        if self._fast is None:
+            self._build_fast()
+        s0, h, y, m, n = self._fast
+        v = np.asarray(v, float)
+        vv = np.maximum(v, 1e-300)
+        s = np.log(vv)
+        inv_h = 1.0 / h                          # as kernel.master_eval: the same roundings
+        u = np.clip((s - s0) * inv_h, 0.0, n - 1 - 1e-9)
+        i = u.astype(np.intp)
+        t = u - i
+        y0, y1, m0, m1 = y[i], y[i + 1], m[i] * h, m[i + 1] * h
+        a = 2 * y0 - 2 * y1 + m0 + m1            # cubic in Horner form: y0 + t(m0 + t(b + t a))
+        b = -3 * y0 + 3 * y1 - 2 * m0 - m1
+        logp = y0 + t * (m0 + t * (b + t * a))
+        dlog = (m0 + t * (2 * b + 3 * t * a)) * inv_h
+        lo, hi = s < s0, s > s0 + h * (n - 1)
+        if lo.any():
+            logp = np.where(lo, y[0] + 3.0 * (s - s0), logp)
+            dlog = np.where(lo, 3.0, dlog)
+        if hi.any():
+            logp = np.where(hi, y[-1] + self._k_hi * (s - s0 - h * (n - 1)), logp)
+            dlog = np.where(hi, self._k_hi, dlog)
+        p = np.exp(logp)
+        return p, p / vv * dlog
+
+    @property
+    def lookup_table(self):
+        """(s0, h, coef, k_hi): the uniform table of :meth:`pressure_and_slope` for the
+        compiled lookup (kernel.master_log_eval, the same formulas, tested to agree).
+        ``coef`` row i = (y_i, h m_i, b_i, a_i), the cubic on interval i in Horner form,
+        computed as :meth:`pressure_and_slope` computes it (so the two round alike); the
+        last row is (y_last, 0, 0, 0)."""
+        if self._fast is None:
+            self._build_fast()
+        return self._table
+
+    def _build_fast(self, n=4096):
+        s = np.linspace(np.log(self.v[0]), np.log(self.v[-1]), n)
+        self._fast = (s[0], s[1] - s[0], self._spline(s), self._spline(s, 1), n)
+        h, y, m = s[1] - s[0], self._fast[2], self._fast[3]
+        y0, y1, m0, m1 = y[:-1], y[1:], m[:-1] * h, m[1:] * h
+        coef = np.zeros((n, 4))
+        coef[:-1] = np.column_stack((y0, m0, -3 * y0 + 3 * y1 - 2 * m0 - m1, 2 * y0 - 2 * y1 + m0 + m1))
+        coef[-1, 0] = y[-1]
+        self._table = (float(s[0]), float(h), coef, float(self._k_hi))
+
+    def energy_release_rate(self, v):
+        """g = G / (mu H) at v (interpolated; zero-clamped below the table)."""
+        v = np.asarray(v, float)
+        return np.where(v < self.v[0], self.g[0] * (np.maximum(v, 0) / self.v[0]) ** 4,
+                        self._g_spline(np.clip(v, self.v[0], self.v[-1])))
+
+
+def locate_maximum(states, grid, xtol=1e-13):
+    """(v, p) at dp/dv = 0 by Brent's method on the solver, bracketed by samples."""
+    slopes = np.array([s.dp_dv for s in states])
+    idx = np.nonzero((slopes[:-1] > 0) & (slopes[1:] <= 0))[0]
+    if idx.size == 0:
+        raise ConvergenceError("the P-V curve has no pressure maximum inside the table; "
+                               "raise v_max")
+    from scipy.optimize import brentq
+    lo = states[idx[0]]
+    cache = {}
+
+    def slope(v):
+        guess = np.concatenate([lo.a, lo.b, lo.psi, [lo.p]]) + lo.dU_dv * (v - lo.v)
+        cache[v] = fixed_neck.solve_at_volume(v, grid, guess, tol=1e-13)
+        return cache[v].dp_dv
+
+    v_star = brentq(slope, states[idx[0]].v, states[idx[0] + 1].v, xtol=xtol, rtol=1e-14)
+    s = cache.get(v_star) or fixed_neck.solve_at_volume(v_star, grid, tol=1e-13)
+    return s.v, s.p
+
+
+def build_master_curve(volumes=None, nodes=fixed_neck.DEFAULT_NODES, tol=1e-11):
+    """Solve the fixed-neck skin along ``volumes`` and return a :class:`MasterCurve`."""
+    volumes = default_volumes() if volumes is None else np.asarray(volumes, float)
+    grid = fixed_neck.Grid.build(nodes)
+    states = fixed_neck.continuation(volumes, grid, tol)
+    v_max, p_max = locate_maximum(states, grid)
+    return MasterCurve(
+        v=volumes,
+        p=np.array([s.p for s in states]),
+        dp_dv=np.array([s.dp_dv for s in states]),
+        g=np.array([s.g for s in states]),
+        pole_stretch=np.array([s.pole_stretch for s in states]),
+        neck_stretch=np.array([s.neck_stretch for s in states]),
+        neck_angle=np.array([s.neck_angle for s in states]),
+        p_max=p_max, v_at_max=v_max, nodes=nodes)
+
+
+# ---------------------------------------------------------------------------- inputs and cache
+
+EXTENSION = ("below v[0]: p = p[0] (v/v[0])^3 (small deflection); above v[-1]: "
+             "p = p[-1] (v/v[-1])^k with k = dlog p/dlog v at v[-1] (-> -1/3)")
+
+
+def master_inputs(nodes=fixed_neck.DEFAULT_NODES, v_min=V_MIN, v_max=V_MAX,
+                  points_per_decade=POINTS_PER_DECADE[0]):
+    """The inputs that fix a master curve (the cache key)."""
+    return {"nodes": int(nodes), "v_min": float(v_min), "v_max": float(v_max),
+            "points_per_decade": int(points_per_decade)}
+
+
+def build_from_inputs(inputs):
+    per_decade = (inputs["points_per_decade"], max(5, inputs["points_per_decade"] // 3))
+    volumes = default_volumes(inputs["v_min"], V_KNEE, inputs["v_max"], per_decade)
+    return build_master_curve(volumes, nodes=inputs["nodes"])
+
+
+def write_group(group, curve):
+    """The curve into an HDF5 group (datasets with units and descriptions)."""
+    from ..io.hdf5 import add_dataset
+    add_dataset(group, "v", curve.v, "1", "V/R^3, volume over neck radius cubed (strictly increasing)")
+    add_dataset(group, "p", curve.p, "1", "P R/(mu H), pressure at fixed neck")
+    add_dataset(group, "dp_dv", curve.dp_dv, "1", "dp/dv along the curve (exact, from the branch tangent)")
+    add_dataset(group, "g", curve.g, "1", "G/(mu H), energy release rate at the neck (eq. 4)")
+    add_dataset(group, "pole_stretch", curve.pole_stretch, "1", "stretch at the pole")
+    add_dataset(group, "neck_stretch", curve.neck_stretch, "1", "meridional stretch at the neck")
+    add_dataset(group, "neck_angle", curve.neck_angle, "rad", "meridian angle at the neck (peel angle)")
+    group.attrs["p_max"] = curve.p_max
+    group.attrs["v_at_max"] = curve.v_at_max
+    group.attrs["nodes"] = curve.nodes
+    group.attrs["extension"] = EXTENSION
+
+
+def read_group(group):
+    return MasterCurve(
+        v=group["v"][()], p=group["p"][()], dp_dv=group["dp_dv"][()], g=group["g"][()],
+        pole_stretch=group["pole_stretch"][()], neck_stretch=group["neck_stretch"][()],
+        neck_angle=group["neck_angle"][()], p_max=float(group.attrs["p_max"]),
+        v_at_max=float(group.attrs["v_at_max"]), nodes=int(group.attrs["nodes"]))
+
+
+_MEMORY = {}
+
+
+def load_or_build(inputs=None, cache_dir=None):
+    """The master curve for ``inputs``: from memory, the on-disk cache, or a solve.
+
+    A cache folder that cannot be written is not an error: the curve is solved
+    (a fraction of a second) and a warning says why it was not kept.
+    """
+    import h5py
+
+    from ..io import cache, hdf5
+    inputs = inputs or master_inputs()
+    key = hdf5.config_hash(inputs)
+    if key in _MEMORY:
+        return _MEMORY[key]
+    folder = Path(cache_dir) if cache_dir else cache.cache_dir()
+    path = folder / f"master-{key}.h5"
+    curve = None
+    if hdf5.stamp_matches(path, inputs, "master-cache"):
+        try:
+            with h5py.File(path, "r") as f:
+                curve = read_group(f["master"])
+        except (OSError, KeyError):
+            curve = None
+    if curve is None:
+        curve = build_from_inputs(inputs)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            with hdf5.atomic_h5(path, inputs, "master-cache") as f:
+                write_group(f.create_group("master"), curve)
+        except OSError as exc:
+            log.warning("could not write the master-curve cache %s: %s (set %s to a writable "
+                        "folder to keep it)", path, exc.strerror or exc, cache.ENV)
+    _MEMORY[key] = curve
+    return curve

@@ -1,0 +1,142 @@
+"""The dimensional skin over a defect: modulus, critical point and P-V curve [SI].
+
+:class:`SkinParams` is the ``skin`` section of every config, resolved: its
+modulus may follow the case (E = modulus_factor x 3 rho R T) or be given. At a
+crosslink density and temperature it becomes a :class:`Skin` (R0, H, E, G0),
+whose pressure is the master curve scaled by mu H / R0 (mu = E/3) with the neck
+growing after delamination onset. Both wrap the plain functions of
+:mod:`blistercli.physics.delamination`; every command computes a skin's critical
+point through :func:`critical_point`, so the same case gives the same P_c.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import GAS_CONSTANT
+from ..errors import InputError
+from . import delamination
+
+
+def skin_modulus(rho, T):
+    """Young's modulus E = 3 rho R T [Pa] for crosslinks ``rho`` [mol/m^3] at ``T`` [K]."""
+    return 3.0 * rho * GAS_CONSTANT * T
+
+
+def critical_point(curve, R0, H, mu, G0):
+    """(V_c [m^3], P_c [Pa], v_d [-]) of skins with shear moduli ``mu`` [Pa] (vectorised).
+
+    v_d = V_d/R0^3 is the delamination onset (inf: never); V_c, P_c the peak of the
+    loading curve: the onset when it comes before the fixed-neck maximum.
+    """
+    v_d = delamination.onset_volume(curve, G0 / (np.asarray(mu, float) * H))
+    v_c, p_c = delamination.peak(curve, v_d)
+    return v_c * R0**3, p_c * mu * H / R0, v_d
+
+
+@dataclass(frozen=True)
+class Skin:
+    """Skin over one defect.
+
+    Parameters
+    ----------
+    R0 : float   defect (initial neck) radius [m]
+    H : float    skin reference thickness [m]
+    E : float    skin Young's modulus [Pa]; shear modulus mu = E/3
+    G0 : float   critical energy release rate [J/m^2]; inf: no delamination
+    """
+
+    R0: float
+    H: float
+    E: float
+    G0: float
+
+    def __post_init__(self):
+        for name, value in (("R0", self.R0), ("H", self.H), ("E", self.E)):
+            if not (np.isfinite(value) and value > 0):
+                raise InputError(name, f"must be a positive finite number, got {value}",
+                                 "give a value > 0 in SI units")
+        if not (self.G0 >= 0):
+            raise InputError("G0", f"must be >= 0, got {self.G0}", "give a non-negative adhesion energy")
+
+    @property
+    def mu(self):
+        return self.E / 3.0
+
+    @property
+    def pressure_scale(self):
+        """mu H / R0 [Pa]: p0 = 1."""
+        return self.mu * self.H / self.R0
+
+    @property
+    def g0(self):
+        return self.G0 / (self.mu * self.H)
+
+    def onset(self, curve):
+        """Delamination onset (V_d [m^3], P_d [Pa]); (inf, nan) if it never starts."""
+        v_d = delamination.onset_volume(curve, self.g0)
+        if not np.isfinite(v_d):
+            return np.inf, np.nan
+        return v_d * self.R0**3, float(curve.pressure(v_d)) * self.pressure_scale
+
+    def critical(self, curve):
+        """Peak of the loading curve (V_c [m^3], P_c [Pa])."""
+        V_c, P_c, _ = critical_point(curve, self.R0, self.H, self.mu, self.G0)
+        return float(V_c), float(P_c)
+
+    def loading_curve(self, curve, V):
+        """(P [Pa], neck radius [m]) along monotone inflation to volumes ``V`` [m^3]."""
+        p0, n = delamination.loading_curve(curve, np.asarray(V, float) / self.R0**3, self.g0)
+        return p0 * self.pressure_scale, n * self.R0
+
+
+@dataclass(frozen=True)
+class SkinParams:
+    """The ``skin`` config section, resolved (docs/glossary.md).
+
+    Parameters
+    ----------
+    R0_m : float              mean defect radius [m]
+    H_m : float               skin thickness [m]
+    G0_J_per_m2 : float       adhesion energy [J/m^2]; inf: never delaminates
+    modulus_factor : float    E = modulus_factor x 3 rho R T of the case [-]
+    E_Pa : float or None      a fixed Young's modulus [Pa]; overrides modulus_factor
+    """
+
+    R0_m: float
+    H_m: float
+    G0_J_per_m2: float
+    modulus_factor: float
+    E_Pa: float = None
+
+    def modulus(self, rho, T):
+        """E [Pa] at crosslink density ``rho`` [mol/m^3] and ``T`` [K] (vectorised)."""
+        if self.E_Pa is not None:
+            return np.broadcast_to(float(self.E_Pa), np.broadcast(rho, T).shape) * 1.0
+        return self.modulus_factor * skin_modulus(np.asarray(rho, float), np.asarray(T, float))
+
+    def shear_modulus(self, rho, T):
+        return self.modulus(rho, T) / 3.0
+
+    def at(self, rho, T):
+        """The :class:`Skin` of one case."""
+        return Skin(self.R0_m, self.H_m, float(self.modulus(rho, T)), self.G0_J_per_m2)
+
+    def critical(self, curve, rho, T):
+        """(V_c [m^3], P_c [Pa], v_d [-], mu [Pa]) at ``rho``, ``T`` (vectorised)."""
+        mu = self.shear_modulus(rho, T)
+        V_c, P_c, v_d = critical_point(curve, self.R0_m, self.H_m, mu, self.G0_J_per_m2)
+        return V_c, P_c, v_d, mu
+
+    def resisting_pressure(self, curve, V, rho, T, v_d=None):
+        """P(V) [Pa] along monotone inflation, with delamination (vectorised).
+
+        ``v_d``: the onsets of :meth:`critical`, when already at hand (they depend on
+        rho and T only; the phase diagram evaluates P many times per point).
+        """
+        mu = self.shear_modulus(rho, T)
+        if v_d is None:
+            v_d = delamination.onset_volume(curve, self.G0_J_per_m2 / (mu * self.H_m))
+        v0 = np.maximum(V, 0.0) / self.R0_m**3
+        with np.errstate(divide="ignore", invalid="ignore"):
+            n = np.maximum(1.0, np.where(np.isfinite(v_d), np.cbrt(v0 / v_d), 1.0))
+        return curve.pressure(v0 / n**3) / n * mu * self.H_m / self.R0_m

@@ -1,0 +1,88 @@
+"""One model, one vocabulary: every command describes the same skin with the same words;
+the package works from any folder."""
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from blistercli import parameters, phasediagram
+from blistercli.constants import RHO0
+from blistercli.ensemble import config, results
+from blistercli.io import cache, resources
+from helpers import invoke, run
+
+
+def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, curve):
+    """(rho0, 320 K) with the default skin: pv-table's P_c, the phase diagram's and the
+    ensemble's are one number, to round-off."""
+    invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--out", tmp_path / "t.h5", cwd=tmp_path, check=True)
+    with h5py.File(tmp_path / "t.h5") as f:
+        table = f["cases/case_000"].attrs["P_c_Pa"]
+    model = parameters.blister_model(phasediagram.resolve({}))
+    diagram = float(model.skin.critical(curve, RHO0, 320.0)[1])
+    cfg = tmp_path / "e.yaml"
+    cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
+                                   "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
+    invoke("ensemble", cfg, "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
+    with h5py.File(tmp_path / "e/results.h5") as f:
+        ensemble = f["cases/rhoT_000"].attrs["P_c_Pa"]
+    assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
+    # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
+    paper_skin = float(model.with_values({"skin.modulus_factor": 1.0}).skin.critical(curve, RHO0, 320.0)[1])
+    assert table / paper_skin == pytest.approx(parameters.CALIBRATED_MODULUS_FACTOR, rel=1e-12)
+
+
+def test_every_command_reads_the_shared_sections_with_the_same_defaults():
+    shared = {name: parameters.defaults_of(name) for name in parameters.SECTIONS}
+    ensemble = config.resolve_config({"alpha": [1.0]})
+    diagram = phasediagram.resolve({})
+    for name, defaults in shared.items():
+        assert ensemble[name] == defaults and diagram[name] == defaults, name
+
+
+def test_resolved_configs_share_no_mutable_defaults():
+    a, b = config.resolve_config({"alpha": [1.0]}), config.resolve_config({"alpha": [1.0]})
+    a["cases"].append({"rho_rel": 1.0, "T_K": 320.0})
+    a["lattice"]["sites"] = 7
+    assert b["cases"] == [] and b["lattice"]["sites"] == 20
+    assert config.resolve_config({"alpha": [1.0]})["cases"] == []
+
+
+def test_the_cache_folder_is_the_users_not_the_working_directorys(monkeypatch, tmp_path):
+    monkeypatch.delenv(cache.ENV, raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache.cache_dir() == tmp_path / "xdg" / "blistercli"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert cache.cache_dir() == tmp_path / "home" / ".cache" / "blistercli"
+    monkeypatch.setenv(cache.ENV, str(tmp_path / "mine"))
+    assert cache.cache_dir() == tmp_path / "mine"
+
+
+def test_shipped_configs_are_found_from_an_empty_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    shipped = resources.shipped_configs()
+    assert {"default", "alpha-sweep", "rho-T", "example"} <= set(shipped)
+    for name in ("default", "default.yaml", "configs/default.yaml"):
+        assert resources.resolve_config_path(name) == shipped["default"]
+    assert resources.shipped("paper/fig9.yaml").is_file()
+    proc = invoke("ensemble", "no-such-config", cwd=tmp_path)
+    assert proc.returncode == 2 and "default" in proc.stderr and "alpha-sweep" in proc.stderr
+
+
+def test_quiet_is_one_option_before_or_after_the_command(tmp_path):
+    for args in (("-q", "pv-table"), ("pv-table", "-q")):
+        proc = invoke(*args, "--out", tmp_path / "t.h5", "--force", cwd=tmp_path, check=True)
+        assert proc.stderr == "" and proc.stdout.strip().endswith("t.h5")
+    assert "wrote" in invoke("pv-table", "--out", tmp_path / "t.h5", "--force", cwd=tmp_path).stderr
+
+
+def test_the_console_script_runs_a_shipped_config(tmp_path):
+    """The installed entry point itself, from an empty folder, on a shipped config made small."""
+    cfg = yaml.safe_load(resources.resolve_config_path("default").read_text())
+    cfg.update(replicates=2, alpha=[1.0], lattice=dict(cfg["lattice"], sites=5))
+    (tmp_path / "small.yaml").write_text(yaml.safe_dump(cfg))
+    proc = run("ensemble", "small.yaml", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
+    assert proc.stdout.strip() == "runs/default/summary.csv"
+    rows = results.read_summary(tmp_path / "runs/default")
+    assert rows[0]["replicates"] == 2 and np.isfinite(rows[0]["density_mean_per_mm2"])
