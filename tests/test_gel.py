@@ -54,6 +54,6 @@ def test_reduced_volume_transition():
 
 
 def test_chi_values_quoted_against_model():
-    # the text quotes 0.51 and 0.92; chi0 + chi1 T gives these (NOTES note 5)
+    # the text quotes 0.51 and 0.92; chi0 + chi1 T gives these (docs/model.md, Sec. 1)
     assert PAPER.chi(300.0) == pytest.approx(0.5707, abs=1e-4)
     assert PAPER.chi(310.0) == pytest.approx(1.0203, abs=1e-4)

@@ -225,7 +225,7 @@ def test_lu_patterns_hold_every_jacobian_of_a_large_lattice():
 
 
 def test_newton_leaves_no_site_above_a_third_of_its_error_tolerance(curve):
-    """Beside a big blister, a test on the largest volume alone (the old one) accepted the
+    """Beside a big blister, a test on the largest volume alone would accept the
     small sites with Newton errors 8.7x their own error tolerance, here with a stale
     factorisation; their stage f (from the stage equation, error over c) then polluted
     TR-BDF2's error estimate. The cap per site (kernel.newton) keeps them below 0.3 of it."""

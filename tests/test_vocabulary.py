@@ -86,3 +86,16 @@ def test_the_console_script_runs_a_shipped_config(tmp_path):
     assert proc.stdout.strip() == "runs/default/summary.csv"
     rows = results.read_summary(tmp_path / "runs/default")
     assert rows[0]["replicates"] == 2 and np.isfinite(rows[0]["density_mean_per_mm2"])
+
+
+def test_the_glossary_lists_every_shared_key_with_its_unit_and_default():
+    from pathlib import Path
+    text = (Path(__file__).parents[1] / "docs" / "glossary.md").read_text()
+    rows = {line.split("|")[1].strip().strip("`"): [c.strip() for c in line.split("|")[2:5]]
+            for line in text.splitlines() if line.startswith("| `")}
+    for section, fields in parameters.SECTIONS.items():
+        for key, f in fields.items():
+            unit, default, _ = rows[f"{section}.{key}"]
+            assert unit == (f.unit or "-"), key
+            shown = "null" if f.default is None else f"{f.default:g}" if isinstance(f.default, float) else str(f.default)
+            assert default == shown, (key, default, shown)

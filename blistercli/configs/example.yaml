@@ -22,7 +22,7 @@ skin:                    # defaults: the calibration of docs/model.md
   modulus_factor: 277.0  # skin E = modulus_factor x 3 rho R T of the case
   E_Pa: null             # skin modulus [Pa]; overrides modulus_factor when given
 gel:
-  chi_model: paper       # paper (chi0 + chi1 T) or cai-suo (NOTES note 5)
+  chi_model: paper       # paper (chi0 + chi1 T, Sec. 2.1) or cai-suo (chi(T, phi), Cai & Suo 2011)
   elastic_prefactor: paper   # paper: 3 rho R T (eq. 1 as printed); flory: rho R T
   T_ref_K: 293.0         # swollen reference state (J_s)
   volume_per_site_m3: 4.2e-9  # swollen gel V_g feeding one site [m^3]
