@@ -121,8 +121,9 @@ class Result:
     newton_iterations: int
     factorisations: int
     given: float                  # total water the gel gave [V_c]
-    history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected
+    history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected, influx
     rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
+    read: dict = None             # the state at the earlier read point (read_fraction), if reached
 
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
@@ -138,7 +139,8 @@ BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 
 def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
               stall_fraction=1e-3, max_steps=200000, newton_tol=None,
-              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2", analysis=None):
+              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2", analysis=None,
+              read_fraction=None):
     """Integrate the lattice from ``v0`` (default empty) with an implicit method.
 
     ``analysis``: :func:`symbolic_analysis` of K, if already at hand
@@ -174,8 +176,12 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     rtol <= 1e-4: ``BDF_NEWTON_TOL`` rtol, 0.9 of it). The loops run compiled
     (kernel.integrate_loop, kernel.integrate_bdf).
 
-    Stops at ``t_end``, or (Darcy feed) when the gel's total influx has fallen
-    below ``stall_fraction`` of its peak: the gel no longer drives flow.
+    Stops at ``t_end``, or (Darcy feed) when the gel's total influx has been below
+    ``stall_fraction`` of its peak for two steps running: the gel no longer drives
+    flow. With ``read_fraction`` (> ``stall_fraction``), the state at the start of the
+    last stall below that fraction (two steps running) is kept as ``Result.read``: an
+    earlier read point of the same run, after any plateau the blisters' cascade ends. The history records, per step, t, V*, the number inflated, the
+    total volume and the gel's total influx.
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}")
@@ -192,20 +198,22 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     neck = np.ones(n)
     net, work = factor_workspace(K, analysis)
     records = max_steps // max(record_every, 1) + 2
-    hist = np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records)
+    hist = (np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records),
+            np.empty(records))
+    read = (float(read_fraction or 0.0), np.zeros(n), np.ones(n), np.zeros(7))
     counters = np.zeros(5, np.int64)
     crit = np.ascontiguousarray(model.critical_volume(), float)
     if method == "bdf":
         outcome, t, steps, rejected, given, kept = kernel.integrate_bdf(
             v, neck, crit, float(t_end), float(rtol), float(atol), float(newton_tol),
             float(dt0 or 0.0), float(stall_fraction), int(max_steps), int(record_every),
-            model.kernel_args, net, feed.kernel_args, work, *hist, counters)
+            model.kernel_args, net, feed.kernel_args, work, hist, read, counters)
     else:
         outcome, t, steps, rejected, given, kept = kernel.integrate_loop(
             v, neck, crit, float(t_end), float(rtol), float(atol), float(newton_tol),
             float(fixed_dt or dt0 or 0.0), bool(fixed_dt), float(stall_fraction), int(max_steps),
             int(record_every), 1 if method == "backward-euler" else 2,
-            model.kernel_args, net, feed.kernel_args, work, *hist, counters)
+            model.kernel_args, net, feed.kernel_args, work, hist, read, counters)
     if outcome == kernel.FIXED_STEP_FAILED:
         raise ConvergenceError(f"{method}: Newton failed at t={t:.4g} with the fixed step "
                                f"{fixed_dt:g}; use an adaptive step")
@@ -214,9 +222,13 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     if outcome == kernel.TOO_MANY_STEPS:
         raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
                                f"(t={t:.4g} of {t_end:.4g})")
-    history = {k: x[:kept].copy() for k, x in zip(("t", "V_star", "n_inflated", "injected"), hist)}
+    history = {k: x[:kept].copy() for k, x in zip(("t", "V_star", "n_inflated", "injected", "influx"), hist)}
     why = {"newton": int(counters[2]), "negative": int(counters[3]), "error": int(counters[4])}
-    return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why)
+    info = read[3]
+    taken = None if info[0] == 0.0 else {"t": float(info[1]), "steps": int(info[2]), "V_star": float(info[3]),
+                                          "n_inflated": int(info[4]), "v": read[1], "neck": read[2]}
+    return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why,
+                  taken)
 
 
 def warm_up(methods=METHODS):

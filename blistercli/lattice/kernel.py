@@ -509,22 +509,39 @@ def newton(v, c, base, neck, tol, floor, max_iter, reuse, site, net, feed, lu, s
 
 
 @njit(cache=True)
-def _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs, q_total, stall_fraction,
-                peak_flow, hist_t, hist_V, hist_n, hist_inj, records):
+def _after_step(v, neck, crit, t, steps, record_every, darcy, vc_over_vs, q_total, stall_fraction,
+                peak_flow, hist, read, records):
     """Both time loops, after an accepted step: record the history every ``record_every``
-    steps; (Darcy) has the gel's total influx fallen below stall_fraction of its peak?
-    Returns (records, peak_flow, stalled)."""
+    steps; (Darcy) has the gel's total influx been below stall_fraction of its peak for two
+    steps running? (Two: after the blisters' cascade the influx swings through zero as they
+    settle with the gel, and one step can land on a crossing.) ``read`` = (read_fraction,
+    v, neck, info): each time a stall below read_fraction of the peak begins (the second
+    step below it after a step above), the state is copied there and info[:5] = [1, t,
+    steps, V*, number inflated], so that at the end it holds the start of the *last*
+    stall: a stall before the blisters' cascade (the plateau of stage ii) is overwritten
+    when the gel shrinks again. info[5:7] count the steps below each fraction. Returns
+    (records, peak_flow, stalled)."""
+    hist_t, hist_V, hist_n, hist_inj, hist_q = hist
+    total = np.sum(v)
     if steps % record_every == 0:
-        total = np.sum(v)
         hist_t[records] = t
         hist_V[records] = total * vc_over_vs if darcy else np.nan
         hist_n[records] = np.sum(v > crit)
         hist_inj[records] = total
+        hist_q[records] = q_total
         records += 1
     stalled = False
     if darcy:
         peak_flow = max(peak_flow, abs(q_total))
-        stalled = abs(q_total) < stall_fraction * peak_flow
+        read_fraction, read_v, read_neck, info = read
+        info[5] = info[5] + 1.0 if abs(q_total) < read_fraction * peak_flow else 0.0
+        info[6] = info[6] + 1.0 if abs(q_total) < stall_fraction * peak_flow else 0.0
+        stalled = info[6] >= 2.0
+        if info[5] == 2.0:
+            read_v[:] = v
+            read_neck[:] = neck
+            info[0], info[1], info[2] = 1.0, t, steps
+            info[3], info[4] = total * vc_over_vs, np.sum(v > crit)
     return records, peak_flow, stalled
 
 
@@ -544,7 +561,7 @@ BE_REUSE = 1.3
 @njit(cache=True)
 def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stall_fraction,
                    max_steps, record_every, order, site, net, feed, lu,
-                   hist_t, hist_V, hist_n, hist_inj, counters):
+                   hist, read, counters):
     """The time loop of integrate.integrate (documented there); v, neck updated in place.
 
     order 1: backward Euler; order 2: TR-BDF2. Returns (outcome, t, steps,
@@ -571,7 +588,7 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
         dt = min(0.1 / max(np.max(np.abs(f_old)), 1e-12), t_end)
     t, steps, rejected, given = 0.0, 0, 0, 0.0
     err_prev, just_rejected, peak_flow, factor_ = 1.0, False, 0.0, 1.0
-    hist_t[0], hist_V[0], hist_n[0], hist_inj[0] = 0.0, 0.0, 0, 0.0
+    hist[0][0], hist[1][0], hist[2][0], hist[3][0], hist[4][0] = 0.0, 0.0, 0, 0.0, np.sum(f)
     records = 1
     stalled = False
     while t < t_end * (1 - 1e-12) and steps < max_steps:
@@ -651,9 +668,9 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
         v[:] = v_new
         f_old[:] = f
         neck[:] = grown
-        records, peak_flow, stalled = _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs,
-                                                  q_total, stall_fraction, peak_flow, hist_t, hist_V,
-                                                  hist_n, hist_inj, records)
+        records, peak_flow, stalled = _after_step(v, neck, crit, t, steps, record_every, darcy,
+                                                  vc_over_vs, q_total, stall_fraction, peak_flow, hist,
+                                                  read, records)
         if stalled:
             break
         if not fixed:
@@ -730,7 +747,7 @@ def _scaled_max(coef, x, y, rtol, atol):
 @njit(cache=True)
 def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fraction,
                   max_steps, record_every, site, net, feed, lu,
-                  hist_t, hist_V, hist_n, hist_inj, counters):
+                  hist, read, counters):
     """Variable-order (1-5), quasi-constant-step BDF in the NDF form of scipy's
     solve_ivp BDF (Shampine & Reichelt 1997), on this module's chord Newton,
     factorisation and right-hand side; arguments and outcome as
@@ -758,7 +775,7 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
     order, n_equal = 1, 0
     t, steps, rejected, given = 0.0, 0, 0, 0.0
     peak_flow = 0.0
-    hist_t[0], hist_V[0], hist_n[0], hist_inj[0] = 0.0, 0.0, 0, 0.0
+    hist[0][0], hist[1][0], hist[2][0], hist[3][0], hist[4][0] = 0.0, 0.0, 0, 0.0, np.sum(f)
     records = 1
     stalled = False
     while t < t_end * (1 - 1e-12) and steps < max_steps:
@@ -830,9 +847,9 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
         v[:] = y_new
         neck[:] = grown
         n_equal += 1
-        records, peak_flow, stalled = _after_step(v, crit, t, steps, record_every, darcy, vc_over_vs,
-                                                  q_total, stall_fraction, peak_flow, hist_t, hist_V,
-                                                  hist_n, hist_inj, records)
+        records, peak_flow, stalled = _after_step(v, neck, crit, t, steps, record_every, darcy,
+                                                  vc_over_vs, q_total, stall_fraction, peak_flow, hist,
+                                                  read, records)
         if stalled:
             break
         if n_equal >= order + 1:                              # order and step: scipy's rule
