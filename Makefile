@@ -21,9 +21,9 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/blister ensemble configs/default.yaml
 
-## test: the whole test suite (what CI runs)
+## test: the whole test suite (what CI runs), on two processes
 test: $(STAMP)
-	$(PIN) $(BIN)/python -m pytest -q
+	$(PIN) $(BIN)/python -m pytest -q -n 2
 
 ## bench: measured benchmarks, written to docs/benchmarks.md
 bench: $(STAMP)

@@ -506,9 +506,49 @@ def bench_pipelines(lines, cold_runs=2):
     lines.append("")
 
 
+def bench_calibrate(lines):
+    """`blister calibrate` on the shipped experiment statements: one evaluation of the
+    objective (12 conditions x 6 replicates, 20 x 20, 2 workers) and a one-parameter fit."""
+    import tempfile
+
+    import yaml
+
+    from blistercli.ensemble import calibrate as cal
+    from blistercli.ensemble.runner import joblib_map
+    from blistercli.io.resources import shipped
+    curve = master.load_or_build()
+    obs_path = shipped("observations/paper-experiment.yaml")
+    base, fit, observations, trends = cal.load_observations(obs_path)
+    conditions = cal.conditions_of(observations, trends)
+    cfg = cal.config_at(base, [], [], conditions)
+    mapper = joblib_map(2)
+    list(mapper(_busy, [(10,), (10,)]))                     # start the workers first
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        cal.evaluate(cfg, curve, mapper)
+        times.append(time.perf_counter() - t)
+    with tempfile.TemporaryDirectory() as d:
+        one = dict(yaml.safe_load(obs_path.read_text()), base=str(obs_path.parent / "../calibration.yaml"),
+                   fit={"skin.modulus_factor": [10, 2000]})
+        path = Path(d) / "one.yaml"
+        path.write_text(yaml.safe_dump(one))
+        t = time.perf_counter()
+        result = cal.calibrate(path, Path(d) / "out", curve=curve, mapper=mapper)
+        fit_time = time.perf_counter() - t
+    lines += ["## Calibration", "",
+              f"`blister calibrate` on the shipped experiment statements: {len(conditions)} conditions x "
+              f"{cfg['replicates']} seeded replicates on a {cfg['lattice']['sites']} x "
+              f"{cfg['lattice']['sites']} lattice per evaluation of the objective, 2 joblib workers.", "",
+              "| what | time [s] |", "|---|---:|",
+              f"| one evaluation of the objective (median of 3) | {statistics.median(times):.2f} |",
+              f"| a one-parameter fit (skin.modulus_factor, {result['evaluations']} evaluations) | {fit_time:.1f} |",
+              ""]
+
+
 SECTIONS = {"master": bench_master, "lattice": bench_lattice, "replicates": bench_replicates,
             "default": bench_default, "phase": bench_phase,
-            "scaling": bench_scaling, "pipelines": bench_pipelines}
+            "scaling": bench_scaling, "pipelines": bench_pipelines, "calibrate": bench_calibrate}
 
 
 def main(argv):

@@ -3,7 +3,8 @@ parameters the paper leaves loosest, written to docs/sensitivity.md.
 
 The defect-radius spread and the gel-to-site conductance l/l_c (eq. 9) are varied
 around the calibrated defaults; everything else is the default config. Every number
-is measured by this script (seeded replicates through ensemble.run_replicate).
+is measured by this script (seeded replicates through ensemble.run_replicate), at
+the read point and at the later one.
 """
 import sys
 import time
@@ -13,36 +14,41 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 T_K = 320.0
-RHOS = (0.5, 0.75, 1.0, 1.1, 1.2, 1.3)
+RHOS = (0.5, 1.0, 1.5, 1.8, 2.0, 2.2)
 SPREADS = (0.05, 0.1, 0.2)
-L_OVER_LC = (None, 0.79, 3.0)          # None: l / V_c^(1/3), the default
+L_OVER_LC = (0.05, 0.15, 0.5, 1.5)
 REPLICATES = 10
 
 
 def densities(cfg, curve):
-    """(mean, std) blister density [1/mm^2] per case of ``cfg``."""
+    """(mean, std, later mean) blister density [1/mm^2] per case of ``cfg``."""
     from blistercli import ensemble, parameters
     lat = parameters.lattice(cfg["lattice"])
     out = []
-    setups = ensemble.setups_of(cfg, curve)
-    for ci, setup in enumerate(setups):
-        n = [ensemble.run_replicate(setup, lat, cfg["integrator"], curve,
-                                    ensemble.seed_for(cfg["seed"], ci, r))["inflated"].sum()
-             for r in range(cfg["replicates"])]
-        out.append((np.mean(n) / lat.area_mm2, np.std(n, ddof=1) / lat.area_mm2))
-    return out, setups[0].k
+    for ci, setup in enumerate(ensemble.setups_of(cfg, curve)):
+        parts = [ensemble.run_replicate(setup, lat, cfg["integrator"], curve,
+                                        ensemble.seed_for(cfg["seed"], ci, r), read=cfg["read"])
+                 for r in range(cfg["replicates"])]
+        n = np.array([p["inflated"].sum() for p in parts]) / lat.area_mm2
+        late = np.array([p["inflated_late"].sum() for p in parts]) / lat.area_mm2
+        out.append((n.mean(), n.std(ddof=1), late.mean()))
+    return out
 
 
 def main():
-    from blistercli import ensemble
+    from blistercli import ensemble, parameters
     from blistercli.physics import master
     curve = master.load_or_build()
     t0 = time.perf_counter()
+    base = ensemble.resolve_config({"alpha": [1.0]})
+    full = 1.0 / (base["lattice"]["spacing_m"] * 1e3) ** 2
     lines = ["# Sensitivity of n(rho) to the defect spread and to l/l_c", "",
-             f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, 20 x 20 "
-             f"sites, {REPLICATES} seeded replicates per cell, all other settings the calibrated "
-             "defaults. Blister density n [1/mm^2] (mean, with the seed standard deviation); the "
-             "lattice holds at most 4 /mm^2.", "",
+             f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, the default "
+             f"lattice ({base['lattice']['sites']} x {base['lattice']['sites']} sites over the "
+             f"specimen's surface), {REPLICATES} seeded replicates per cell, every other setting the "
+             "calibrated default. Blister density n [1/mm^2] at the read point (mean, with the seed "
+             f"standard deviation) and, in brackets, at the later read point; every site inflated is "
+             f"{full:.3f} /mm^2. The default is l/l_c = {parameters.CALIBRATED_L_OVER_LC:g}, spread 0.1.", "",
              "| defect spread | l/l_c | " + " | ".join(f"rho = {r:g} rho0" for r in RHOS) + " |",
              "|---:|---:|" + "---:|" * len(RHOS)]
     for lc in L_OVER_LC:
@@ -50,10 +56,9 @@ def main():
             cfg = ensemble.resolve_config({
                 "seed": 7, "replicates": REPLICATES, "lattice": {"defect_spread": spread},
                 "gel": {"l_over_lc": lc}, "cases": [{"rho_rel": r, "T_K": T_K} for r in RHOS]})
-            row, k = densities(cfg, curve)
-            label = f"{k:.2f}" + ("" if lc is not None else " (default)")
-            lines.append(f"| {spread:g} | {label} | "
-                         + " | ".join(f"{m:.2f} ± {s:.2f}" for m, s in row) + " |")
+            row = densities(cfg, curve)
+            lines.append(f"| {spread:g} | {lc:g} | "
+                         + " | ".join(f"{m:.3f} ± {s:.3f} ({late:.3f})" for m, s, late in row) + " |")
             print(lines[-1], file=sys.stderr)
     lines += ["", f"Measured in {time.perf_counter() - t0:.0f} s on this machine "
               f"({time.strftime('%Y-%m-%d %H:%M:%S %Z')}).", ""]

@@ -1,9 +1,12 @@
 """`blister paper`: every figure of the paper, and the side-by-side table of quoted numbers.
 
 The configs are shipped in the package (``blistercli/configs/paper``, one per
-figure). Ensembles and the phase diagram are cached by their own mechanisms
-(parts, input hash); a figure is redrawn only when its inputs changed
+figure; ``configs/observations`` for the statements). Ensembles, the phase diagram
+and the calibrations are cached by their own mechanisms (parts, input hash,
+evaluations); a figure is redrawn only when its inputs changed
 (figures/.stamps.json), so a second run with nothing changed returns in seconds.
+The experiments' statements (Sec. 2.1) and the paper's model results (Figs. 5-9)
+are kept apart in the table.
 """
 import json
 import logging
@@ -14,16 +17,19 @@ import numpy as np
 from . import parameters, phasediagram, plots
 from .constants import RHO0
 from .ensemble import results
+from .ensemble.calibrate import calibrate
 from .ensemble.config import resolve_config
 from .ensemble.runner import run_ensemble
 from .io import hdf5
 from .io.atomic import write_text_atomic
 from .io.resources import shipped
 from .io.schema import load_yaml
-from .physics import delamination, gel, master
-from .physics import calibration, single_blister
+from .physics import calibration, delamination, gel, master, scaling, single_blister
 
 log = logging.getLogger("blistercli")
+
+CHI = ("paper", "cai-suo")
+RHOS, TEMPS = (0.54, 1.0, 1.58, 2.23), (310.0, 320.0, 330.0)
 
 
 def _load(name):
@@ -60,7 +66,13 @@ def _mtime(path):
     return Path(path).stat().st_mtime_ns
 
 
-def make_paper(out="runs/paper", quick=False):
+def _small(raw):
+    """The quick variant of an ensemble config: 8 x 8 sites on the same domain, 2 seeds."""
+    lat = dict(raw.get("lattice", {}))
+    return dict(raw, replicates=2, lattice=dict(lat, sites=8))
+
+
+def make_paper(out="runs/paper", quick=False, n_jobs=None):
     out = Path(out)
     figs = _Figures(out / "figures")
     curve = master.load_or_build()
@@ -68,7 +80,7 @@ def make_paper(out="runs/paper", quick=False):
     stamp = {"version": __version__}
 
     c2 = _load("fig2b")
-    for chi in ("paper", "cai-suo"):
+    for chi in CHI:
         figs.draw([f"fig2b-{chi}.png"], dict(c2, chi=chi, **stamp), lambda chi=chi: plots.gel_figure(
             figs.folder / f"fig2b-{chi}.png", chi_model=chi, prefactor="paper", T_ref=c2["T_ref_K"],
             rho=c2["rho_rel"] * RHO0, temperatures=c2["temperatures_K"]))
@@ -88,7 +100,6 @@ def make_paper(out="runs/paper", quick=False):
     pd_cfg = phasediagram.resolve(c6)
     pd_path = out / "phase-diagram.h5"
     phasediagram.run(pd_cfg, pd_path)
-    model = parameters.blister_model(pd_cfg)
 
     def draw_phase():
         plots.phase_figures(pd_path)
@@ -97,30 +108,49 @@ def make_paper(out="runs/paper", quick=False):
     figs.draw(["fig5a.png", "fig6a.png", "fig6bc.png"], dict(pd_cfg, h5=_mtime(pd_path), **stamp), draw_phase)
 
     runs = {}
-    for name in ("fig8", "fig9"):
-        raw = _load(name)
-        if quick:
-            raw = dict(raw, replicates=2, lattice=dict(raw.get("lattice", {}), sites=8))
-        cfg = resolve_config(raw)
-        folder = out / cfg["name"]
-        run_ensemble(cfg, folder)
-        runs[name] = (cfg, folder)
-    # the same rho-T cases with the Cai-Suo chi model, for the comparison table
-    cfg9, _ = runs["fig9"]
-    cfg9cs = resolve_config(dict(cfg9, name="paper-fig9-cai-suo", gel=dict(cfg9["gel"], chi_model="cai-suo")))
-    run_ensemble(cfg9cs, out / cfg9cs["name"])
-    runs["fig9cs"] = (cfg9cs, out / cfg9cs["name"])
+    fig8 = _load("fig8")
+    # Fig. 8 under the paper's convention (S against its 0.13 /mm^2), and the same sweep on
+    # the default lattice for eq. 11 beside Fig. 9's
+    specimen8 = dict(fig8, name="paper-fig8-specimen", lattice=dict(fig8["lattice"], domain="specimen"))
+    for name, raw in (("fig8", fig8), ("fig8-specimen", specimen8), ("fig9", _load("fig9"))):
+        cfg = resolve_config(_small(raw) if quick else raw)
+        # the paper's folders are its own: a changed figure config replaces its run
+        run_ensemble(cfg, out / cfg["name"], n_jobs=n_jobs, force=True)
+        runs[name] = (cfg, out / cfg["name"])
+    # the same rho-T cases with the Cai-Suo chi model, everything else unchanged
+    cfg9 = runs["fig9"][0]
+    cs = resolve_config(dict(_load("fig9") if not quick else _small(_load("fig9")),
+                             name="paper-fig9-cai-suo", gel={"chi_model": "cai-suo"}))
+    run_ensemble(cs, out / cs["name"], n_jobs=n_jobs, force=True)
+    runs["fig9cs"] = (cs, out / cs["name"])
 
+    # blister calibrate on the experiments' statements, for both chi models
+    fits = {}
+    base = load_yaml(shipped("calibration.yaml"))
+    for chi in CHI:
+        b = dict(base, gel={"chi_model": chi})
+        if quick:
+            b = dict(_small(b), lattice={"sites": 6})
+        base_path = out / f"calibration-base-{chi}.yaml"
+        import yaml
+        write_text_atomic(base_path, yaml.safe_dump(b))
+        fits[chi] = calibrate(shipped("observations/paper-experiment.yaml"), out / f"calibrate-{chi}",
+                              base_override=base_path, n_jobs=n_jobs, curve=curve,
+                              max_evaluations=4 if quick else None)
+
+    pred = eq11(cfg9, runs["fig8-specimen"][1], curve)
     f8 = runs["fig8"][1]
     figs.draw(["fig8c.png", "fig8d.png"], {"h5": _mtime(f8 / "results.h5"), **stamp}, lambda: [
         p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
         plots.ensemble_figures(f8, figs.folder / "ensemble")])
     f9 = runs["fig9"][1]
-    figs.draw(["fig9a.png", "fig9b.png"], {"h5": _mtime(f9 / "results.h5"), **stamp}, lambda: [
-        p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
-        plots.ensemble_figures(f9, figs.folder / "ensemble", surface_cases=_surface_cases(runs["fig9"][0]))])
+    curves = {T: (pred["rho_rel"], pred["n"][T]) for T in TEMPS}
+    figs.draw(["fig9a.png", "fig9b.png"], {"h5": _mtime(f9 / "results.h5"), "pred": pred["key"], **stamp},
+              lambda: [p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
+                       plots.ensemble_figures(f9, figs.folder / "ensemble", surface_cases=_surface_cases(cfg9),
+                                              predictions=curves)])
 
-    doc = comparison(curve, model, parameters.lattice(pd_cfg["lattice"]), runs)
+    doc = comparison(curve, pd_cfg, runs, fits, pred, quick)
     write_text_atomic(out / "paper-comparison.md", doc)
     return figs.paths + [out / "paper-comparison.md"]
 
@@ -134,6 +164,30 @@ def _surface_cases(cfg):
             if abs(c["rho_rel"] - r) < 1e-9 and abs(c["T_K"] - T) < 1e-9:
                 labels.append(f"rhoT_{i:03d}")
     return labels
+
+
+# ---------------------------------------------------------------------------- eq. 11
+
+def eq11(cfg, alpha_folder, curve):
+    """Eq. 11 for the lattice of ``cfg``, from the model's own beta fit (eq. 5 on a grid,
+    with the lattice's V_g) and S of the alpha sweep in ``alpha_folder`` (same domain)."""
+    model = parameters.blister_model(cfg)
+    lattice = parameters.lattice(cfg["lattice"])
+    rho = np.linspace(0.4, 2.4, 41) * RHO0
+    T = np.linspace(305.0, 335.0, 31)
+    R, TT = np.meshgrid(rho, T, indexing="ij")
+    coef = single_blister.fit_eq5(R, TT, single_blister.beta(model, curve, R, TT)[0])[0]
+    fit = results.alpha_fit(results.read_summary(alpha_folder))
+    S = fit[0] if fit else np.nan
+    V_c = float(model.skin.critical(curve, RHO0, 320.0)[0])
+    k_geometric = lattice.spacing_m / np.cbrt(V_c)
+    k = cfg["gel"]["l_over_lc"] or k_geometric
+    cap = 1.0 / lattice.area_per_site_m2 / 1e6
+    rho_rel = np.linspace(0.4, 2.4, 101)
+    n = {t: scaling.eq11_density(S, k, coef, rho_rel * RHO0, t, cap) for t in TEMPS}
+    at = {(r, t): float(scaling.eq11_density(S, k, coef, r * RHO0, t, cap)) for r in RHOS for t in TEMPS}
+    return {"coef": coef, "S": S, "k": k, "k_geometric": k_geometric, "cap": cap, "rho_rel": rho_rel, "n": n, "at": at,
+            "T0": scaling.boundary_T0(coef), "key": hdf5.config_hash([list(coef), S, k])}
 
 
 # ---------------------------------------------------------------------------- the table
@@ -150,85 +204,179 @@ def _gel_numbers(chi_model, prefactor="paper", T_ref=293.0):
             "ratio": J[300.0] / J[310.0], "T_transition": float(Ts[np.argmax(np.diff(vs))] + 0.025)}
 
 
-def comparison(curve, model, lattice, runs):
-    g = {m: _gel_numbers(m) for m in ("paper", "cai-suo")}
-    single, models = {}, {}
-    for m in ("paper", "cai-suo"):
-        p = models[m] = model.with_values({"gel.chi": gel.CHI_MODELS[m]})
-        v, inf = single_blister.reached_equilibrium(p, curve, np.array([RHO0, RHO0]), np.array([310.0, 320.0]))
-        single_m = calibration.margins(p, curve, lattice, criterion="gamma")
-        lattice_m = calibration.margins(p, curve, lattice, criterion="lattice")
-        single[m] = (v, inf, int(np.sum(single_m > 0)), single_m.size, int(np.sum(lattice_m > 0)))
-    bnd = {(m, c): single_blister.boundary(models[m], curve, [310.0, 320.0, 330.0], criterion=c,
-                                           lattice=lattice) / RHO0
-           for m in ("paper", "cai-suo") for c in ("gamma", "lattice")}
-    rows8 = results.read_summary(runs["fig8"][1])
+def _fmt(xs, spec=".2f"):
+    return " / ".join(format(x, spec) for x in xs)
+
+
+def _density_at(folder, x):
+    """Mean over replicates and cases of n [1/mm^2] at the first history row with V* >= x
+    (alpha cases: x = the fraction of the gel's water injected): {alpha: n}."""
+    cases, cfg = results.read_cases(folder)
+    area = parameters.lattice(cfg["lattice"]).area_mm2
+    out = {}
+    for c in cases:
+        if c["kind"] != "alpha":
+            continue
+        counts = []
+        for _, _, hist, _ in c["reps"]:
+            i = min(int(np.searchsorted(hist[:, 1], x)), len(hist) - 1)
+            counts.append(hist[i, 2])
+        out[float(c["alpha"])] = float(np.mean(counts)) / area
+    return out
+
+
+def comparison(curve, pd_cfg, runs, fits, pred, quick=False):
+    lattice = parameters.lattice(pd_cfg["lattice"])
+    model = parameters.blister_model(pd_cfg)
+    statements = calibration.statements()
+    g = {m: _gel_numbers(m) for m in CHI}
+    models = {m: model.with_values({"gel.chi": gel.CHI_MODELS[m]}) for m in CHI}
+    single, met, compromise, bnd = {}, {}, {}, {}
+    for m in CHI:
+        v, inf = single_blister.reached_equilibrium(models[m], curve, np.array([RHO0, RHO0]),
+                                                    np.array([310.0, 320.0]))
+        single[m] = (v, inf)
+        met[m] = {c: int(np.sum(calibration.margins(models[m], curve, lattice, statements, criterion=c) > 0))
+                  for c in calibration.CRITERIA}
+        best, margins = calibration.best_compromise(models[m], curve, lattice, statements)
+        failing = [f"{r:g} rho0 {t:g} K" for (r, t, _), mm in zip(statements, margins) if mm < 0]
+        Ts = np.array(TEMPS)
+        rc = single_blister.boundary(best, curve, Ts, criterion="lattice", lattice=lattice) / RHO0
+        compromise[m] = (best.skin.modulus_factor, float(margins.min()), failing, rc)
+        for c in ("gamma", "lattice"):
+            bnd[m, c] = single_blister.boundary(models[m], curve, TEMPS, criterion=c, lattice=lattice) / RHO0
+    T0 = {m: scaling.boundary_T0(single_blister.fit_eq5(*_beta_grid(models[m], curve))[0]) for m in CHI}
+
+    cfg8, folder8 = runs["fig8"]
+    rows8 = results.read_summary(folder8)
     fit8 = results.alpha_fit(rows8)
+    half = results.alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in
+                              zip(rows8, _density_at(folder8, 0.5).values())])
     a = np.array([r["alpha"] for r in rows8])
     vol = np.array([np.nan if r["mean_volume_mm3"] is None else r["mean_volume_mm3"] for r in rows8])
     frac3 = [r["inflated_fraction"] for r in rows8 if abs(r["alpha"] - 3.0) < 1e-9]
     lin = a <= 1.0
     vslope = np.polyfit(np.log(a[lin]), np.log(vol[lin]), 1)[0] if lin.sum() > 1 else np.nan
+    lat8 = parameters.lattice(cfg8["lattice"])
 
-    def n_table(key):
-        rows = results.read_summary(runs[key][1])
-        return {(r["rho_rel"], r["T_K"]): r["density_mean_per_mm2"] for r in rows}
-    n9 = {"paper": n_table("fig9"), "cai-suo": n_table("fig9cs")}
+    def table(key):
+        return {(r["rho_rel"], r["T_K"]): r for r in results.read_summary(runs[key][1])}
+    n9 = {"paper": table("fig9"), "cai-suo": table("fig9cs")}
     cfg9 = runs["fig9"][0]
-    V_c = float(single_blister.critical_point(model, curve, RHO0, 320.0)[0])
-    l_over_lc = cfg9["lattice"]["spacing_m"] / np.cbrt(V_c)
-
-    def trend(n, T):
-        vals = [n.get((r, T), np.nan) for r in (0.54, 1.0, 1.58, 2.23)]
-        return " / ".join(f"{x:.2f}" for x in vals)
-
-    def yes(b):
-        return "yes" if b else "no"
-
-    def fmt(xs):
-        return " / ".join(f"{x:.2f}" for x in xs)
-    P, C = "paper", "cai-suo"
-    n223 = [n9[P].get((2.23, T), np.nan) for T in (310.0, 320.0, 330.0)]
-    none_at_223 = all(x == 0.0 for x in n223)
+    lat9 = parameters.lattice(cfg9["lattice"])
+    P, C = CHI
+    ratio_needed = 2.23 / 1.58
     lines = [
         "# The paper's quoted numbers against blistercli", "",
-        "Written by `blister paper` (`make paper`). Defaults: the calibration of docs/model.md "
-        "(on the lattice's criterion); T_ref = 293 K, eq. 1 as printed (E = 3 rho R T), one "
-        "as-prepared J_s for every rho. Columns: the "
-        "paper's first-order chi (`paper`, the calibrated default) and Cai & Suo's chi(T, phi) "
-        "(`cai-suo`, everything else unchanged). Lattice numbers are seeded ensemble means "
-        f"({cfg9['replicates']} replicates, {cfg9['lattice']['sites']} x {cfg9['lattice']['sites']} sites).", "",
+        "Written by `blister paper` (`make paper`)" + (" with --quick (small lattices, few seeds)" if quick else "")
+        + ". Defaults: the calibration of docs/model.md; T_ref = 293 K, eq. 1 as printed "
+        "(E = 3 rho R T), one as-prepared J_s for every rho, no delamination. Columns: the paper's "
+        "first-order chi (`paper`, the calibrated default) and Cai & Suo's chi(T, phi) (`cai-suo`, "
+        "everything else unchanged). The experiments' statements (Sec. 2.1) are "
+        "`configs/observations/paper-experiment.yaml`; the paper's model results are labelled as such.", "",
+        "## Gel, skin and one blister", "",
         "| paper | quantity | quoted | tool, paper chi | tool, Cai-Suo chi | note |",
         "|---|---|---|---|---|---|",
-        f"| Sec. 2.1 | chi at 300 K | 0.51 | {g[P]['chi300']:.3f} | {g[C]['chi300']:.3f} | chi0 + chi1 T gives 0.571: the quoted value does not follow from the quoted chi0, chi1 (docs/model.md); Cai-Suo's is at the equilibrium phi |",
+        f"| Sec. 2.1 | chi at 300 K | 0.51 | {g[P]['chi300']:.3f} | {g[C]['chi300']:.3f} | chi0 + chi1 T gives 0.571: the quoted value does not follow from the quoted chi0, chi1; Cai-Suo's is at the equilibrium phi |",
         f"| Sec. 2.1 | chi at 310 K | 0.92 | {g[P]['chi310']:.3f} | {g[C]['chi310']:.3f} | as above |",
         f"| Fig. 2 | V* at 300 K | 0.06 | {g[P]['V300']:.3f} | {g[C]['V300']:.3f} | neither model keeps the gel swollen at 300 K when J_s is at 293 K; Cai-Suo is closer |",
         f"| Fig. 2 | V* at 310 K | 0.93 | {g[P]['V310']:.3f} | {g[C]['V310']:.3f} | both near; Cai-Suo has already collapsed |",
         f"| Fig. 2 | V* above the transition (330 K) | 0.98 | {g[P]['V330']:.3f} | {g[C]['V330']:.3f} | Cai-Suo settles near 0.98, as quoted |",
         f"| Sec. 2.1 | volume drop 300 K -> 310 K | > 10-fold | {g[P]['ratio']:.1f}-fold | {g[C]['ratio']:.1f}-fold | only Cai-Suo gives the sharp transition |",
         f"| Sec. 1 | LCST | 305.15 K | {g[P]['T_transition']:.1f} K (steepest) | {g[C]['T_transition']:.1f} K (jump) | Cai-Suo jumps between its three roots |",
-        f"| Sec. 3.1, Fig. 3d | P-V has a maximum P_c; larger neck: lower P_c at larger V | qualitative | p_max = {curve.p_max:.6f} at v = {curve.v_at_max:.6f}; P_c ~ 1/R, V_c ~ R^3 | same | exact by scaling (docs/model.md) |",
-        f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T; onset v = {delamination.onset_volume(curve, 0.0091):.3f}, p = 0.078 (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
-        f"| Fig. 5a | single blister V* at 310 K (uninflated) | 0.07, no | {single[P][0][0]:.3f}, {yes(single[P][1][0])} | {single[C][0][0]:.3f}, {yes(single[C][1][0])} | the calibration is for the paper chi; Cai-Suo with the same skin does not meet it |",
-        f"| Fig. 5a | single blister V* at 320 K (inflated) | 0.93, yes | {single[P][0][1]:.3f}, {yes(single[P][1][1])} | {single[C][0][1]:.3f}, {yes(single[C][1][1])} | |",
-        f"| Sec. 2.1, Sec. 3.3 | observations met by the single blister, gamma (of {single[P][3]}) | {single[P][3]} | {single[P][2]} | {single[C][2]} | none at 2.23 rho0; some at 0.54, 1.0 rho0 at 320/330 K and 1.58 rho0 at 330 K; rho0 flat at 310 K |",
-        f"| Sec. 2.1, Sec. 3.3 | observations met by the lattice's largest defect, gamma_L (of {single[P][3]}) | {single[P][3]} | {single[P][4]} | {single[C][4]} | the calibration target (docs/model.md); blisters at 1.58 rho0, 320 K are not met by any parameter set |",
-        f"| Fig. 6a | boundary rho_c at 310 / 320 / 330 K (rho0), one blister | not quoted | {fmt(bnd[P, 'gamma'])} | {fmt(bnd[C, 'gamma'])} | nan: no crossing in [0.05, 20] rho0 |",
-        f"| Fig. 6a, Sec. 4 | boundary rho_c at 310 / 320 / 330 K (rho0), lattice's median largest defect | not quoted | {fmt(bnd[P, 'lattice'])} | {fmt(bnd[C, 'lattice'])} | 'the critical crosslink density can be found from the phase diagram' |",
-        f"| Fig. 8d | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} | (alpha cases do not involve the gel) | density depends on the spacing convention (docs/model.md): 20 x 500 um sites give at most 4 /mm^2 |" if fit8 else "| Fig. 8d | n = S alpha | 0.13 /mm^2 | too few cases | | |",
-        f"| Sec. 4 | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | | |" if frac3 else "",
-        f"| Sec. 4 | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | | |",
-        f"| Fig. 9a | n at 310 K, rho = 0.54 / 1.0 / 1.58 / 2.23 rho0 [/mm^2] | rises with T, falls with rho | {trend(n9[P], 310.0)} | {trend(n9[C], 310.0)} | |",
-        f"| Fig. 9a | n at 320 K [/mm^2] | | {trend(n9[P], 320.0)} | {trend(n9[C], 320.0)} | |",
-        f"| Fig. 9a | n at 330 K [/mm^2] | | {trend(n9[P], 330.0)} | {trend(n9[C], 330.0)} | |",
-        f"| Sec. 2.1 | no blisters at 2.23 rho0 | n = 0 at 310-330 K | {n9[P].get((2.23, 310.0), np.nan):.2f} / {n9[P].get((2.23, 320.0), np.nan):.2f} / {n9[P].get((2.23, 330.0), np.nan):.2f} | {n9[C].get((2.23, 310.0), np.nan):.2f} / {n9[C].get((2.23, 320.0), np.nan):.2f} / {n9[C].get((2.23, 330.0), np.nan):.2f} | {'reproduced' if none_at_223 else 'not reproduced'} with the paper chi |",
-        f"| Sec. 4 | l / l_c that fits the experiments | 0.79 | {l_over_lc:.2f} (l = 500 um, l_c = V_c^(1/3)) | | R0 = 1 mm gives l_c = 1.4 mm |",
-        "", "Statements reproduced: the balloon instability and its scaling; delamination with a "
-        "frozen shape; inflation favoured by T and hindered by rho (single blister and lattice); "
-        "the two interaction regimes of Fig. 7; n rising with alpha and saturating with every "
-        "site inflated; mean volume falling with alpha. Not reproduced: the quoted chi values "
-        "and V* at 300 K (inconsistent with the quoted chi0, chi1); S = 0.13 /mm^2 (depends "
-        "on the domain convention); blisters at 1.58 rho0 and 320 K; the gradual fall of n "
-        "with rho (the lattice's n jumps from 0 to most sites across the boundary)"
-        + ("" if none_at_223 else "; n = 0 at 2.23 rho0 in the lattice") + ".", ""]
-    return "\n".join(l for l in lines if l is not None)
+        f"| Sec. 3.1, Fig. 3d | P-V has a maximum P_c; larger neck: lower P_c at larger V | qualitative | p_max = {curve.p_max:.10f} at v = {curve.v_at_max:.10f}; P_c ~ 1/R, V_c ~ R^3 | same | exact by scaling |",
+        f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T: onset v = {delamination.onset_volume(curve, 0.0091):.3f}, p = {float(curve.pressure(delamination.onset_volume(curve, 0.0091))):.3f} (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
+        f"| Fig. 5a (model) | single blister at rho0, 310 K: V*, inflated | 0.07, no | {single[P][0][0]:.3f}, {'yes' if single[P][1][0] else 'no'} | {single[C][0][0]:.3f}, {'yes' if single[C][1][0] else 'no'} | the paper's model result, not an experiment; V_g from the specimen ({model.gel_volume_m3 * 1e9:.2f} mm^3 per site) |",
+        f"| Fig. 5a (model) | single blister at rho0, 320 K: V*, inflated | 0.93, yes | {single[P][0][1]:.3f}, {'yes' if single[P][1][1] else 'no'} | {single[C][0][1]:.3f}, {'yes' if single[C][1][1] else 'no'} | |",
+        "", "## The experiments' statements (Sec. 2.1)", "",
+        f"Twelve conditions: none at 2.23 rho0 (\"fully hindered\"), blisters at the other nine "
+        f"(at 310 K read strictly: only 2.23 rho0 is said to have none). Counted as met by the single "
+        f"blister (gamma), by the lattice's quasi-static criterion (gamma_L, {lattice.sites} x "
+        f"{lattice.sites} sites), and by the integrated lattice (Fig. 9a's run below: met where "
+        f"every replicate agrees at the read point).", "",
+        "| | tool, paper chi | tool, Cai-Suo chi |", "|---|---|---|",
+        f"| met by one blister (gamma), of {len(statements)} | {met[P]['gamma']} | {met[C]['gamma']} |",
+        f"| met by the lattice criterion (gamma_L), of {len(statements)} | {met[P]['lattice']} | {met[C]['lattice']} |",
+        f"| met by the integrated lattice, of {len(statements)} | {_met_by_runs(runs['fig9'][1], statements)} | {_met_by_runs(runs['fig9cs'][1], statements)} |",
+        f"| lattice boundary rho_c at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'lattice'])} | {_fmt(bnd[C, 'lattice'])} |",
+        f"| one blister's boundary at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'gamma'])} | {_fmt(bnd[C, 'gamma'])} |",
+        f"| T0 of eq. 6, rho_c ~ (T - T0) [K] | {T0[P]:.1f} | {T0[C]:.1f} |",
+        f"| the temperature where chi = 1/2 (phi -> 0) [K] | {(0.5 - gel.CHI_MODELS[P].a0) / gel.CHI_MODELS[P].b0:.1f} | {(0.5 - gel.CHI_MODELS[C].a0) / gel.CHI_MODELS[C].b0:.1f} |",
+        f"| rho_c(330 K)/rho_c(310 K) = (330 - T0)/(310 - T0) | {(330 - T0[P]) / (310 - T0[P]):.2f} | {(330 - T0[C]) / (310 - T0[C]):.2f} |",
+        f"| needed by the statements: below 2.23/1.58 | {ratio_needed:.2f} | {ratio_needed:.2f} |",
+        f"| best compromise by the lattice criterion: skin.modulus_factor, worst margin | {compromise[P][0]:.1f}, {compromise[P][1]:.3f} | {compromise[C][0]:.1f}, {compromise[C][1]:.3f} |",
+        f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
+        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits[P]['fit']['skin.modulus_factor']:.1f} | {fits[C]['fit']['skin.modulus_factor']:.1f} |",
+        f"| ... worst margin, statements missed | {fits[P]['worst_margin']:.3f}, {_missed(fits[P])} | {fits[C]['worst_margin']:.3f}, {_missed(fits[C])} |",
+        "",
+        "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
+        "beta2 T)/(1 - beta0), grows as (T - T0) with T0 = -beta1/beta2 fixed by the gel alone "
+        "(for the paper's chi, near the temperature where chi = 1/2), so blisters at 1.58 rho0 and "
+        "310 K with none at 2.23 rho0 and 330 K would need the ratio above to be below "
+        f"{ratio_needed:.2f}. The calibration's reports: `runs/paper/calibrate-*/report.md`.",
+        "", "## The lattice (Sec. 4, Fig. 8), under the paper's convention", "",
+        f"{lat8.sites} x {lat8.sites} sites on a 5 cm square (l = {lat8.spacing_m * 1e3:.2f} mm), each "
+        f"fed by the specimen's gel under it (V_g = {cfg8['gel']['volume_per_site_m3'] * 1e9:.2f} mm^3); "
+        f"{cfg8['replicates']} seeded replicates per alpha, {cfg9['replicates']} per rho-T case.", "",
+        "| paper | quantity | quoted | tool | note |", "|---|---|---|---|---|",
+        (f"| Fig. 8d (model) | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} ({fit8[2]} cases) | read when the gel's water is in (V* = 1 of the injection); read at half of it S = {half[0]:.3f} /mm^2 |"
+         if fit8 and half else "| Fig. 8d (model) | n = S alpha | 0.13 /mm^2 | too few cases | |"),
+        (f"| Sec. 4 (model) | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | |" if frac3 else ""),
+        f"| Sec. 4 (model) | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | |",
+        f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {cfg9['gel']['l_over_lc']:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
+        "", "## Fig. 9a: blister density at the twelve conditions [1/mm^2]", "",
+        f"On the default lattice ({lat9.sites} x {lat9.sites} sites over the specimen's surface, l = "
+        f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {cfg9['gel']['volume_per_site_m3'] * 1e9:.2f} mm^3, "
+        f"{cfg9['replicates']} seeded replicates): the lattice (paper chi) read when the gel stalls "
+        f"(influx below {cfg9['read']['stall_fraction']:g} of its peak, after any plateau) and later "
+        f"({cfg9['read']['late_stall_fraction']:g}), mean +- seed standard deviation; eq. 11 from "
+        f"this model's own beta0, beta1, beta2 = {pred['coef'][0]:.4f}, {pred['coef'][1]:.1f} mol/m^3, "
+        f"{pred['coef'][2]:.3f} mol/(m^3 K) (T0 = {pred['T0']:.1f} K) and S = {pred['S']:.3f} /mm^2 "
+        f"of the same alpha sweep on this lattice, l/l_c = {pred['k']:g} (negative: 0, capped at "
+        f"every site, {pred['cap']:.3f} /mm^2); the Cai-Suo lattice at the read point; and what "
+        "the experiment says.", "",
+        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, later | eq. 11 | lattice, Cai-Suo |",
+        "|---:|---:|---|---:|---:|---:|---:|"]
+    for r in RHOS:
+        for t in TEMPS:
+            row, cs = n9[P].get((r, t)), n9[C].get((r, t))
+            if row is None:
+                continue
+            seen = "none" if r == 2.23 else "blisters"
+            lines.append(f"| {r:g} | {t:g} | {seen} | {row['density_mean_per_mm2']:.3f} +- "
+                         f"{row['density_std_per_mm2']:.3f} | {row['density_late_mean_per_mm2']:.3f} +- "
+                         f"{row['density_late_std_per_mm2']:.3f} | {pred['at'][r, t]:.3f} | "
+                         f"{cs['density_mean_per_mm2'] if cs else float('nan'):.3f} |")
+    lines += ["", "Reproduced: the balloon instability and its scaling; delamination with a frozen "
+              "shape; inflation favoured by T and hindered by rho (one blister and the lattice); the "
+              "two interaction regimes of Fig. 7; n rising with alpha and saturating with every site "
+              "inflated; mean volume falling with alpha. Not reproduced: the quoted chi values and "
+              "V* at 300 K (inconsistent with the quoted chi0, chi1); every experimental statement "
+              "at once (above); where eq. 11 and the lattice differ, the lattice is the model's "
+              "answer and eq. 11 its scaling estimate.", ""]
+    return "\n".join(line for line in lines if line is not None)
+
+
+def _beta_grid(model, curve):
+    rho = np.linspace(0.4, 2.4, 21) * RHO0
+    T = np.linspace(305.0, 335.0, 13)
+    R, TT = np.meshgrid(rho, T, indexing="ij")
+    return R, TT, single_blister.beta(model, curve, R, TT)[0]
+
+
+def _met_by_runs(folder, statements):
+    """Statements met by an ensemble run: every replicate agrees at the read point."""
+    cases, _ = results.read_cases(folder)
+    counts = {(float(c["rho_rel"]), float(c["T_K"])): [int(rep[1].sum()) for rep in c["reps"]]
+              for c in cases if c["kind"] == "rho-T"}
+    met = 0
+    for r, t, want in statements:
+        got = counts.get((r, t))
+        if got is not None:
+            met += all((n > 0) == want for n in got)
+    return met
+
+
+def _missed(fit):
+    out = [f"{o['rho_rel']:g} rho0 {o['T_K']:g} K" for o, ok in zip(fit["observations"], fit["met"]) if not ok]
+    return ", ".join(out) or "none"

@@ -2,19 +2,29 @@
 every command, and the model objects the physics takes.
 
 Each parameter has one name, one range, one default and one unit wherever it
-appears (``blister pv-table``, ``phase-diagram``, ``ensemble``). The defaults
-are the calibration of docs/model.md; :func:`blister_model` and :func:`lattice`
-turn validated sections into :class:`BlisterModel` and :class:`Lattice`, so the
-physics never reads a config.
+appears (``blister pv-table``, ``phase-diagram``, ``ensemble``, ``calibrate``). The
+defaults are the calibration of docs/model.md; :func:`blister_model` and
+:func:`lattice` turn validated sections into :class:`BlisterModel` and
+:class:`Lattice`, so the physics never reads a config.
+
+The geometry follows the specimen (Sec. 2.1: a cylinder 10 mm across and 50 mm
+long): unless given, the lattice spacing is the one that lays ``lattice.sites``^2
+defects over a domain (the specimen's surface, or the paper's 5 cm square), and the
+gel each site draws on is the specimen's volume shared by the sites covering its
+surface, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geometry`).
 """
 import math
 
 from .constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
 from .io.schema import Field
 
-# The calibration (docs/model.md, "Calibration"): only the skin modulus factor is
-# fitted; the rest are stated choices.
-CALIBRATED_MODULUS_FACTOR = 277.0
+# The calibration (docs/model.md, "Calibration"): the skin modulus factor (where blisters
+# appear) and l/l_c (how strongly they compete) are fitted by `blister calibrate
+# observations/paper-experiment.yaml` and rounded (down, for l/l_c: the fit sits at the
+# largest value that keeps the experiments' trends); docs/paper-comparison.md has the fit.
+# The rest are stated choices.
+CALIBRATED_MODULUS_FACTOR = 121.0
+CALIBRATED_L_OVER_LC = 0.15
 
 SKIN = {
     "R0_m": Field(float, default=DEFECT_RADIUS, low=1e-7, high=0.1, unit="m",
@@ -36,14 +46,29 @@ GEL = {
                      help="temperature of the swollen reference state J_s"),
     "reference_swelling": Field(str, default="rho0", choices=("rho0", "per-rho"),
                                 help="J_s: rho0's for every rho (one as-prepared gel), or each rho's own"),
-    "volume_per_site_m3": Field(float, default=4.2e-9, low=1e-20, high=1.0, unit="m^3",
-                                help="swollen gel V_g feeding one defect (one lattice site)"),
-    "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3, unit="1",
-                       help="l / l_c of eq. 9; null: spacing / V_c^(1/3)"),
+    "volume_per_site_m3": Field(float, optional=True, low=1e-20, high=1.0, unit="m^3",
+                                help="swollen gel V_g feeding one site; null: the specimen's "
+                                     "volume per unit surface x spacing^2"),
+    "l_over_lc": Field(float, default=CALIBRATED_L_OVER_LC, low=1e-3, high=1e3, unit="1",
+                       help="l/l_c of eq. 9, site-to-site over gel-to-site Darcy path (calibrated; "
+                            "eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))"),
 }
+SPECIMEN = {
+    "diameter_m": Field(float, default=0.01, low=1e-4, high=1.0, unit="m",
+                        help="diameter of the cylindrical specimen (Sec. 2.1: 1 cm)"),
+    "length_m": Field(float, default=0.05, low=1e-4, high=10.0, unit="m",
+                      help="length of the specimen (Sec. 2.1: 5 cm)"),
+}
+# the domains an N x N lattice can cover when lattice.spacing_m is not given
+DOMAINS = ("specimen", "paper")
+PAPER_DOMAIN_EDGE_M = 0.05              # Sec. 4: "a square domain of edge length 5 cm"
 LATTICE = {
     "sites": Field(int, default=20, low=2, high=400, unit="1", help="N, for an N x N periodic lattice"),
-    "spacing_m": Field(float, default=500e-6, low=1e-7, high=1.0, unit="m", help="defect spacing l"),
+    "spacing_m": Field(float, optional=True, low=1e-7, high=1.0, unit="m",
+                       help="defect spacing l; null: the domain's edge / sites"),
+    "domain": Field(str, default="specimen", choices=DOMAINS,
+                    help="what the sites cover when spacing_m is null: the specimen's surface "
+                         "(a square of its area) or the paper's 5 cm square (Sec. 4)"),
     "diagonal": Field(str, default="paper", choices=("paper", "geometric"),
                       help="paper: all 8 neighbours at l; geometric: diagonals at sqrt(2) l"),
     "defect_spread": Field(float, default=0.1, low=0.0, high=0.3, unit="1",
@@ -54,7 +79,7 @@ CASE = {
                      help="crosslink density rho / rho0, rho0 = 103.02 mol/m^3"),
     "T_K": Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K", help="bath temperature"),
 }
-SECTIONS = {"skin": SKIN, "gel": GEL, "lattice": LATTICE}
+SECTIONS = {"skin": SKIN, "gel": GEL, "lattice": LATTICE, "specimen": SPECIMEN}
 
 
 def defaults_of(name):
@@ -66,6 +91,26 @@ def defaults_of(name):
 def section_fields(name):
     """``name: Field(dict, ...)`` for a config schema that holds a shared section."""
     return Field(dict, items=SECTIONS[name], help=f"the shared {name} parameters (docs/glossary.md)")
+
+
+def specimen_volume_and_area(specimen):
+    """(V [m^3], A [m^2]) of the cylindrical specimen, ends included."""
+    r, L = 0.5 * specimen["diameter_m"], specimen["length_m"]
+    return math.pi * r * r * L, 2.0 * math.pi * r * L + 2.0 * math.pi * r * r
+
+
+def resolve_geometry(cfg):
+    """Fill in ``lattice.spacing_m`` and ``gel.volume_per_site_m3`` where they are null, in
+    place, from the ``specimen`` and ``lattice.domain``; returns ``cfg``. Idempotent:
+    resolving a resolved config changes nothing."""
+    lat, gel, spec = cfg["lattice"], cfg["gel"], cfg["specimen"]
+    volume, area = specimen_volume_and_area(spec)
+    if lat["spacing_m"] is None:
+        edge = math.sqrt(area) if lat["domain"] == "specimen" else PAPER_DOMAIN_EDGE_M
+        lat["spacing_m"] = edge / lat["sites"]
+    if gel["volume_per_site_m3"] is None:
+        gel["volume_per_site_m3"] = volume / area * lat["spacing_m"] ** 2
+    return cfg
 
 
 def skin_params(skin):

@@ -32,7 +32,8 @@ GRID = {
                           items=Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K")),
 }
 SCHEMA = {"grid": Field(dict, items=GRID), "skin": parameters.section_fields("skin"),
-          "gel": parameters.section_fields("gel"), "lattice": parameters.section_fields("lattice")}
+          "gel": parameters.section_fields("gel"), "lattice": parameters.section_fields("lattice"),
+          "specimen": parameters.section_fields("specimen")}
 MOVED = dict({k: f"grid.{k}" for k in GRID},
              **{k: f"gel.{k}" for k in ("chi_model", "elastic_prefactor", "T_ref_K", "reference_swelling")},
              **{k: f"skin.{k}" for k in ("R0_m", "H_m", "G0_J_per_m2")},
@@ -40,7 +41,7 @@ MOVED = dict({k: f"grid.{k}" for k in GRID},
 
 
 def resolve(raw):
-    cfg = validate(raw, SCHEMA, moved=MOVED)
+    cfg = parameters.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
     g = cfg["grid"]
     for lo, hi in (("rho_rel_min", "rho_rel_max"), ("T_min_K", "T_max_K")):
         if g[lo] >= g[hi]:
@@ -67,30 +68,12 @@ def compute(model, lattice, grid, curve):
             "rho_rel_eq6": (coef[1] + coef[2] * bT) / (1.0 - coef[0]) / RHO0}
 
 
-def calibrate(cfg, curve):
-    """``cfg`` with the skin modulus factor refitted on the lattice's criterion to the
-    paper's statements (physics.calibration); returns (cfg, worst margin)."""
-    import copy
-
-    from .physics import calibration
-    model, lattice = parameters.blister_model(cfg), parameters.lattice(cfg["lattice"])
-    fitted, m = calibration.calibrate(model, curve, lattice, fit=("skin.modulus_factor",))
-    cfg = copy.deepcopy(cfg)
-    cfg["skin"]["modulus_factor"] = fitted.skin.modulus_factor
-    return cfg, float(m.min())
-
-
-def run(cfg, out, calibrate_first=False, plot=False, force=False):
+def run(cfg, out, plot=False, force=False):
     """Compute and write the phase diagram; returns (path, result or None if up to date)."""
     from .physics import master
     out = Path(out)
     check_writable(out)
     curve = master.load_or_build()
-    if calibrate_first:
-        cfg, worst = calibrate(cfg, curve)
-        log.info("calibrated: skin.modulus_factor = %.6g (worst margin %.3f%s)",
-                 cfg["skin"]["modulus_factor"], worst,
-                 "" if worst > 0 else ": not every observation is met")
     if not force and hdf5.stamp_matches(out, cfg, KIND):
         log.info("%s is up to date; use --force to recompute", out)
         return out, None

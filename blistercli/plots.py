@@ -253,7 +253,7 @@ def _two_blister_paths(ax, model, lattice, alpha):
     K = lattice.pair_matrix()
     v = np.zeros(2)
     t_end = 3.0 / alpha
-    legs = 120
+    legs = 60
     path = [v.copy()]
     for k in range(legs):
         res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end / legs, v0=v, rtol=1e-6)
@@ -269,8 +269,12 @@ def _two_blister_paths(ax, model, lattice, alpha):
 
 # ---------------------------------------------------------------------------- ensembles (Figs. 8, 9)
 
-def ensemble_figures(folder, out_stem=None, surface_cases=None):
-    """Standard figures of an ensemble run: n against alpha / rho / T, n(V*), surfaces."""
+def ensemble_figures(folder, out_stem=None, surface_cases=None, predictions=None):
+    """Standard figures of an ensemble run: n against alpha / rho / T, n(V*), surfaces.
+
+    Fig. 9a draws the density at the read point (markers, bars: seed std), shades the
+    band to the later read point, and ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11)
+    as dashed lines."""
     plt = _plt()
     folder = Path(folder)
     out_stem = Path(out_stem) if out_stem else folder / "figures" / "ensemble"
@@ -299,22 +303,27 @@ def ensemble_figures(folder, out_stem=None, surface_cases=None):
         for c in alpha[:: max(1, len(alpha) // 4)]:
             h = c["reps"][0][2]
             ax.plot(h[:, 1], h[:, 2] / area, label=f"alpha = {c['alpha']:g}")
-        ax.set_xlabel("V* (fraction of the injected water) [-]")
+        ax.set_xlabel("V* (the fraction of the gel's water injected) [-]")
         ax.set_ylabel("n [1/mm^2]")
         ax.set_title("Fig. 8c: blister density during inflation (seed 0)")
         ax.legend(fontsize=8)
         paths.append(_save(plt, fig, f"{out_stem}-fig8c.png"))
     rhot = [c for c in cases if c["kind"] == "rho-T"]
     if rhot:
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
         for T in sorted({c["T_K"] for c in rhot}):
             cs = sorted((c for c in rhot if c["T_K"] == T), key=lambda c: c["rho_rel"])
-            ax.errorbar([c["rho_rel"] for c in cs], [c["n"] for c in cs], yerr=[c["n_sd"] for c in cs],
-                        fmt="o-", capsize=3, label=f"T = {T:g} K")
+            rho = [c["rho_rel"] for c in cs]
+            bar = ax.errorbar(rho, [c["n"] for c in cs], yerr=[c["n_sd"] for c in cs], fmt="o-", capsize=3,
+                              label=f"T = {T:g} K, lattice")
+            ax.fill_between(rho, [c["n"] for c in cs], [c["n_late"] for c in cs], color=bar[0].get_color(),
+                            alpha=0.2, lw=0)
+            if predictions and T in predictions:
+                ax.plot(*predictions[T], "--", color=bar[0].get_color(), lw=1, label=f"T = {T:g} K, eq. 11")
         ax.set_xlabel("crosslink density rho / rho0 [-]")
         ax.set_ylabel("n [1/mm^2] (bars: seed std)")
-        ax.set_title("Fig. 9a: blister density against crosslink density")
-        ax.legend()
+        ax.set_title("Fig. 9a: blister density (shaded: to the later read point)", fontsize=10)
+        ax.legend(fontsize=7)
         paths.append(_save(plt, fig, f"{out_stem}-fig9a.png"))
         chosen = surface_cases or [c["label"] for c in rhot][:6]
         paths.append(surface_figure([c for c in rhot if c["label"] in chosen], lat, f"{out_stem}-fig9b.png",
@@ -359,8 +368,9 @@ def surface_figure(cases, lat, path, order=None):
         z = np.linspace(0, 2.5, h.shape[1])
         TH, Z = np.meshgrid(theta, z, indexing="ij")
         r = 1.0 + 0.3 * h
+        stride = max(1, h.shape[0] // 128)         # at most ~128 x 128 facets a panel: 3D rendering is slow
         ax.plot_surface(r * np.cos(TH), r * np.sin(TH), Z, facecolors=plt.cm.viridis(np.clip(h, 0, 1)),
-                        rstride=1, cstride=1, linewidth=0, antialiased=False, shade=False)
+                        rstride=stride, cstride=stride, linewidth=0, antialiased=False, shade=False)
         ax.set_box_aspect((1, 1, 1.2))
         ax.set_axis_off()
         ax.set_title(f"{chr(65 + idx)}: rho = {c['rho_rel']:.2f} rho0, {c['T_K']:.0f} K, "

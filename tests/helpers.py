@@ -64,7 +64,7 @@ def run_case(cfg, setup, curve, seed_seq, allow_skip=True):
     from blistercli import parameters
     from blistercli.ensemble.replicate import run_replicate
     return run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve, seed_seq,
-                         allow_skip)
+                         allow_skip, read=cfg["read"])
 
 
 def ensemble_run(folder, cfg):

@@ -11,7 +11,7 @@ from blistercli.errors import InputError
 from helpers import assert_one_line_error, invoke, run_case
 
 SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6},
-         "alpha": [0.5, 4.0], "integrator": {"stop_injected_per_site_Vc": 8.0}}
+         "alpha": [0.5, 4.0], "read": {"water_fraction": 0.25}}
 
 
 def _write(tmp_path, cfg, name="c.yaml"):
@@ -34,7 +34,7 @@ def test_same_numbers_with_one_or_two_workers(tmp_path):
         for case in fa["cases"]:
             for name in ("volume", "neck_radius", "history"):
                 a = fa[f"cases/{case}/{name}"][()]
-                assert a.shape[0] >= 2 and np.array_equal(a, fb[f"cases/{case}/{name}"][()])
+                assert a.shape[0] >= 2 and np.array_equal(a, fb[f"cases/{case}/{name}"][()], equal_nan=True)
         assert fa.attrs["config_hash"] and fa.attrs["seed"] == 7 and fa.attrs["package_version"]
     rows = _summary(tmp_path / "a")
     assert {"case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
@@ -72,12 +72,11 @@ def test_resume_recomputes_only_what_is_missing(tmp_path):
         p.unlink()
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert f"{len(parts) - len(kept)} of {len(parts)} replicates to run" in proc.stderr
-    assert "defects overlap (2 R0 = 4 l)" in proc.stderr     # the paper's R0 = 1 mm, l = 500 um
     assert all(p.stat().st_mtime_ns == m for p, m in kept.items())
     assert _summary(out) == before
     resumed = _case_arrays(out / "results.h5")               # half from memory, half from parts
     assert resumed.keys() == written.keys()
-    assert all(np.array_equal(resumed[k], written[k]) for k in written)
+    assert all(np.array_equal(resumed[k], written[k], equal_nan=True) for k in written)
 
 
 def test_a_finished_run_is_left_as_it_is_and_reported_from_its_outputs(tmp_path):
@@ -133,18 +132,19 @@ def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
 
 @pytest.mark.parametrize("stall_fraction, tol", [(1e-3, 1e-3), (1e-5, 3e-5)])
 def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(curve, stall_fraction, tol):
+    """The integration stops at read.late_stall_fraction: its final state ("v_late")."""
     """The equal-pressure resting state of a case that cannot inflate, against the
     integration run anyway: it approaches that state as the stall criterion tightens."""
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
         cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
-                                       "integrator": {"stall_fraction": stall_fraction}})
+                                       "read": {"late_stall_fraction": stall_fraction}})
         (setup,) = ensemble.setups_of(cfg, curve)
         seed = ensemble.seed_for(cfg["seed"], 0, 0)
         rest = run_case(cfg, setup, curve, seed)
         run = run_case(cfg, setup, curve, seed, allow_skip=False)
-        assert rest["skipped"] and not run["skipped"] and run["inflated"].sum() == 0
+        assert rest["skipped"] and not run["skipped"] and run["inflated_late"].sum() == 0
         assert np.all(rest["v"] > 0)
-        np.testing.assert_allclose(run["v"], rest["v"], rtol=tol)
+        np.testing.assert_allclose(run["v_late"], rest["v"], rtol=tol)
         assert rest["given"] == pytest.approx(rest["v"].sum())
 
 
@@ -154,7 +154,7 @@ def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     (setup,) = ensemble.setups_of(cfg, curve)
     out = run_case(cfg, setup, curve, np.random.SeedSequence(2))
     assert not out["skipped"]
-    assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9)
+    assert out["v_late"].sum() == pytest.approx(out["given"], rel=1e-9)
     # the gel is close to its hot equilibrium when it stops driving flow
     from blistercli.constants import RHO0
     from blistercli.physics import gel
@@ -188,10 +188,13 @@ def test_reference_swelling_choice_reaches_the_cases(curve):
     assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more
 
 
-def test_overlap_is_flagged_only_when_neighbouring_defects_overlap():
-    assert ensemble.warn_if_defects_overlap(ensemble.resolve_config(dict(SMALL)))   # 2 mm at 0.5 mm
-    apart = dict(SMALL, lattice={"sites": 6, "spacing_m": 2.5e-3})
-    assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(apart))
+def test_overlap_is_flagged_only_when_neighbouring_defects_overlap(tmp_path):
+    packed = dict(SMALL, lattice={"sites": 6, "spacing_m": 5e-4})     # the paper's 500 um, R0 = 1 mm
+    assert ensemble.warn_if_defects_overlap(ensemble.resolve_config(packed))
+    assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(dict(SMALL)))   # the default
+    proc = invoke("ensemble", _write(tmp_path, dict(packed, replicates=1, alpha=[1.0])), "--out",
+                  tmp_path / "o", cwd=tmp_path, check=True)
+    assert "defects overlap (2 R0 = 4 l)" in proc.stderr
 
 
 def test_example_config_lists_every_key_with_its_default():

@@ -64,7 +64,7 @@ def test_fuzz_ensemble_configs_and_options(capsys, tmp_path_factory, key, value,
     import yaml
     d = tmp_path_factory.mktemp("en")
     base = {"replicates": 1, "lattice": {"sites": 3}, "alpha": [1.0],
-            "integrator": {"stop_injected_per_site_Vc": 2.0}}
+            "read": {"water_fraction": 0.05}}
     base[key] = value
     cfg = d / "c.yaml"
     try:

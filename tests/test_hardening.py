@@ -13,7 +13,7 @@ from blistercli.io import hdf5
 from helpers import assert_one_line_error, ensemble_run, invoke
 
 SMALL = {"replicates": 3, "lattice": {"sites": 4}, "alpha": [1.0, 3.0],
-         "integrator": {"stop_injected_per_site_Vc": 4.0}}
+         "read": {"water_fraction": 0.05}}
 
 
 def test_table_from_another_version_is_detected_and_rebuilt(tmp_path):

@@ -11,7 +11,7 @@ import pytest
 from helpers import BLISTER, ensemble_run, invoke
 
 CFG = {"name": "k", "seed": 3, "replicates": 6, "lattice": {"sites": 10},
-       "alpha": [0.5, 2.0], "integrator": {"stop_injected_per_site_Vc": 10.0}}
+       "alpha": [0.5, 2.0], "read": {"water_fraction": 0.3}}
 
 
 def _summary(folder):

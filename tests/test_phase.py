@@ -14,16 +14,47 @@ DEFAULT = parameters.blister_model(_DEFAULTS)
 LATTICE = parameters.lattice(_DEFAULTS["lattice"])
 
 
-@pytest.mark.parametrize("rho_rel, T, inflated", calibration.PAPER_OBSERVATIONS)
-def test_calibrated_defaults_meet_the_observations(curve, rho_rel, T, inflated):
-    """Both the single blister and the lattice's largest defect agree with each observation."""
+STATEMENTS = calibration.statements()          # the experiments' yes/no statements (Sec. 2.1)
+# what the calibrated defaults miss by the lattice criterion: none at 2.23 rho0 and 330 K,
+# blisters at 1.58 rho0 and 310 K (the best compromise, docs/model.md, Sec. 9)
+MISSED = {(2.23, 330.0), (1.58, 310.0)}
+
+
+@pytest.mark.parametrize("rho_rel, T, inflated", [s for s in STATEMENTS if s[:2] not in MISSED
+                                                  and s[:2] not in {(2.23, 320.0), (1.0, 310.0)}])
+def test_calibrated_defaults_meet_the_statements_clear_of_the_boundary(curve, rho_rel, T, inflated):
+    """Both the single blister and the lattice's largest defect agree with each statement
+    that is not next to the boundary ((2.23 rho0, 320 K) and (rho0, 310 K) sit within a
+    few per cent of it)."""
     _, got = sb.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
     assert bool(got[0]) is inflated
     assert calibration.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
 
 
-def test_the_unmet_observation_is_really_unmet(curve):
-    assert np.all(calibration.margins(DEFAULT, curve, LATTICE, calibration.UNMET_OBSERVATIONS) < 0)
+def test_the_missed_statements_are_really_missed_and_no_skin_meets_them_all(curve):
+    missed = [s for s in STATEMENTS if s[:2] in MISSED]
+    assert np.all(calibration.margins(DEFAULT, curve, LATTICE, missed) < 0)
+    for chi in ("paper", "cai-suo"):
+        model = DEFAULT.with_values({"gel.chi": gel.CHI_MODELS[chi]})
+        best, margins = calibration.best_compromise(model, curve, LATTICE, STATEMENTS)
+        assert margins.min() < -0.1, chi
+
+
+def test_the_boundary_grows_as_T_minus_T0_with_T0_set_by_the_gel_alone(curve):
+    """Eq. 6: rho_c = (beta1 + beta2 T)/(1 - beta0) ~ (T - T0), T0 = -beta1/beta2. T0 is the
+    gel's (its state at the critical volume): the skin's modulus does not move it, the defect
+    size (through V_c/V_g) by a fraction of a kelvin. For the paper's chi it sits near
+    chi = 1/2 (298.4 K), so rho_c(330 K)/rho_c(310 K) is far above the 2.23/1.58 needed."""
+    from blistercli.physics import scaling
+    R, TT = np.meshgrid(np.linspace(0.5, 2.3, 10) * RHO0, np.linspace(310.0, 335.0, 10), indexing="ij")
+    T0 = []
+    for values in ({}, {"skin.modulus_factor": 40.0}, {"skin.modulus_factor": 400.0, "skin.R0_m": 1.2e-3}):
+        model = DEFAULT.with_values(values)
+        T0.append(scaling.boundary_T0(sb.fit_eq5(R, TT, sb.beta(model, curve, R, TT)[0])[0]))
+    assert T0[1] == pytest.approx(T0[0], rel=1e-9) and abs(T0[2] - T0[0]) < 1.0
+    theta = (0.5 - gel.CHI_MODELS["paper"].a0) / gel.CHI_MODELS["paper"].b0
+    assert theta - 1.0 < T0[0] < theta + 3.0
+    assert (330.0 - T0[0]) / (310.0 - T0[0]) > 2 * 2.23 / 1.58
 
 
 def test_largest_defect_quantiles_match_sampled_maxima():
@@ -110,12 +141,14 @@ def test_linearity_needs_one_swelling_reference(curve, chi_model):
     assert sb.fit_eq5(R, TT, b)[1] > 1e-3 * np.max(np.abs(b))
 
 
-def test_calibration_recovers_the_default_modulus_from_a_perturbed_start(curve):
-    start = DEFAULT.with_values({"skin.modulus_factor": 100.0})
-    assert calibration.margins(start, curve, LATTICE).min() < 0
-    fitted, m = calibration.calibrate(start, curve, LATTICE)
-    assert m.min() > 0.12
-    assert fitted.skin.modulus_factor == pytest.approx(DEFAULT.skin.modulus_factor, rel=0.01)
+def test_the_best_compromise_is_found_from_any_start(curve):
+    fits = [calibration.best_compromise(DEFAULT.with_values({"skin.modulus_factor": m}), curve, LATTICE,
+                                        STATEMENTS) for m in (30.0, 600.0)]
+    (a, ma), (b, mb) = fits
+    assert a.skin.modulus_factor == pytest.approx(b.skin.modulus_factor, rel=1e-3)
+    assert ma.min() == pytest.approx(mb.min(), abs=1e-6)
+    # and the defaults (calibrated on the ensembles) sit within a few per cent of it
+    assert DEFAULT.skin.modulus_factor == pytest.approx(a.skin.modulus_factor, rel=0.1)
 
 
 def test_phase_diagram_command(tmp_path):
@@ -129,10 +162,12 @@ def test_phase_diagram_command(tmp_path):
         for k in ("beta0", "beta1", "beta2"):
             assert np.isfinite(f.attrs[k]) and f.attrs[f"{k}_units"]
         assert list(f["boundary/T_K"][()]) == [310.0, 320.0, 330.0]
-        # the observations bracket each boundary: none at rho0 / 310 K, 2.23 rho0 / 330 K
+        # inflation is favoured by T; the statements bracket the boundary at 320 K, and it
+        # passes them at 310 K (below 1.58 rho0) and 330 K (above 2.23 rho0): the two misses
         for name in ("rho_rel", "rho_rel_lattice"):
             rho_c = f["boundary/" + name][()]
-            assert rho_c[0] < 1.0 and 1.0 < rho_c[1] < 2.23 and 1.58 < rho_c[2] < 2.23
+            assert np.all(np.diff(rho_c) > 0)
+            assert 0.54 < rho_c[0] < 1.58 and 1.58 < rho_c[1] < 2.23 and rho_c[2] > 2.23
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
     for fig in ("fig5a", "fig6a", "fig6bc"):
         assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000

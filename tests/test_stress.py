@@ -7,12 +7,13 @@ from blistercli.errors import ConvergenceError, InputError
 from blistercli.physics import delamination
 
 
-def _replicate(curve, raw, seed=1):
+def _replicate(curve, raw, seed=1, setup_too=False):
     from blistercli import parameters
     cfg = ensemble.resolve_config(dict(raw, replicates=1))
     (setup,) = ensemble.setups_of(cfg, curve)
-    return ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve,
-                                  np.random.SeedSequence(seed))
+    out = ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve,
+                                 np.random.SeedSequence(seed), read=cfg["read"])
+    return (out, setup) if setup_too else out
 
 
 def _sane(out):
@@ -26,7 +27,7 @@ def test_extreme_rho_and_T(curve, rho_rel, T):
     out = _replicate(curve, {"lattice": {"sites": 4}, "cases": [{"rho_rel": rho_rel, "T_K": T}]})
     _sane(out)
     if not out["skipped"]:
-        assert out["v"].sum() == pytest.approx(out["given"], rel=1e-9, abs=1e-12)
+        assert out["v_late"].sum() == pytest.approx(out["given"], rel=1e-9, abs=1e-12)
         # the gel cannot give more than its water: V* stays at or below the dry
         # state, up to the step tolerance (with a flat cap on eq. 1 it ran off to 1e7)
         cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
@@ -38,9 +39,10 @@ def test_extreme_rho_and_T(curve, rho_rel, T):
 @pytest.mark.parametrize("alpha", [1e-3, 1e3])
 @pytest.mark.parametrize("spread", [0.0, 0.3])
 def test_extreme_alpha_and_spread(curve, alpha, spread):
-    out = _replicate(curve, {"lattice": {"sites": 4, "defect_spread": spread}, "alpha": [alpha]})
+    out, setup = _replicate(curve, {"lattice": {"sites": 4, "defect_spread": spread}, "alpha": [alpha]},
+                            setup_too=True)
     _sane(out)
-    assert out["v"].sum() == pytest.approx(16 * 20.0, rel=1e-10)
+    assert out["v"].sum() == pytest.approx(16 * setup.injected_per_site, rel=1e-10)   # the gel's water
 
 
 def test_two_by_two_lattice(curve):
@@ -50,9 +52,10 @@ def test_two_by_two_lattice(curve):
 
 def test_identical_defects_stay_identical_until_the_instability(curve):
     # spread 0: all sites equal; the network has nothing to redistribute before the peak
-    out = _replicate(curve, {"lattice": {"sites": 3, "defect_spread": 0.0}, "alpha": [1.0],
-                             "integrator": {"stop_injected_per_site_Vc": 0.5}})
-    np.testing.assert_allclose(out["v"], 0.5, rtol=1e-9)
+    out, setup = _replicate(curve, {"lattice": {"sites": 3, "defect_spread": 0.0}, "alpha": [1.0],
+                                    "read": {"water_fraction": 0.003}}, setup_too=True)
+    assert setup.injected_per_site < 1.0                    # below the critical volume
+    np.testing.assert_allclose(out["v"], setup.injected_per_site, rtol=1e-9)
 
 
 def test_delamination_kink_converges_and_count_is_step_independent(curve):

@@ -33,11 +33,34 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
 
 
 def test_every_command_reads_the_shared_sections_with_the_same_defaults():
-    shared = {name: parameters.defaults_of(name) for name in parameters.SECTIONS}
+    """The same defaults, and the same geometry derived from them (the spacing, V_g)."""
     ensemble = config.resolve_config({"alpha": [1.0]})
     diagram = phasediagram.resolve({})
-    for name, defaults in shared.items():
-        assert ensemble[name] == defaults and diagram[name] == defaults, name
+    derived = {("lattice", "spacing_m"), ("gel", "volume_per_site_m3")}
+    for name in parameters.SECTIONS:
+        assert ensemble[name] == diagram[name], name
+        for key, value in parameters.defaults_of(name).items():
+            if (name, key) not in derived:
+                assert ensemble[name][key] == value, (name, key)
+    assert ensemble["lattice"]["spacing_m"] > 2 * ensemble["skin"]["R0_m"]      # separate blisters
+
+
+def test_the_geometry_follows_the_specimen():
+    """The default lattice covers the specimen's surface (10 mm x 50 mm, ends included) with
+    20 x 20 sites; each site draws on the specimen's volume per surface under it. The paper's
+    convention: 20 x 20 on a 5 cm square."""
+    import math
+    cfg = config.resolve_config({"alpha": [1.0]})
+    V, A = math.pi * 0.005**2 * 0.05, 2 * math.pi * 0.005 * 0.05 + 2 * math.pi * 0.005**2
+    assert cfg["lattice"]["spacing_m"] == pytest.approx(math.sqrt(A) / 20, rel=1e-12)
+    assert cfg["gel"]["volume_per_site_m3"] == pytest.approx(V / A * cfg["lattice"]["spacing_m"] ** 2, rel=1e-12)
+    paper = config.resolve_config({"alpha": [1.0], "lattice": {"domain": "paper"}})
+    assert paper["lattice"]["spacing_m"] == pytest.approx(2.5e-3, rel=1e-12)
+    assert paper["gel"]["volume_per_site_m3"] == pytest.approx(V / A * 2.5e-3**2, rel=1e-12)
+    given = config.resolve_config({"alpha": [1.0], "lattice": {"spacing_m": 3e-3},
+                                   "specimen": {"diameter_m": 0.02}, "gel": {"volume_per_site_m3": 1e-8}})
+    assert given["lattice"]["spacing_m"] == 3e-3 and given["gel"]["volume_per_site_m3"] == 1e-8
+    assert config.resolve_config(given) == given                              # resolving is idempotent
 
 
 def test_resolved_configs_share_no_mutable_defaults():
@@ -80,7 +103,7 @@ def test_quiet_is_one_option_before_or_after_the_command(tmp_path):
 def test_the_console_script_runs_a_shipped_config(tmp_path):
     """The installed entry point itself, from an empty folder, on a shipped config made small."""
     cfg = yaml.safe_load(resources.resolve_config_path("default").read_text())
-    cfg.update(replicates=2, alpha=[1.0], lattice=dict(cfg["lattice"], sites=5))
+    cfg.update(replicates=2, alpha=[1.0], lattice=dict(cfg.get("lattice", {}), sites=5))
     (tmp_path / "small.yaml").write_text(yaml.safe_dump(cfg))
     proc = run("ensemble", "small.yaml", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
     assert proc.stdout.strip() == "runs/default/summary.csv"

@@ -9,7 +9,7 @@ import click
 
 from .. import __version__
 from ..errors import BlisterError, ConvergenceError, InputError
-from . import ensemble, paper, phase_diagram, plot, pv_table
+from . import calibrate, ensemble, paper, phase_diagram, plot, pv_table
 from .options import configure_logging, verbosity
 
 
@@ -18,10 +18,11 @@ from .options import configure_logging, verbosity
 @verbosity
 def cli():
     """Blistering of thermo-sensitive hydrogels: P-V tables, the phase diagram, lattice
-    ensembles, the paper's figures."""
+    ensembles and their calibration, the paper's figures."""
 
 
-for command in (pv_table.command, phase_diagram.command, ensemble.command, plot.command, paper.command):
+for command in (pv_table.command, phase_diagram.command, ensemble.command, calibrate.command,
+                plot.command, paper.command):
     cli.add_command(command)
 
 

@@ -15,12 +15,10 @@ log = logging.getLogger("blistercli")
 @click.option("--chi-model", type=click.Choice(["paper", "cai-suo"]), help="gel.chi_model.")
 @click.option("--rho-points", type=int, help="grid.rho_points.")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
-@click.option("--calibrate", is_flag=True,
-              help="Refit skin.modulus_factor to the paper's statements on the lattice's criterion.")
 @click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
 @click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs.")
 @verbosity
-def command(out, config_path, chi_model, rho_points, T_points, calibrate, plot, force):
+def command(out, config_path, chi_model, rho_points, T_points, plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
     from .. import phasediagram
     from ..io.schema import load_yaml
@@ -33,7 +31,7 @@ def command(out, config_path, chi_model, rho_points, T_points, calibrate, plot, 
                 break                         # validation names the section
             raw[section][key] = value
     cfg = phasediagram.resolve(raw)
-    path, r = phasediagram.run(cfg, out, calibrate_first=calibrate, plot=plot, force=force)
+    path, r = phasediagram.run(cfg, out, plot=plot, force=force)
     if r is not None:
         b0, b1, b2 = r["coef"]
         log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, r["rms"])

@@ -4,11 +4,16 @@ name: example            # outputs go to runs/<name>/ unless --out is given
 seed: 12345              # replicate k of case c uses SeedSequence(seed, spawn_key=(c, k))
 replicates: 20           # seeds per case
 n_jobs: 1                # joblib workers (-1: all cores); --n-jobs overrides
+specimen:                # the gel cylinder (Sec. 2.1); it sets the gel each site draws on
+  diameter_m: 0.01
+  length_m: 0.05
 lattice:
   sites: 20              # N, for an N x N periodic lattice (2-400)
-  spacing_m: 500.0e-6    # defect spacing l [m] (Sec. 4: 500 um; below 2 R0 the defects overlap, and a run warns)
+  spacing_m: null        # defect spacing l [m]; null: the domain's edge / sites
+  domain: specimen       # what the sites cover when spacing_m is null: specimen (a square of its
+                         # surface area) or paper (the paper's 5 cm square, Sec. 4)
   diagonal: paper        # paper: all 8 neighbours at l; geometric: diagonals at sqrt(2) l
-  defect_spread: 0.1     # std of R/R0 (Normal, truncated to stay positive; 0-0.3)
+  defect_spread: 0.1     # std of R/R0 (Normal, redrawn below 0.05; 0-0.3)
 cases:                   # rho-T cases: Darcy influx from the gel (eq. 9) ...
   - {rho_rel: 1.0, T_K: 320}     # rho_rel = rho / rho0, rho0 = 103.02 mol/m^3
 alpha: [0.5, 1.0, 2.0]   # ... and/or prescribed-influx cases (eq. 8)
@@ -19,18 +24,21 @@ skin:                    # defaults: the calibration of docs/model.md
   R0_m: 1.0e-3           # mean defect radius [m]
   H_m: 20.0e-6           # skin thickness [m]
   G0_J_per_m2: .inf      # adhesion energy [J/m^2]; .inf: never delaminates (paper: 0.05)
-  modulus_factor: 277.0  # skin E = modulus_factor x 3 rho R T of the case
+  modulus_factor: 121.0  # skin E = modulus_factor x 3 rho R T of the case
   E_Pa: null             # skin modulus [Pa]; overrides modulus_factor when given
 gel:
   chi_model: paper       # paper (chi0 + chi1 T, Sec. 2.1) or cai-suo (chi(T, phi), Cai & Suo 2011)
   elastic_prefactor: paper   # paper: 3 rho R T (eq. 1 as printed); flory: rho R T
   T_ref_K: 293.0         # swollen reference state (J_s)
-  volume_per_site_m3: 4.2e-9  # swollen gel V_g feeding one site [m^3]
+  volume_per_site_m3: null   # swollen gel V_g feeding one site [m^3]; null: the specimen's
+                             # volume per unit surface x spacing^2
   reference_swelling: rho0   # J_s: rho0's for every rho (rho0), or each rho's own (per-rho)
-  l_over_lc: null        # l / l_c of eq. 9; null: l / V_c^(1/3)
+  l_over_lc: 0.15        # l / l_c of eq. 9 (calibrated; eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))
 integrator:
   method: auto           # auto: bdf at rtol <= 1e-4, tr-bdf2 above; or tr-bdf2 (2nd order, L-stable),
                          # backward-euler (the paper's), bdf (orders 1-5; rtol <= 1e-4)
   rtol: null             # local error tolerance of the adaptive step; null: 1e-4 (auto, bdf), 1e-3 (others)
-  stop_injected_per_site_Vc: 20.0  # alpha cases stop at this injected volume per site
-  stall_fraction: 1.0e-3 # rho-T cases stop when the gel influx < this x its peak
+read:                    # when a count is read (docs/model.md, "Reading the count")
+  stall_fraction: 0.01   # rho-T: when the gel's influx falls below this x its peak (the gel stalls)
+  late_stall_fraction: 1.0e-4   # rho-T: a later read point, where the run stops
+  water_fraction: 1.0    # alpha: read and stop once this x the water each site's gel holds is injected

@@ -1,6 +1,6 @@
 # Fig. 9a: blister density against crosslink density at three bath temperatures,
 # Darcy influx from the gel (eq. 9), on the calibrated defaults (skin, gel and
-# V_g shared with `blister phase-diagram`; calibration in docs/model.md).
+# V_g from the specimen; calibration in docs/model.md).
 name: rho-T
 seed: 2025
 replicates: 20

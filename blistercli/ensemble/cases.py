@@ -31,8 +31,9 @@ class CaseSetup:
     k: float                # l / l_c
     vc_over_vs: float       # V_c / V_s, V_s = N^2 V_g: the sites share one gel
     J_s: float
-    t_end: float
+    t_end: float            # alpha cases: when the water is in (rho-T cases run until they stall)
     gel: Gel = None         # rho-T cases: the gel that feeds the sites
+    injected_per_site: float = np.nan   # alpha cases: the water injected per site by t_end [V_c]
 
     def feed(self):
         """How the gel feeds the sites (lattice.integrate.Feed)."""
@@ -45,10 +46,13 @@ class CaseSetup:
         return SiteModel(curve, self.v_c, self.p_c, self.v_d, radii)
 
 
-def case_setups(model, lattice, cases, alphas, alpha_reference, stop_injected_per_site_Vc, curve,
-                l_over_lc=None):
+def case_setups(model, lattice, cases, alphas, alpha_reference, water_fraction, curve, l_over_lc=None):
     """One :class:`CaseSetup` per rho-T case (``cases``: dicts with rho_rel, T_K) and
-    per alpha value; ``model`` a :class:`BlisterModel`, ``lattice`` a :class:`Lattice`."""
+    per alpha value; ``model`` a :class:`BlisterModel`, ``lattice`` a :class:`Lattice`.
+
+    An alpha case injects ``water_fraction`` times the water each site's gel holds,
+    V_g (1 - 1/J_s) with the J_s of ``alpha_reference``: what a gel of that size can
+    give at most (all of its water)."""
     out = []
 
     def critical(rho_rel, T):
@@ -65,14 +69,16 @@ def case_setups(model, lattice, cases, alphas, alpha_reference, stop_injected_pe
         out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", rho_rel, T, np.nan, v_c, p_c, v_d, V_c, P_c, k,
                              V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf, model.gel))
     v_c, p_c, v_d, V_c, P_c = critical(alpha_reference["rho_rel"], alpha_reference["T_K"])
+    J_s = float(model.gel.swollen_ratio(alpha_reference["rho_rel"] * RHO0)[0])
+    water = water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
     for i, a in enumerate(alphas):
         out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
-                             1.0, 0.0, np.nan, stop_injected_per_site_Vc / a))
+                             1.0, 0.0, J_s, water / a, injected_per_site=water))
     return out
 
 
 def setups_of(cfg, curve):
     """The case setups of a resolved ensemble config."""
     return case_setups(parameters.blister_model(cfg), parameters.lattice(cfg["lattice"]),
-                       cfg["cases"], cfg["alpha"], cfg["alpha_reference"],
-                       cfg["integrator"]["stop_injected_per_site_Vc"], curve, cfg["gel"]["l_over_lc"])
+                       cfg["cases"], cfg["alpha"], cfg["alpha_reference"], cfg["read"]["water_fraction"],
+                       curve, cfg["gel"]["l_over_lc"])

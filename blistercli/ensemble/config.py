@@ -11,6 +11,7 @@ from ..errors import InputError
 from ..io.schema import Field, load_yaml, validate
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
+STALL_FRACTION, LATE_STALL_FRACTION = 1e-2, 1e-4
 BDF_MAX_RTOL = 1e-4
 # The default: BDF at rtol 1e-4. On the shipped sweeps it costs what TR-BDF2 at 1e-3
 # costs and lands closer to a tight reference (docs/benchmarks.md, "Choosing the default
@@ -22,10 +23,18 @@ INTEGRATOR = {
                          "L-stable), backward-euler (the paper's) or bdf (orders 1-5; rtol <= 1e-4)"),
     "rtol": Field(float, optional=True, low=1e-8, high=0.1, unit="1",
                   help="local error tolerance; default 1e-4 for auto and bdf, 1e-3 for the others"),
-    "stop_injected_per_site_Vc": Field(float, default=20.0, low=0.1, high=1e6, unit="V_c",
-                                       help="alpha cases stop at this injected volume per site"),
-    "stall_fraction": Field(float, default=1e-3, low=1e-9, high=0.5, unit="1",
-                            help="rho-T cases stop when the gel influx falls below this fraction of its peak"),
+}
+# When a count is read (docs/model.md, "Reading the count")
+READ = {
+    "stall_fraction": Field(float, default=STALL_FRACTION, low=1e-8, high=0.5, unit="1",
+                            help="rho-T: the count is read when the gel's influx has fallen below this "
+                                 "fraction of its peak: the shrinking of the gel stalls (Sec. 2.1, time 4)"),
+    "late_stall_fraction": Field(float, default=LATE_STALL_FRACTION, low=1e-10, high=0.5, unit="1",
+                                 help="rho-T: a later read point, where the run stops (default 100x "
+                                      "tighter): how far coarsening moves the count"),
+    "water_fraction": Field(float, default=1.0, low=1e-3, high=1e3, unit="1",
+                            help="alpha: read, and stop, once this multiple of the water each site's "
+                                 "gel holds, V_g (1 - 1/J_s), has been injected per site"),
 }
 ALPHA_REFERENCE = {
     "rho_rel": Field(float, default=1.0, low=0.01, high=100.0, unit="1"),
@@ -45,15 +54,24 @@ SCHEMA = {
                              help="the skin state that sets P_c and g0 for the alpha cases"),
     "skin": parameters.section_fields("skin"),
     "gel": parameters.section_fields("gel"),
+    "specimen": parameters.section_fields("specimen"),
     "integrator": Field(dict, items=INTEGRATOR),
+    "read": Field(dict, items=READ),
 }
-# keys of the layout before 0.4, with where they are now
-MOVED = {"gel.gel_volume_per_site_m3": "gel.volume_per_site_m3"}
+# keys of earlier layouts, with where they are now
+MOVED = {"gel.gel_volume_per_site_m3": "gel.volume_per_site_m3",
+         "integrator.stall_fraction": "read.stall_fraction",
+         "integrator.stop_injected_per_site_Vc": "read.water_fraction (a multiple of the water each site's gel holds)"}
 
 
 def resolve_config(raw):
     """Validated config with every default filled in (what ``config.yaml`` records)."""
-    cfg = validate(raw, SCHEMA, moved=MOVED)
+    cfg = parameters.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
+    rd = cfg["read"]
+    if rd["late_stall_fraction"] > rd["stall_fraction"]:
+        raise InputError("read.late_stall_fraction", f"{rd['late_stall_fraction']:g} is above "
+                         f"read.stall_fraction = {rd['stall_fraction']:g}",
+                         "give a later (smaller) fraction than the read point's")
     check_n_jobs(cfg["n_jobs"], "n_jobs")
     it = cfg["integrator"]
     if it["rtol"] is None:

@@ -1,12 +1,20 @@
 """The one owner of an ensemble's results: ``results.h5`` and ``summary.csv``, written
 and read here (the runner writes, plots and the paper read).
 
+Every count is read at two points of one run (docs/model.md, "Reading the count"):
+the read point (rho-T: the gel's influx below ``read.stall_fraction`` of its peak,
+when the shrinking of the gel stalls; alpha: the gel's water injected) and, for
+rho-T cases, a later one (``read.late_stall_fraction``): the ``*_late`` columns say
+how much coarsening after the stall moves the count.
+
 results.h5: per case ``cases/<label>/``, one row per replicate (``volume``,
-``defect_radius``, ``neck_radius``, ``inflated``, ``skipped``, ``steps``,
-``seed_spawn_key``), the histories of all replicates one after another
-(``history`` with ``history_offsets``), the case's statistics as attributes
-``summary_<column>``; at the root the resolved config, its hash, the seed and the
-package version. Every dataset has ``units`` and ``description`` attributes.
+``inflated``, ``neck_radius`` at the read point, ``volume_late``, ``inflated_late``
+at the later one, ``read_V_star``, ``late_V_star``, ``read_t``, ``late_t``,
+``defect_radius``, ``skipped``, ``steps``, ``seed_spawn_key``), the histories of all
+replicates one after another (``history`` with ``history_offsets``), the case's
+statistics as attributes ``summary_<column>``; at the root the resolved config, its
+hash, the seed and the package version. Every dataset has ``units`` and
+``description`` attributes.
 """
 import csv
 import json
@@ -22,23 +30,33 @@ from ..io.hdf5 import add_dataset, atomic_h5
 log = logging.getLogger("blistercli")
 
 SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
-                   "density_std_per_mm2", "mean_volume_mm3", "inflated_fraction",
+                   "density_std_per_mm2", "density_late_mean_per_mm2", "density_late_std_per_mm2",
+                   "read_V_star", "late_V_star", "mean_volume_mm3", "inflated_fraction",
                    "skipped_replicates"]
 
 
 def summarise(lattice, setup, parts):
-    """A summary row of one case from its replicates' results."""
+    """A summary row of one case from its replicates' results (densities per mm^2 of the
+    lattice; rho-T cases at both read points, alpha cases at their one)."""
+    def spread(x):
+        return float(x.std(ddof=1)) if len(x) > 1 else 0.0
     counts = np.array([p["inflated"].sum() for p in parts], float)
     dens = counts / lattice.area_mm2
+    late = np.array([p["inflated_late"].sum() for p in parts], float) / lattice.area_mm2
     vols = np.concatenate([p["v"][p["inflated"]] for p in parts]) * setup.V_c_m3 * 1e9
+    rho_T = setup.kind == "rho-T"
     return {
         "case": setup.label,
-        "rho_rel": setup.rho_rel if setup.kind == "rho-T" else None,
-        "T_K": setup.T_K if setup.kind == "rho-T" else None,
-        "alpha": setup.alpha if setup.kind == "alpha" else None,
+        "rho_rel": setup.rho_rel if rho_T else None,
+        "T_K": setup.T_K if rho_T else None,
+        "alpha": None if rho_T else setup.alpha,
         "replicates": len(parts),
         "density_mean_per_mm2": float(dens.mean()),
-        "density_std_per_mm2": float(dens.std(ddof=1)) if len(parts) > 1 else 0.0,
+        "density_std_per_mm2": spread(dens),
+        "density_late_mean_per_mm2": float(late.mean()) if rho_T else None,
+        "density_late_std_per_mm2": spread(late) if rho_T else None,
+        "read_V_star": float(np.mean([p["read_V_star"] for p in parts])),
+        "late_V_star": float(np.mean([p["late_V_star"] for p in parts])) if rho_T else None,
         "mean_volume_mm3": float(vols.mean()) if vols.size else None,
         "inflated_fraction": float(counts.mean() / lattice.n_sites),
         "skipped_replicates": int(sum(bool(p["skipped"]) for p in parts)),
@@ -87,11 +105,20 @@ def write_outputs(cfg, folder, setups, cfg_hash, parts_of):
             def stack(key):
                 return np.stack([np.asarray(p[key]) for p in parts])
             radii = stack("radii")
-            add_dataset(g, "volume", stack("v") * s.V_c_m3, "m^3", "final blister volumes")
+            add_dataset(g, "volume", stack("v") * s.V_c_m3, "m^3", "blister volumes at the read point")
+            add_dataset(g, "volume_late", stack("v_late") * s.V_c_m3, "m^3",
+                        "blister volumes at the later read point (alpha: the read point)")
             add_dataset(g, "defect_radius", radii * R0, "m", "defect radii")
-            add_dataset(g, "neck_radius", stack("neck") * radii * R0, "m", "final neck radii")
+            add_dataset(g, "neck_radius", stack("neck") * radii * R0, "m", "neck radii at the read point")
             add_dataset(g, "inflated", stack("inflated"), "1",
-                        "1 where the site is past its own critical volume")
+                        "1 where the site is past its own critical volume at the read point")
+            add_dataset(g, "inflated_late", stack("inflated_late"), "1",
+                        "1 where the site is past its own critical volume at the later read point")
+            for key, what in (("read_V_star", "V* at the read point"), ("late_V_star", "V* at the later read point")):
+                add_dataset(g, key, stack(key), "1", what + " (rho-T: water the gel lost over V_s; alpha: "
+                            "injected over the gel's water)")
+            for key, what in (("read_t", "time of the read point"), ("late_t", "time of the later read point")):
+                add_dataset(g, key, stack(key), "tau", what + " [l V_c/(kappa P_c)]; nan: not integrated")
             add_dataset(g, "skipped", stack("skipped"), "1",
                         "1 where the skip rule answered the replicate without integrating",
                         dtype=np.int8)
@@ -100,9 +127,9 @@ def write_outputs(cfg, folder, setups, cfg_hash, parts_of):
                         "SeedSequence(seed, spawn_key=(case, replicate)) drew the radii",
                         dtype=np.int64)
             offsets = np.concatenate([[0], np.cumsum([len(p["history"]) for p in parts])])
-            add_dataset(g, "history", np.concatenate([p["history"] for p in parts]), "tau, 1, 1",
-                        "columns: time [l V_c/(kappa P_c)], V*, number inflated; replicate r's "
-                        "rows are history_offsets[r]:history_offsets[r + 1]")
+            add_dataset(g, "history", np.concatenate([p["history"] for p in parts]), "tau, 1, 1, V_c/tau",
+                        "columns: time [l V_c/(kappa P_c)], V*, number inflated, the gel's total "
+                        "influx; replicate r's rows are history_offsets[r]:history_offsets[r + 1]")
             add_dataset(g, "history_offsets", offsets, "1", "where each replicate's history starts",
                         dtype=np.int64)
         fit = alpha_fit(rows)
@@ -164,5 +191,7 @@ def read_cases(folder):
                           "T_K": g.attrs["T_K"], "alpha": g.attrs["alpha"],
                           "n": g.attrs["summary_density_mean_per_mm2"],
                           "n_sd": g.attrs["summary_density_std_per_mm2"],
+                          "n_late": g.attrs["summary_density_late_mean_per_mm2"],
+                          "n_late_sd": g.attrs["summary_density_late_std_per_mm2"],
                           "vol": g.attrs["summary_mean_volume_mm3"], "reps": reps})
     return cases, cfg

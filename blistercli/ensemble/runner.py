@@ -27,9 +27,9 @@ log = logging.getLogger("blistercli")
 FRESH_BUDGET_BYTES = 256 * 2**20
 
 
-def _task(setup, lattice, integrator, curve, seed, case_index, rep, path, ident):
+def _task(setup, lattice, integrator, read, curve, seed, case_index, rep, path, ident):
     result = replicate.run_replicate(setup, lattice, integrator, curve,
-                                     replicate.seed_for(seed, case_index, rep))
+                                     replicate.seed_for(seed, case_index, rep), read=read)
     store.save_part(path, result, ident)
     return case_index, rep, {k: np.asarray(v) for k, v in result.items()}   # as a part loads
 
@@ -174,7 +174,7 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
         bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
     fresh, kept_bytes = {}, 0
     try:
-        args = ((setups[c], lattice, cfg["integrator"], curve, cfg["seed"], c, r,
+        args = ((setups[c], lattice, cfg["integrator"], cfg["read"], curve, cfg["seed"], c, r,
                  store.part_path(folder, setups[c].label, r), ident(c, r)) for c, r in todo)
         for c, r, result in (mapper(_task, args) if todo else ()):
             size = sum(a.nbytes for a in result.values())

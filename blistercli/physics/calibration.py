@@ -1,33 +1,37 @@
-"""Fitting parameters to yes/no statements with a quasi-static criterion.
+"""The quasi-static criteria against yes/no statements: margins and a fast fit.
 
-The signed log-margin of a criterion (gamma_L of the lattice's largest defect,
-or the single blister's gamma) is > 0 where the model agrees with a statement
-"blisters appear / do not appear at (rho, T)"; :func:`calibrate` maximises the
-worst margin over named parameters (dotted config keys). This is the fast,
-smooth criterion; ``blister calibrate`` fits on the lattice ensembles
-themselves.
+The signed log-margin of a criterion (gamma_L of the lattice's largest defect, or
+the single blister's gamma) is > 0 where the model agrees with a statement
+"blisters appear / do not appear at (rho, T)". :func:`best_compromise` maximises
+the worst margin over named parameters (dotted config keys): fast and smooth, it
+says whether *any* parameter value meets a set of statements and by how much the
+best one misses. ``blister calibrate`` (ensemble/calibrate.py) fits on the lattice
+ensembles themselves.
 """
 import numpy as np
 
 from ..constants import RHO0
 from . import lattice_criterion, single_blister
 
-# Observations used by ``blister phase-diagram --calibrate``: (rho_rel, T, blisters appear)
-PAPER_OBSERVATIONS = tuple([(2.23, T, False) for T in (310.0, 320.0, 330.0)]
-                           + [(r, T, True) for r in (0.54, 1.0) for T in (320.0, 330.0)]
-                           + [(1.58, 330.0, True), (1.0, 310.0, False)])
-# Read from the experiments too, but no parameter set of this model meets it
-# together with the others under the lattice criterion (docs/model.md)
-UNMET_OBSERVATIONS = ((1.58, 320.0, True),)
 CRITERIA = ("lattice", "gamma")
 
 # Physically sensible search box (log-uniform). R0 >= 5 H keeps the skin thin
 # against the defect: a membrane.
-BOUNDS = {"gel.volume_per_site_m3": (1e-13, 1e-5), "skin.modulus_factor": (0.1, 1e3),
+BOUNDS = {"gel.volume_per_site_m3": (1e-13, 1e-5), "skin.modulus_factor": (0.1, 2e3),
           "skin.R0_m": (1e-4, 5e-3)}
 
 
-def margins(model, curve, lattice, observations=PAPER_OBSERVATIONS, criterion="lattice"):
+def statements(path=None):
+    """The yes/no observations of an observations file as (rho_rel, T_K, blisters) tuples;
+    default: the shipped experiment file (configs/observations/paper-experiment.yaml)."""
+    from ..io.resources import shipped
+    from ..io.schema import load_yaml
+    raw = load_yaml(path or shipped("observations/paper-experiment.yaml"))
+    return tuple((float(o["rho_rel"]), float(o["T_K"]), bool(o["blisters"]))
+                 for o in raw["observations"] if "blisters" in o)
+
+
+def margins(model, curve, lattice, observations, criterion="lattice"):
     """Signed log-margins, > 0 where the model agrees with an observation.
 
     ``criterion``: "lattice" (gamma_L of the largest defect of ``lattice``, at the
@@ -49,8 +53,7 @@ def margins(model, curve, lattice, observations=PAPER_OBSERVATIONS, criterion="l
     return np.where(want, lb, -lb)
 
 
-def calibrate(model, curve, lattice, observations=PAPER_OBSERVATIONS, fit=("skin.modulus_factor",),
-              criterion="lattice"):
+def best_compromise(model, curve, lattice, observations, fit=("skin.modulus_factor",), criterion="lattice"):
     """Fit the named parameters (log-scale) to maximise the worst margin.
 
     A coarse grid search then Nelder-Mead on -min(margins). Returns the new
@@ -70,7 +73,7 @@ def calibrate(model, curve, lattice, observations=PAPER_OBSERVATIONS, fit=("skin
         m = margins(make(x), curve, lattice, observations, criterion)
         return -np.min(m) if np.all(np.isfinite(m)) else 1e3
 
-    spans = [np.linspace(a, b, {1: 60, 2: 25}.get(len(fit), 13)) for a, b in zip(lo, hi)]
+    spans = [np.linspace(a, b, {1: 25, 2: 15}.get(len(fit), 9)) for a, b in zip(lo, hi)]
     grid = np.array(np.meshgrid(*spans, indexing="ij")).reshape(len(fit), -1).T
     best = min(grid, key=cost)
     res = minimize(cost, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})

@@ -1,4 +1,5 @@
-# Fig. 9a-b: blister density against crosslink density at three temperatures (eq. 9).
+# Fig. 9a-b: blister density against crosslink density at three temperatures (eq. 9), at
+# the experiments' 12 conditions, on the default lattice (20 x 20 over the specimen's surface).
 name: paper-fig9
 seed: 9
 replicates: 6

@@ -1,0 +1,48 @@
+"""``blister calibrate``: fit config parameters to observations on the lattice ensembles."""
+import logging
+from pathlib import Path
+
+import click
+
+from .options import quiet, verbosity
+
+log = logging.getLogger("blistercli")
+
+
+@click.command("calibrate")
+@click.argument("observations_path", metavar="OBSERVATIONS.yaml")
+@click.option("--config", "config_path", type=click.Path(), help="Base ensemble config (overrides base:).")
+@click.option("--out", type=click.Path(), help="Output folder (default runs/calibrate-<file name>/).")
+@click.option("--n-jobs", type=int, help="Parallel workers (overrides n_jobs of the base config).")
+@verbosity
+@click.pass_context
+def command(ctx, observations_path, config_path, out, n_jobs):
+    """Fit the keys under fit: to the observations; write calibrated.yaml, report.md and
+    calibration.h5.
+
+    OBSERVATIONS.yaml is a path, or a shipped file: observations/paper-experiment.yaml.
+    An interrupted fit resumes: the same command reuses the evaluations already made.
+    """
+    from ..ensemble.calibrate import calibrate
+    from ..errors import InputError
+    from ..io.resources import shipped
+    path = Path(observations_path)
+    if not path.exists():
+        try:
+            path = shipped(observations_path if observations_path.startswith("observations/")
+                           else f"observations/{path.name}")
+        except InputError:
+            raise InputError("OBSERVATIONS.yaml", f"{observations_path} does not exist",
+                             "give a file, or observations/paper-experiment.yaml") from None
+    folder = Path(out) if out else Path("runs") / f"calibrate-{path.stem}"
+    try:
+        result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx))
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: the evaluations made are kept in {folder}/evaluations; "
+                   "run the same command again to resume", err=True)
+        raise SystemExit(130)
+    for key, value in result["fit"].items():
+        log.info("%s = %.6g", key, value)
+    log.info("objective %.4g after %d evaluations (%.1f s)", result["objective"], result["evaluations"],
+             result["seconds"])
+    click.echo(str(folder / "report.md"))

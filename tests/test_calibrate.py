@@ -1,0 +1,104 @@
+"""`blister calibrate`: recovers known parameters, resumes, refuses bad files in one line."""
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from blistercli.ensemble import calibrate as cal
+from blistercli.ensemble.config import resolve_config
+from blistercli.ensemble.runner import serial_map
+from blistercli.io.resources import shipped
+from helpers import assert_one_line_error, invoke
+
+BASE = {"seed": 5, "replicates": 3, "n_jobs": 1, "lattice": {"sites": 8}}
+CONDITIONS = [(0.54, 320.0), (1.0, 330.0), (1.0, 320.0)]
+TRUTH = 0.2
+
+
+@pytest.fixture(scope="module")
+def synthetic(tmp_path_factory, curve):
+    """Densities the tool itself makes at gel.l_over_lc = TRUTH, written as observations."""
+    d = tmp_path_factory.mktemp("cal")
+    (d / "base.yaml").write_text(yaml.safe_dump(BASE))
+    cfg = cal.config_at(dict(BASE, cases=[], alpha=[]), ["gel.l_over_lc"], [TRUTH], CONDITIONS)
+    values = cal.evaluate(cfg, curve, serial_map)
+    obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
+            "std_per_mm2": max(0.05 * float(v[0].mean()), 1e-4)} for (r, T), v in zip(CONDITIONS, values)]
+    obs.append({"rho_rel": 2.23, "T_K": 310.0, "blisters": False})
+    doc = {"base": "base.yaml", "fit": {"gel.l_over_lc": [0.02, 2.0]}, "observations": obs,
+           "trends": [{"density": "falls_with_rho", "T_K": [320.0]}]}
+    (d / "obs.yaml").write_text(yaml.safe_dump(doc))
+    result = cal.calibrate(d / "obs.yaml", d / "out", mapper=serial_map, curve=curve)
+    return d, result
+
+
+def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
+    _, result = synthetic
+    assert result["fit"]["gel.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
+    assert all(result["met"])
+    assert result["evaluations"] <= 30
+
+
+def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_path):
+    d, result = synthetic
+    calibrated = yaml.safe_load((d / "out/calibrated.yaml").read_text())
+    assert calibrated["gel"]["l_over_lc"] == pytest.approx(result["fit"]["gel.l_over_lc"])
+    # the observed conditions, and those the trend compares (2.23 rho0 at 320 K)
+    assert [(c["rho_rel"], c["T_K"]) for c in calibrated["cases"]] == CONDITIONS + [(2.23, 310.0), (2.23, 320.0)]
+    assert resolve_config(calibrated) == calibrated                 # complete and resolved
+    invoke("ensemble", d / "out/calibrated.yaml", "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
+    report = (d / "out/report.md").read_text()
+    assert "gel.l_over_lc" in report and report.count("| 1 | 320 |") == 1 and "## Not met" in report
+    with h5py.File(d / "out/calibration.h5") as f:
+        assert f["x"].shape == (result["evaluations"], 1) and f["terms"].shape[1] == 5   # 4 obs + 1 trend
+        assert f["objective"].attrs["units"] and f.attrs["input_hash"]
+        assert np.min(f["objective"][()]) == pytest.approx(result["objective"], abs=1e-12)
+
+
+def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
+    d, result = synthetic
+    files = sorted((d / "out/evaluations").glob("*.npz"))
+    assert len(files) == result["evaluations"]
+    for f in files[::3]:
+        f.unlink()
+    calls = []
+
+    def counting(fn, args):
+        calls.append(1)
+        return serial_map(fn, args)
+    again = cal.calibrate(d / "obs.yaml", d / "out", mapper=counting, curve=curve)
+    assert again["fit"] == result["fit"] and len(calls) == len(files[::3])
+
+
+def test_the_shipped_observation_files_hold_what_they_say():
+    base, fit, obs, trends = cal.load_observations(shipped("observations/paper-experiment.yaml"))
+    assert len(obs) == 12 and all(o["note"] and "Sec. 2.1" in o["note"] for o in obs)
+    assert {(o["rho_rel"], o["T_K"]) for o in obs if o["blisters"] is False} == {(2.23, T) for T in (310., 320., 330.)}
+    assert set(fit) == {"skin.modulus_factor", "gel.l_over_lc"} and len(trends) == 2
+    _, _, model_claims, _ = cal.load_observations(shipped("observations/paper-model-fig5a.yaml"))
+    assert all("Fig. 5a" in o["note"] for o in model_claims)
+
+
+@pytest.mark.parametrize("doc, words", [
+    ({"fit": {"skin.modulus_facter": [10, 100]}}, ["fit.skin.modulus_facter", "skin.modulus_factor"]),
+    ({"fit": {"skin.modulus_factor": [100, 10]}}, ["fit.skin.modulus_factor", "low below high"]),
+    ({"fit": {"skin.modulus_factor": [10]}}, ["fit.skin.modulus_factor", "[low, high]"]),
+    ({"observations": [{"rho_rel": 500, "T_K": 320, "blisters": True}]}, ["observations[0].rho_rel", "100"]),
+    ({"observations": [{"rho_rel": 1, "T_K": 200, "blisters": True}]}, ["observations[0].T_K", "273.15"]),
+    ({"observations": [{"rho_rel": 1, "T_K": 320, "density_per_mm2": 0.1}]}, ["observations[0].std_per_mm2"]),
+    ({"observations": [{"rho_rel": 1, "T_K": 320}]}, ["observations[0]", "exactly one"]),
+    ({"observations": []}, ["observations", "empty"]),
+    ({"base": "missing.yaml"}, ["base", "missing.yaml"]),
+    ({"base": "bad-base.yaml"}, ["base (bad-base.yaml): lattice.sites", "[2, 400]"]),
+    ({"trends": [{"density": "rises_with_rho"}]}, ["trends[0].density", "rises_with_T"]),
+])
+def test_bad_observation_files_are_one_line_exit_2(tmp_path, doc, words):
+    (tmp_path / "bad-base.yaml").write_text("lattice: {sites: 1}\n")
+    full = {"fit": {"skin.modulus_factor": [10, 1000]},
+            "observations": [{"rho_rel": 2.23, "T_K": 330, "blisters": False}]}
+    full.update(doc)
+    path = tmp_path / "obs.yaml"
+    path.write_text(yaml.safe_dump(full))
+    proc = invoke("calibrate", path, "--out", tmp_path / "out", cwd=tmp_path)
+    assert_one_line_error(proc, *words)
+    assert not (tmp_path / "out" / "calibrated.yaml").exists()
