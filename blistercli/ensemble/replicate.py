@@ -46,10 +46,10 @@ def run_replicate(setup, lattice, integrator, curve, seed_seq, allow_skip=True, 
                     skipped=True, t=0.0, steps=0, given=float(np.sum(v)), read_t=np.nan,
                     read_V_star=V_star, late_t=np.nan, late_V_star=V_star,
                     history=np.zeros((1, len(HISTORY_COLUMNS))))
-    K, analysis = lattice.operator()
+    analysis = lattice.analysis()
     model = setup.site_model(curve, radii)
     alpha = setup.kind == "alpha"
-    res = integrate(model, K, setup.feed(), t_end=setup.t_end, rtol=integrator["rtol"],
+    res = integrate(model, None, setup.feed(), t_end=setup.t_end, rtol=integrator["rtol"],
                     stall_fraction=read["late_stall_fraction"], method=integrator["method"],
                     analysis=analysis, read_fraction=None if alpha else read["stall_fraction"])
     h = res.history

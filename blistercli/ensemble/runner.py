@@ -28,9 +28,12 @@ FRESH_BUDGET_BYTES = 256 * 2**20
 
 
 def _task(setup, lattice, integrator, read, curve, seed, case_index, rep, path, ident):
+    import time
+    started = time.time()
     result = replicate.run_replicate(setup, lattice, integrator, curve,
                                      replicate.seed_for(seed, case_index, rep), read=read)
-    store.save_part(path, result, ident)
+    # when it ran (unix time), for provenance and the start-up benchmark; not in results.h5
+    store.save_part(path, dict(result, started_at=started, seconds=time.time() - started), ident)
     return case_index, rep, {k: np.asarray(v) for k, v in result.items()}   # as a part loads
 
 

@@ -5,7 +5,6 @@ import contextlib
 import hashlib
 import json
 
-import h5py
 import numpy as np
 
 from .. import __version__
@@ -35,6 +34,7 @@ def config_hash(obj):
 @contextlib.contextmanager
 def atomic_h5(path, inputs, kind):
     """Open a new HDF5 file for writing, stamped with version, inputs and hash."""
+    import h5py                 # here: reading a config or a cache must not pay for h5py
     with atomic_path(path) as tmp:
         with h5py.File(tmp, "w") as f:
             f.attrs["package"] = "blistercli"
@@ -60,6 +60,7 @@ def stamp_matches(path, inputs, kind):
 
 def describe_stamp(path, inputs, kind):
     """None if ``path`` matches; else why not: missing, another kind, version or input hash."""
+    import h5py
     try:
         with h5py.File(path, "r") as f:
             if f.attrs.get("kind") != kind:

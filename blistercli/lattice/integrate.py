@@ -193,7 +193,7 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     if newton_tol is None:
         loose = method == "bdf" and rtol <= BDF_NEWTON_TOL_MAX_RTOL
         newton_tol = (BDF_NEWTON_TOL if loose else NEWTON_TOL) * rtol
-    n = K.shape[0]
+    n = K.shape[0] if K is not None else analysis[0][0].size - 1     # K may be left out with its analysis
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
     net, work = factor_workspace(K, analysis)

@@ -3,15 +3,15 @@
 :class:`Lattice` is the ``lattice`` config section, resolved; :func:`neighbour_matrix`
 its weighted Laplacian K, and :func:`symbolic_analysis` everything about K's
 Jacobians that does not change during a run (the ordering, the pattern of L and
-its supernodes), computed once per lattice and process (:func:`lattice_operator`)
-and shared, read-only, by every replicate.
+its supernodes), shared, read-only, by every replicate. :func:`cached_analysis`
+keeps it in memory and in the user's cache folder, so a run needs neither
+scipy.sparse (a quarter of a second to import) nor SuperLU once a lattice of that
+size has been analysed on the machine.
 """
 import functools
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 SQRT2 = np.sqrt(2.0)
 DIAGONALS = {"paper": 1.0, "geometric": 1.0 / SQRT2}
@@ -57,6 +57,10 @@ class Lattice:
         """(K, symbolic_analysis(K)), computed once per process."""
         return lattice_operator(self.sites, self.diagonal_weight)
 
+    def analysis(self):
+        """symbolic_analysis(K) from memory, the cache folder, or SuperLU (cached_analysis)."""
+        return cached_analysis(self.sites, self.diagonal_weight)
+
 
 def neighbour_matrix(n_side, diagonal_weight=1.0):
     """Sparse symmetric weighted Laplacian K, (K p)_I = sum_J w_IJ (p_J - p_I).
@@ -65,6 +69,7 @@ def neighbour_matrix(n_side, diagonal_weight=1.0):
     conserves water exactly. For N = 2 a neighbour appears twice across the
     periodic boundary; the weights then add up, as the two paths do.
     """
+    import scipy.sparse as sp
     idx = np.arange(n_side * n_side).reshape(n_side, n_side)
     rows, cols, vals = [], [], []
     for di, dj, w in ((0, 1, 1.0), (1, 0, 1.0), (0, -1, 1.0), (-1, 0, 1.0),
@@ -81,6 +86,7 @@ def neighbour_matrix(n_side, diagonal_weight=1.0):
 
 def pair_matrix(weight=1.0):
     """Two neighbouring blisters (Fig. 7): the same network, two sites, one segment."""
+    import scipy.sparse as sp
     return sp.csc_matrix(np.array([[-weight, weight], [weight, -weight]]))
 
 
@@ -115,6 +121,8 @@ def symbolic_analysis(K):
     the symmetrised Jacobian on that pattern (kernel.factor), with the diagonal
     pivots that SuperLU's ``diag_pivot_thresh=0`` takes. K must be symmetric.
     """
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import splu
     K = K.tocsc()
     K.sort_indices()
     n = K.shape[0]
@@ -237,3 +245,44 @@ def supernode_analysis(Lp, Li, positions=None):
     return tuple(np.ascontiguousarray(a, i64) for a in (start, Rp, Ri)) + (Wpos, Woff.astype(i64))
 
 
+
+
+_ANALYSES = {}
+# beyond this size the analysis is recomputed per run rather than kept on disk (N = 200:
+# 57 MB; N = 400: 250 MB, mostly the supernodes' update positions)
+CACHE_MAX_BYTES = 64 * 2**20
+_NET = ("indptr", "indices", "data", "row_cols", "row_weights")
+_SYM = ("Krow", "Kcol", "lower", "Kpos", "kmax", "Lp", "Li", "perm")
+_SN = ("start", "Rp", "Ri", "Wpos", "Woff")
+
+
+def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
+    """symbolic_analysis(neighbour_matrix(n_side, diagonal_weight)): from memory, from
+    the user's cache folder (a .npz stamped with the package version), or computed
+    (and kept there when under CACHE_MAX_BYTES)."""
+    from pathlib import Path
+
+    from ..io import cache
+    key = (int(n_side), float(diagonal_weight))
+    if key in _ANALYSES:
+        return _ANALYSES[key]
+    path = Path(cache_dir or cache.cache_dir()) / f"lattice-{n_side}-{diagonal_weight:.17g}.npz"
+    z = cache.read_arrays(path, {})
+    if z is not None:
+        sym = tuple(float(z["sym_kmax"]) if k == "kmax" else z[f"sym_{k}"] for k in _SYM)
+        analysis = tuple(z[f"net_{k}"] for k in _NET), sym + (tuple(z[f"sn_{k}"] for k in _SN),)
+    else:
+        analysis = symbolic_analysis(neighbour_matrix(n_side, diagonal_weight))
+        net, sym = analysis
+        arrays = {f"net_{k}": a for k, a in zip(_NET, net)}
+        arrays.update({f"sym_{k}": a for k, a in zip(_SYM, sym[:-1])})
+        arrays.update({f"sn_{k}": a for k, a in zip(_SN, sym[-1])})
+        if sum(np.asarray(a).nbytes for a in arrays.values()) <= CACHE_MAX_BYTES:
+            try:
+                cache.write_arrays(path, {}, arrays)
+            except OSError:
+                pass                       # a read-only cache only costs the analysis again
+    for a in analysis[0] + tuple(x for x in analysis[1][:-1] if isinstance(x, np.ndarray)) + analysis[1][-1]:
+        a.flags.writeable = False          # shared between replicates
+    _ANALYSES[key] = analysis
+    return analysis

@@ -56,7 +56,7 @@ def resting_state(setup, curve, radii, levels=128):
     the state the integration approaches as the gel stalls; used for the
     replicates that :func:`can_inflate` answers without integrating.
     """
-    from scipy.optimize import brentq
+    from ..physics.roots import brentq
     branch = RisingBranch(curve, setup.v_c)
     r = np.sort(radii)                    # sorted for the sums: np.interp's searches predict well
 

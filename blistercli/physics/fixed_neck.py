@@ -21,7 +21,6 @@ solution is smooth, so the error falls spectrally with N.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
 from ..errors import ConvergenceError
 from .membrane import energy_release_rate, nominal_tensions, tension_jacobian
@@ -230,6 +229,7 @@ def solve_at_volume(v, grid=None, guess=None, tol=1e-11, max_iter=30):
     ConvergenceError
         When Newton does not converge; never returns an unconverged state.
     """
+    from scipy.linalg import lu_factor, lu_solve
     grid = grid or Grid.build()
     U = small_deflection_guess(grid, v) if guess is None else np.array(guess, float)
     n = grid.n

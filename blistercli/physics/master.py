@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 
 from ..errors import ConvergenceError
 from . import fixed_neck
@@ -27,6 +26,30 @@ from . import fixed_neck
 log = logging.getLogger("blistercli")
 
 V_MIN, V_KNEE, V_MAX = 1e-3, 8.0, 1000.0
+
+
+class Hermite:
+    """The cubic Hermite interpolant through (x, y) with slopes dydx, as scipy's
+    CubicHermiteSpline builds and evaluates it (a local polynomial per interval in
+    Horner form), in numpy: the curve is needed by every command, and scipy.interpolate
+    costs a third of a second to import."""
+
+    def __init__(self, x, y, dydx):
+        x, y, m = (np.asarray(a, float) for a in (x, y, dydx))
+        h = np.diff(x)
+        slope = np.diff(y) / h
+        self.x = x
+        self.c = np.array([(m[:-1] + m[1:] - 2 * slope) / h**2, (3 * slope - 2 * m[:-1] - m[1:]) / h,
+                           m[:-1], y[:-1]])
+
+    def __call__(self, xnew, nu=0):
+        xnew = np.asarray(xnew, float)
+        i = np.clip(np.searchsorted(self.x, xnew, side="right") - 1, 0, self.x.size - 2)
+        dx = xnew - self.x[i]
+        c0, c1, c2, c3 = self.c[:, i]
+        if nu == 0:
+            return ((c0 * dx + c1) * dx + c2) * dx + c3
+        return (3 * c0 * dx + 2 * c1) * dx + c2
 # Points per decade below and above V_KNEE: chosen so that a cubic spline
 # through (v, p) is within 1e-6 relative of the exact curve on [0.05, 8]
 # (tests/test_master.py measures it).
@@ -63,8 +86,8 @@ class MasterCurve:
     p_max: float
     v_at_max: float
     nodes: int
-    _spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
-    _g_spline: CubicHermiteSpline = field(init=False, repr=False, default=None)
+    _spline: Hermite = field(init=False, repr=False, default=None)
+    _g_spline: Hermite = field(init=False, repr=False, default=None)
     _fast: tuple = field(init=False, repr=False, default=None)
     _table: tuple = field(init=False, repr=False, default=None)
 
@@ -72,10 +95,10 @@ class MasterCurve:
         lv = np.log(self.v)
         # Hermite in (log v, log p) with exact slopes: the curve is smooth there
         # (power laws at both ends), so few samples give high accuracy.
-        self._spline = CubicHermiteSpline(lv, np.log(self.p), self.dp_dv * self.v / self.p)
+        self._spline = Hermite(lv, np.log(self.p), self.dp_dv * self.v / self.p)
         self._k_hi = float(self.dp_dv[-1] * self.v[-1] / self.p[-1])
         gl = np.gradient(self.g, self.v)
-        self._g_spline = CubicHermiteSpline(self.v, self.g, gl)
+        self._g_spline = Hermite(self.v, self.g, gl)
 
     def pressure(self, v):
         """p = P R / (mu H) at v = V / R^3 (vectorised; extended past the table)."""
@@ -153,7 +176,7 @@ def locate_maximum(states, grid, xtol=1e-13):
     if idx.size == 0:
         raise ConvergenceError("the P-V curve has no pressure maximum inside the table; "
                                "raise v_max")
-    from scipy.optimize import brentq
+    from .roots import brentq
     lo = states[idx[0]]
     cache = {}
 
@@ -233,33 +256,36 @@ _MEMORY = {}
 def load_or_build(inputs=None, cache_dir=None):
     """The master curve for ``inputs``: from memory, the on-disk cache, or a solve.
 
-    A cache folder that cannot be written is not an error: the curve is solved
-    (a fraction of a second) and a warning says why it was not kept.
+    The cache is a .npz (numpy alone reads it, quicker to start than HDF5), stamped
+    with the package version and the inputs' hash. A cache folder that cannot be
+    written is not an error: the curve is solved (a fraction of a second) and a warning
+    says why it was not kept.
     """
-    import h5py
+    import hashlib
 
-    from ..io import cache, hdf5
+    from ..io import cache
+    from ..io.hdf5 import canonical_json
     inputs = inputs or master_inputs()
-    key = hdf5.config_hash(inputs)
+    text = canonical_json(inputs)
+    key = hashlib.sha256(text.encode()).hexdigest()[:16]
     if key in _MEMORY:
         return _MEMORY[key]
-    folder = Path(cache_dir) if cache_dir else cache.cache_dir()
-    path = folder / f"master-{key}.h5"
-    curve = None
-    if hdf5.stamp_matches(path, inputs, "master-cache"):
-        try:
-            with h5py.File(path, "r") as f:
-                curve = read_group(f["master"])
-        except (OSError, KeyError):
-            curve = None
-    if curve is None:
+    path = Path(cache_dir or cache.cache_dir()) / f"master-{key}.npz"
+    z = cache.read_arrays(path, {"inputs": text})
+    if z is not None:
+        curve = MasterCurve(**{k: z[k] for k in _ARRAYS}, p_max=float(z["p_max"]),
+                            v_at_max=float(z["v_at_max"]), nodes=int(z["nodes"]))
+    else:
         curve = build_from_inputs(inputs)
         try:
-            folder.mkdir(parents=True, exist_ok=True)
-            with hdf5.atomic_h5(path, inputs, "master-cache") as f:
-                write_group(f.create_group("master"), curve)
+            cache.write_arrays(path, {"inputs": text}, dict(
+                p_max=curve.p_max, v_at_max=curve.v_at_max, nodes=curve.nodes,
+                **{k: getattr(curve, k) for k in _ARRAYS}))
         except OSError as exc:
             log.warning("could not write the master-curve cache %s: %s (set %s to a writable "
                         "folder to keep it)", path, exc.strerror or exc, cache.ENV)
     _MEMORY[key] = curve
     return curve
+
+
+_ARRAYS = ("v", "p", "dp_dv", "g", "pole_stretch", "neck_stretch", "neck_angle")

@@ -151,7 +151,7 @@ def equilibria(model, curve, rho, T, samples=4000):
 
     Stable where d(P_g - P)/dV* < 0: a small extra volume is pushed back.
     """
-    from scipy.optimize import brentq
+    from .roots import brentq
     J_s = float(swelling_reference(model, rho)[0])
     vs_max = 1.0 - 1.0 / J_s
     grid = np.concatenate([np.geomspace(1e-8, 1e-2, samples // 4) * vs_max,
@@ -189,7 +189,7 @@ def boundary(model, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), criteri
     (gamma_L of the median largest defect of ``lattice``, a
     :class:`blistercli.lattice.Lattice`; lattice_criterion.py).
     """
-    from scipy.optimize import brentq
+    from .roots import brentq
 
     from . import lattice_criterion
     if criterion == "lattice":
