@@ -25,8 +25,13 @@ run: $(STAMP)
 test: $(STAMP)
 	$(PIN) $(BIN)/python -m pytest -q -n 2
 
-## bench: measured benchmarks, written to docs/benchmarks.md
-bench: $(STAMP)
+BENCH_STAMP := $(VENV)/.bench-stamp
+$(BENCH_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[bench]"
+	touch $(BENCH_STAMP)
+
+## bench: measured benchmarks (against SUNDIALS CVODE too), written to docs/benchmarks.md
+bench: $(BENCH_STAMP)
 	$(PIN) $(BIN)/python benchmarks/run.py
 
 ## sensitivity: n(rho) against the defect spread and l/l_c, written to docs/sensitivity.md

@@ -93,3 +93,47 @@ def shooting_curve(stretches, rtol=1e-8):
         vs.append(v)
         p_prev = p
     return np.array(vs), np.array(ps)
+
+
+# ---------------------------------------------------------------------------- the lattice with CVODE
+
+def numpy_site_pressures(curve, v_c, p_c, radii):
+    """p(v), dp/dv of every site as a user would write them in numpy (no delamination):
+    the master curve's own lookup, scaled by each site's radius (lattice.SiteModel's law)."""
+    v_scale, p_scale = v_c / radii**3, 1.0 / (radii * p_c)
+
+    def pressures(v):
+        x = np.maximum(v, 0.0) * v_scale
+        p, dp = curve.pressure_and_slope(x)
+        return p * p_scale, dp * v_scale * p_scale
+    return pressures
+
+
+def cvode_lattice(pressures, K, alpha, t_end, rtol):
+    """Final volumes and right-hand-side count of the alpha-feed lattice by SUNDIALS CVODE
+    (scikit-sundae: BDF, sparse SuperLU_MT, analytic Jacobian J = K diag(p')).
+
+    ``pressures(v)`` -> (p, dp/dv): numpy (:func:`numpy_site_pressures`) or the project's
+    compiled kernel (lattice.SiteModel.pressure).
+    """
+    import warnings
+
+    import sksundae as sun
+    K = K.tocsc()
+    K.sort_indices()
+    col = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))      # column of each entry (CSC)
+    data = K.data.copy()
+
+    def rhs(t, y, yp):
+        yp[:] = K @ pressures(y)[0] + alpha
+
+    def jac(t, y, yp, JJ):
+        JJ[:] = data * pressures(y)[1][col]
+    with warnings.catch_warnings():      # its own sparse approximation is replaced by jacfn: said once
+        warnings.simplefilter("ignore", UserWarning)
+        solver = sun.cvode.CVODE(rhs, jacfn=jac, sparsity=K, linsolver="sparse", rtol=rtol,
+                                 atol=0.1 * rtol, max_num_steps=10**6)
+    soln = solver.solve(np.array([0.0, t_end]), np.zeros(K.shape[0]))
+    if not soln.success:
+        raise RuntimeError(f"CVODE failed: {soln.message}")
+    return soln.y[-1], soln.nfev

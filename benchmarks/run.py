@@ -209,16 +209,22 @@ def bench_lattice(lines):
     fns = {}
     for method in lattice.METHODS:
         # bdf only where configs allow it (ensemble.BDF_MAX_RTOL), and one step tighter
-        for rtol in (1e-4, 3e-5, 1e-5) if method == "bdf" else rtols:
+        for rtol in (1e-4, 3e-5, 1e-5, 1e-6) if method == "bdf" else rtols:
             fns[method, rtol] = (lambda m=method, r=rtol: lattice.integrate(
                 model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=r, method=m, analysis=analysis))
     for method in ("BDF", "Radau"):  # scipy solve_ivp
         for rtol in rtols:
             fns[method, rtol] = lambda m=method, r=rtol: _solve_ivp_lattice(model, K, alpha, t_end, m, r)
+    pressures = _cvode_pressures(model)
+    for method in CVODES:  # SUNDIALS CVODE, a numpy right-hand side (a) or our compiled kernel's (b)
+        for rtol in CVODE_RTOLS:
+            fns[method, rtol] = lambda m=method, r=rtol: baselines.cvode_lattice(pressures[m], K, alpha, t_end, r)
     rows = {}
     for (method, rtol), (t, res) in timed_interleaved(fns, repeats=5).items():
         if method in lattice.METHODS:
             v, label, steps = res.v, f"{method} rtol={rtol:g}", res.steps
+        elif method in CVODES:
+            (v, steps), label = res, f"{method} rtol={rtol:g}"
         else:
             (v, steps), label = res, f"solve_ivp {method} rtol={rtol:g}"
         err, q99 = errors(v)
@@ -250,29 +256,28 @@ def bench_lattice(lines):
 
     ratio_table("Speed-up at matched error (baseline time / our cheapest run at least as accurate, "
                 "in the max error; this is the comparison the targets use):", 1,
-                ("BDF", "Radau", "backward-euler"))
-    ratio_table("The same, matched in the 99 % quantile of the error:", 5, ("BDF", "Radau"))
+                CVODES + ("BDF", "Radau", "backward-euler"))
+    ratio_table("The same, matched in the 99 % quantile of the error:", 5, CVODES + ("BDF", "Radau"))
     _other_lattices(lines, alpha, t_end, rtols)
     names = {"tr-bdf2": "TR-BDF2 (blistercli)", "backward-euler": "backward Euler (blistercli)",
              "bdf": "BDF orders 1-5 (blistercli)",
-             "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J"}
+             "BDF": "solve_ivp BDF, sparse J", "Radau": "solve_ivp Radau, sparse J",
+             CVODES[0]: "CVODE (a): numpy f, sparse J", CVODES[1]: "CVODE (b): our kernel's f, sparse J"}
     _plot_wp("wp-lattice.png", "One 20 x 20 replicate: work-precision",
              {names[k]: [p[:3] for p in v] for k, v in rows.items()}, "max relative error in final volumes")
-    lines += ["", "![work-precision, lattice](img/wp-lattice.png)", "",
-              "Cost against lattice size (TR-BDF2, rtol = 1e-3):", "", "| N | sites | time [s] |",
-              "|---:|---:|---:|"]
-    sizes, times = (10, 20, 40, 80, 160, 200), []
-    for n_side in sizes:
-        m, k = _lattice_setup(n_side)
-        t, _ = timed(lambda: lattice.integrate(m, k, lattice.Feed(alpha=alpha), t_end=t_end),
-                     repeats=1 if n_side > 80 else 5)
-        times.append(t)
-        lines.append(f"| {n_side} | {n_side**2} | {t:.3f} |")
-    sites = np.array(sizes) ** 2
-    slope_all = np.polyfit(np.log(sites), np.log(times), 1)[0]
-    slope = np.polyfit(np.log(sites[1:]), np.log(times[1:]), 1)[0]
-    lines += ["", f"Fitted exponent: time ~ sites^{slope_all:.2f} (N = 10 to 200), "
-              f"sites^{slope:.2f} (N = 20 to 200). Times here include the symbolic analysis.", ""]
+    lines += ["", "![work-precision, lattice](img/wp-lattice.png)", ""]
+
+
+CVODES = ("CVODE (a)", "CVODE (b)")
+CVODE_RTOLS = (1e-2, 3e-3, 1e-3, 1e-4, 1e-5)
+
+
+def _cvode_pressures(model):
+    """The site pressures CVODE (a) and (b) call: numpy as a user would write them, or the
+    project's compiled kernel."""
+    neck = np.ones(model.radii.size)
+    return {CVODES[0]: baselines.numpy_site_pressures(model.curve, model.v_c, model.p_c, model.radii),
+            CVODES[1]: lambda v: model.pressure(v, neck)[:2]}
 
 
 def _errors_against_reference(model, K, analysis, alpha, t_end):
@@ -293,42 +298,52 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
     """The TR-BDF2 / BDF comparison on other draws of the radii: one lattice's max error is
     set by its one or two marginal sites, so its matched ratios move with the draw."""
     from blistercli import lattice
-    table, by_metric = [], {1: [], 2: []}
+    baseline_names = ("BDF",) + CVODES
+    tables = {b: [] for b in baseline_names}
+    by_metric = {(b, at): [] for b in baseline_names for at in (1, 2)}
     for seed in seeds:
         model, K = _lattice_setup(20, seed)
         analysis = lattice.symbolic_analysis(K)
         errors, _ = _errors_against_reference(model, K, analysis, alpha, t_end)
-        runs = [("tr-bdf2", r) for r in rtols + (1e-5,)] + [("bdf", r) for r in (1e-4, 3e-5, 1e-5)]
+        runs = [("tr-bdf2", r) for r in rtols + (1e-5,)] + [("bdf", r) for r in (1e-4, 3e-5, 1e-5, 3e-6, 1e-6)]
         fns = {(m, r): (lambda m=m, r=r: lattice.integrate(model, K, lattice.Feed(alpha=alpha),
                                                             t_end=t_end, rtol=r, method=m,
                                                             analysis=analysis).v)
                for m, r in runs}
         fns.update({("BDF", r): (lambda r=r: _solve_ivp_lattice(model, K, alpha, t_end, "BDF", r)[0])
                     for r in rtols})
+        pressures = _cvode_pressures(model)
+        fns.update({(m, r): (lambda m=m, r=r: baselines.cvode_lattice(pressures[m], K, alpha, t_end, r)[0])
+                    for m in CVODES for r in CVODE_RTOLS})
         timings = timed_interleaved(fns, repeats=3)
-        ours = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] != "BDF"]
-        theirs = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] == "BDF"]
-        cells = []
-        for t_b, e_max, e_q, rtol in theirs:
-            pair = []
-            for at, e_b in ((1, e_max), (2, e_q)):
-                matched = matched_ratios([(p[0], p[at], "") for p in ours], [(t_b, e_b, "")])
-                r = matched[0][4] if matched else np.nan
-                by_metric[at].append(r)
-                pair.append(f"{r:.1f}x" if matched else "-")
-            cells.append(" / ".join(pair))
-        table.append(f"| {seed} | " + " | ".join(cells) + " |")
-    summary = {at: np.array(r)[np.isfinite(r)] for at, r in by_metric.items()}
-    lines += ["", f"The same comparison on {len(seeds)} other lattices (other draws of the radii; "
-              "ours: the cheapest of TR-BDF2 at rtol 3e-2 to 1e-5 and BDF at 1e-4 to 1e-5, medians of 3 "
-              "round-robin rounds, scipy's runs in the same rounds): speed-up against solve_ivp BDF at matched "
-              "error, max error / 99 % quantile, per BDF rtol:", "",
-              "| seed | " + " | ".join(f"BDF rtol={r:g}" for r in rtols) + " |",
-              "|---:|" + "---:|" * len(rtols)] + table
-    lines += ["", f"Over these {len(seeds)} x {len(rtols)} matched points: max error "
-              f"{summary[1].min():.1f}x to {summary[1].max():.1f}x (median {np.median(summary[1]):.1f}x); "
-              f"99 % quantile {summary[2].min():.1f}x to {summary[2].max():.1f}x "
-              f"(median {np.median(summary[2]):.1f}x)."]
+        ours = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] in lattice.METHODS]
+        for baseline in baseline_names:
+            theirs = [(t, *errors(v), k[1]) for k, (t, v) in timings.items() if k[0] == baseline]
+            cells = []
+            for t_b, e_max, e_q, rtol in theirs:
+                pair = []
+                for at, e_b in ((1, e_max), (2, e_q)):
+                    matched = matched_ratios([(p[0], p[at], "") for p in ours], [(t_b, e_b, "")])
+                    r = matched[0][4] if matched else np.nan
+                    by_metric[baseline, at].append(r)
+                    pair.append(f"{r:.1f}x" if matched else "-")
+                cells.append(" / ".join(pair))
+            tables[baseline].append(f"| {seed} | " + " | ".join(cells) + " |")
+    for baseline in baseline_names:
+        its_rtols = rtols if baseline == "BDF" else CVODE_RTOLS
+        label = "solve_ivp BDF" if baseline == "BDF" else baseline
+        summary = {at: np.array(by_metric[baseline, at])[np.isfinite(by_metric[baseline, at])] for at in (1, 2)}
+        lines += ["", f"Speed-up against {label} at matched error on {len(seeds)} other lattices (other draws "
+                  "of the radii; ours: the cheapest of TR-BDF2 at rtol 3e-2 to 1e-5 and BDF at 1e-4 to 1e-6, "
+                  "medians of 3 round-robin rounds with the baselines' runs), max error / 99 % quantile, per "
+                  "baseline rtol:", "",
+                  "| seed | " + " | ".join(f"rtol={r:g}" for r in its_rtols) + " |",
+                  "|---:|" + "---:|" * len(its_rtols)] + tables[baseline]
+        if summary[1].size:
+            lines += ["", f"Over these {len(seeds)} x {len(its_rtols)} points: max error "
+                      f"{summary[1].min():.1f}x to {summary[1].max():.1f}x (median {np.median(summary[1]):.1f}x); "
+                      f"99 % quantile {summary[2].min():.1f}x to {summary[2].max():.1f}x "
+                      f"(median {np.median(summary[2]):.1f}x)."]
 
 
 def bench_replicates(lines):
@@ -546,9 +561,117 @@ def bench_calibrate(lines):
               ""]
 
 
-SECTIONS = {"master": bench_master, "lattice": bench_lattice, "replicates": bench_replicates,
-            "default": bench_default, "phase": bench_phase,
-            "scaling": bench_scaling, "pipelines": bench_pipelines, "calibrate": bench_calibrate}
+def _timed_command(blister, config, out, env):
+    """(seconds to the first replicate started, seconds for the whole run) of one
+    `blister ensemble` into a fresh folder; the start is the earliest part's started_at."""
+    import subprocess
+    t0 = time.time()
+    subprocess.run([blister, "-q", "ensemble", config, "--out", str(out)], check=True, env=env,
+                   cwd=out.parent)
+    total = time.time() - t0
+    starts = []
+    for part in (out / "parts").glob("*.npz"):
+        with np.load(part) as z:
+            starts.append(float(z["started_at"]))
+    return min(starts) - t0, total
+
+
+def bench_startup(lines):
+    """From the command to the first replicate, and a whole default run: in a fresh venv
+    after `pip install .` (its first run compiles the kernels) and warm."""
+    import os
+    import shutil
+    import subprocess
+    import tempfile
+    rows = []
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        subprocess.run([sys.executable, "-m", "venv", str(d / "venv")], check=True)
+        pip = [str(d / "venv/bin/python"), "-m", "pip", "install", "--quiet"]
+        subprocess.run(pip + ["--upgrade", "pip"], check=True, capture_output=True)
+        t = time.perf_counter()
+        subprocess.run(pip + [str(ROOT)], check=True, capture_output=True)
+        t_install = time.perf_counter() - t
+        shutil.rmtree(ROOT / "build", ignore_errors=True)
+        env = dict(os.environ, BLISTERCLI_CACHE_DIR=str(d / "cache"))
+        blister = str(d / "venv/bin/blister")
+        for i, label in enumerate(["first run after the install", "second run", "third run", "fourth run"]):
+            first, total = _timed_command(blister, "default", d / f"run{i}", env)
+            rows.append((label, first, total))
+    warm = rows[1:]
+    lines += ["## Start-up", "",
+              "`blister ensemble default` (configs/default.yaml: 5 alpha cases x 8 replicates, 20 x 20, "
+              "2 workers), each run into a fresh folder, in a fresh venv after `pip install .` "
+              f"({t_install:.0f} s; not counted): the first run compiles the lattice kernels once (numba) "
+              "before its workers start, and fills the user cache (master curve, lattice analysis). "
+              "To the first replicate: from the command to the start of the earliest replicate (its part "
+              "records when it started).", "",
+              "| run | to the first replicate [s] | whole run [s] |", "|---|---:|---:|"]
+    for label, first, total in rows:
+        lines.append(f"| {label} | {first:.2f} | {total:.2f} |")
+    med_first = statistics.median(r[1] for r in warm)
+    med_total = statistics.median(r[2] for r in warm)
+    lines += ["", f"Warm (median of the last three): {med_first:.2f} s to the first replicate, {med_total:.2f} s "
+              f"for the run; the first run after the install took {rows[0][2] / med_total:.1f}x a warm one.", ""]
+    # where a warm first replicate's time goes, in this process
+    code = ("import time; t=time.perf_counter(); import blistercli.commands.main; a=time.perf_counter(); "
+            "import blistercli.ensemble.cases; b=time.perf_counter(); import numba; c=time.perf_counter(); "
+            "from blistercli.lattice import integrate; integrate.warm_up(('bdf',)); e=time.perf_counter(); "
+            "print(a-t, b-a, c-b, e-c)")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout.split()
+    cli, setup, numba_import, kernel = map(float, out)
+    lines += [f"In one warm process: importing the command line {1e3 * cli:.0f} ms, what a run needs before its "
+              f"first replicate (configs, physics, lattice set-up) {1e3 * setup:.0f} ms more; then, inside "
+              f"the first replicate of each worker, importing numba {1e3 * numba_import:.0f} ms and loading "
+              f"the compiled kernels from its cache (with a 2 x 2 warm-up run) {1e3 * kernel:.0f} ms.", ""]
+
+
+def bench_size(lines, sizes=(10, 20, 40, 80, 160, 200, 400)):
+    """Cost against N at the default tolerance (bdf, rtol 1e-4), each size in a process of
+    its own (size_probe.py) for its peak memory."""
+    import json
+    import subprocess
+    rows = []
+    for n_side in sizes:
+        out = subprocess.run([sys.executable, str(Path(__file__).parent / "size_probe.py"), str(n_side)],
+                             check=True, capture_output=True, text=True).stdout
+        rows.append(json.loads(out.strip().splitlines()[-1]))
+    lines += ["## Cost against lattice size", "",
+              "One replicate, alpha = 1, 20 V_c per site, at the default tolerance (bdf, rtol 1e-4), each "
+              "size in a process of its own; the symbolic analysis (ordering, pattern of L, supernodes) "
+              "timed apart, as runs keep it in the user cache. Memory per site: the arrays a run holds "
+              "(the analysis, read-only and shared by replicates, and the factorisation's workspace), and "
+              "the process's peak resident set above what it held before the lattice was built (that peak "
+              "is the analysis's temporaries). A factorisation and a solve at each size are timed apart "
+              "(called from Python: a fixed ~0.1 ms of call overhead at small N).", "",
+              "| N | sites | run [s] | steps | Newton iterations | factorisations | one factorisation [ms] "
+              "| one solve [ms] | nnz(L) per site | analysis [s] | arrays per site [KiB] | peak per site [KiB] |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        n = r["N"] ** 2
+        held = (r["analysis_bytes"] + r["workspace_bytes"]) / 1024 / n
+        lines.append(f"| {r['N']} | {n} | {r['run_s']:.3f} | {r['steps']} | {r['newton']} | "
+                     f"{r['factorisations']} | {1e3 * r['factor_s']:.2f} | {1e3 * r['solve_s']:.3f} | "
+                     f"{r['nnz_L'] / n:.1f} | {r['analysis_s']:.2f} | {held:.2f} | "
+                     f"{(r['rss_kib'] - r['base_kib']) / n:.2f} |")
+    sites = np.array([r["N"] ** 2 for r in rows], float)
+    t = np.array([r["run_s"] for r in rows])
+    per_iter = t / np.array([r["newton"] for r in rows])
+    fit = lambda x, y, keep: np.polyfit(np.log(x[keep]), np.log(y[keep]), 1)[0]
+    big = sites >= 400
+    lines += ["", f"Fitted exponent, time ~ sites^k: k = {fit(sites, t, big):.2f} (N = 20 to {rows[-1]['N']}), "
+              f"{fit(sites, t, sites >= 6400):.2f} (N = 80 to {rows[-1]['N']}); per Newton iteration "
+              f"{fit(sites, per_iter, big):.2f} (the rest of the growth is more steps: a larger lattice has "
+              "more sites that end near their peak). At the largest size the factorisations take "
+              f"{rows[-1]['factorisations'] * rows[-1]['factor_s'] / rows[-1]['run_s'] * 100:.0f} % of the run "
+              f"and the solves about {rows[-1]['newton'] * rows[-1]['solve_s'] / rows[-1]['run_s'] * 100:.0f} % "
+              "(one per Newton iteration, more for error estimates).", ""]
+
+
+SECTIONS = {"master": bench_master, "lattice": bench_lattice, "size": bench_size,
+            "replicates": bench_replicates, "default": bench_default, "phase": bench_phase,
+            "scaling": bench_scaling, "pipelines": bench_pipelines, "startup": bench_startup,
+            "calibrate": bench_calibrate}
 
 
 def main(argv):
