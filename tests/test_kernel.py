@@ -108,7 +108,7 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side, w):
         dp, dq = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 0.0, n)
         assert kernel.factor(c, dp, dq, net, lu)
         b, out = rng.standard_normal(n), np.empty(n)
-        kernel.solve(lu, s, b, out)
+        kernel.solve(lu, s, b, out, net)
         A = np.eye(n) - c * (K.toarray() @ np.diag(dp) + np.diag(dq) + s * np.ones((n, n)))
         np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
 
@@ -148,7 +148,7 @@ def test_the_row_scaling_by_the_slopes_costs_no_accuracy():
         c = 10 ** rng.uniform(-3, 1.5)
         assert kernel.factor(c, dp, np.zeros(n), net, lu)
         b, out = rng.standard_normal(n), np.empty(n)
-        kernel.solve(lu, 0.0, b, out)
+        kernel.solve(lu, 0.0, b, out, net)
         A = np.eye(n) - c * K.toarray() @ np.diag(dp)
         exact = np.linalg.solve(A, b)
         assert np.linalg.norm(out - exact) <= 1e-15 * np.linalg.cond(A) * np.linalg.norm(exact) * 100
@@ -175,7 +175,7 @@ def test_a_zero_slope_is_floored_so_the_symmetrised_matrix_keeps_its_rows():
     for c in (1e-6, 0.3, 50.0):
         assert kernel.factor(c, dp, dq, net, lu)
         b, out = rng.standard_normal(n), np.empty(n)
-        kernel.solve(lu, 0.0, b, out)
+        kernel.solve(lu, 0.0, b, out, net)
         A = np.eye(n) - c * (K.toarray() @ np.diag(dp) + np.diag(dq))
         np.testing.assert_allclose(out, np.linalg.solve(A, b), rtol=1e-9, atol=1e-11)
 
@@ -192,7 +192,7 @@ def test_large_lattice_factorisation_matches_a_sparse_direct_solve():
         dq = rng.uniform(-1.0, 0.0, n)
         assert kernel.factor(0.4, dp, dq, net, lu)
         b, out = rng.standard_normal(n), np.empty(n)
-        kernel.solve(lu, 0.0, b, out)
+        kernel.solve(lu, 0.0, b, out, net)
         A = (sp.identity(n) - 0.4 * (K @ sp.diags(dp) + sp.diags(dq))).tocsc()
         np.testing.assert_allclose(out, spsolve(A, b), rtol=1e-9, atol=1e-12)
 

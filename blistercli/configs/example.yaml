@@ -38,6 +38,8 @@ integrator:
   method: auto           # auto: bdf at rtol <= 1e-4, tr-bdf2 above; or tr-bdf2 (2nd order, L-stable),
                          # backward-euler (the paper's), bdf (orders 1-5; rtol <= 1e-4)
   rtol: null             # local error tolerance of the adaptive step; null: 1e-4 (auto, bdf), 1e-3 (others)
+  linear_solver: auto    # auto: iterative from 10000 sites (N >= 100), direct below; or direct
+                         # (factorised), iterative (MINRES: memory and cost O(sites))
 read:                    # when a count is read (docs/model.md, "Reading the count")
   stall_fraction: 0.01   # rho-T: when the gel's influx falls below this x its peak (the gel stalls)
   late_stall_fraction: 1.0e-4   # rho-T: a later read point, where the run stops

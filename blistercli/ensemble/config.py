@@ -9,6 +9,7 @@ from .. import parameters
 from ..constants import T_RANGE_K
 from ..errors import InputError
 from ..io.schema import Field, load_yaml, validate
+from ..lattice.network import ITERATIVE_MIN_SITES, LINEAR_SOLVERS, linear_solver_for
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
 STALL_FRACTION, LATE_STALL_FRACTION = 1e-2, 1e-4
@@ -23,6 +24,9 @@ INTEGRATOR = {
                          "L-stable), backward-euler (the paper's) or bdf (orders 1-5; rtol <= 1e-4)"),
     "rtol": Field(float, optional=True, low=1e-8, high=0.1, unit="1",
                   help="local error tolerance; default 1e-4 for auto and bdf, 1e-3 for the others"),
+    "linear_solver": Field(str, default="auto", choices=LINEAR_SOLVERS,
+                           help=f"auto (iterative from {ITERATIVE_MIN_SITES} sites, direct below), "
+                                "direct (factorised) or iterative (MINRES, memory O(sites))"),
 }
 # When a count is read (docs/model.md, "Reading the count")
 READ = {
@@ -78,6 +82,8 @@ def resolve_config(raw):
         it["rtol"] = DEFAULT_RTOL[it["method"]]
     if it["method"] == "auto":                       # the resolved config names the method run
         it["method"] = "bdf" if it["rtol"] <= BDF_MAX_RTOL else "tr-bdf2"
+    # the resolved config names the solver run (as it names the method)
+    it["linear_solver"] = linear_solver_for(cfg["lattice"]["sites"] ** 2, it["linear_solver"])
     if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
         # its low orders let the count drift at loose tolerances (tests/test_lattice.py)
         raise InputError("integrator.rtol", f"{it['rtol']:g} is too loose for method bdf",

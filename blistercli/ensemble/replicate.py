@@ -46,7 +46,7 @@ def run_replicate(setup, lattice, integrator, curve, seed_seq, allow_skip=True, 
                     skipped=True, t=0.0, steps=0, given=float(np.sum(v)), read_t=np.nan,
                     read_V_star=V_star, late_t=np.nan, late_V_star=V_star,
                     history=np.zeros((1, len(HISTORY_COLUMNS))))
-    analysis = lattice.analysis()
+    analysis = lattice.analysis(integrator.get("linear_solver", "auto"))
     model = setup.site_model(curve, radii)
     alpha = setup.kind == "alpha"
     res = integrate(model, None, setup.feed(), t_end=setup.t_end, rtol=integrator["rtol"],

@@ -9,5 +9,6 @@ jitted callees in other files) and the skip rule.
 """
 from .integrate import (BDF_NEWTON_TOL, METHODS, NEWTON_TOL, Feed, Result, SiteModel,  # noqa: F401
                         draw_radii, integrate, warm_up)
-from .network import (Lattice, factor_workspace, lattice_operator, neighbour_matrix,  # noqa: F401
-                      pair_matrix, supernode_analysis, symbolic_analysis)
+from .network import (LINEAR_SOLVERS, Lattice, factor_workspace, iterative_analysis,  # noqa: F401
+                      lattice_operator, linear_solver_for, neighbour_matrix, pair_matrix,
+                      supernode_analysis, symbolic_analysis)

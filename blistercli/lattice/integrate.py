@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConvergenceError
-from .network import factor_workspace
+from .network import factor_workspace, iterative_analysis
 
 
 def draw_radii(rng, n_sites, spread):
@@ -124,6 +124,7 @@ class Result:
     history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected, influx
     rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
     read: dict = None             # the state at the earlier read point (read_fraction), if reached
+    linear_iterations: int = 0    # MINRES iterations (linear_solver "iterative"), over all solves
 
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
@@ -140,7 +141,7 @@ BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
               stall_fraction=1e-3, max_steps=200000, newton_tol=None,
               fixed_dt=None, v0=None, record_every=1, method="tr-bdf2", analysis=None,
-              read_fraction=None):
+              read_fraction=None, linear_solver="direct"):
     """Integrate the lattice from ``v0`` (default empty) with an implicit method.
 
     ``analysis``: :func:`symbolic_analysis` of K, if already at hand
@@ -165,7 +166,9 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
         ``fixed_dt``.
     All solve their stages by chord Newton on the sparse Jacobian
     I - c (K diag(p') + diag(q')) with the Darcy term's dependence on V* as a
-    rank-one update (Sherman-Morrison), and keep the error below
+    rank-one update (Sherman-Morrison) (``linear_solver`` "direct": factorised,
+    L Delta L^T; "iterative": MINRES, kernel.krylov_solve, for large lattices; an
+    ``analysis`` brings its own), and keep the error below
     rtol |v| + atol per step, with a PI step controller (bdf: scipy's order
     and step rule; ``fixed_dt`` turns adaptivity off, for the stability
     tests). A step whose Newton iteration fails, or that makes a volume
@@ -196,6 +199,8 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     n = K.shape[0] if K is not None else analysis[0][0].size - 1     # K may be left out with its analysis
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n)
+    if analysis is None and linear_solver == "iterative":
+        analysis = iterative_analysis(K)
     net, work = factor_workspace(K, analysis)
     records = max_steps // max(record_every, 1) + 2
     hist = (np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records),
@@ -228,7 +233,7 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     taken = None if info[0] == 0.0 else {"t": float(info[1]), "steps": int(info[2]), "V_star": float(info[3]),
                                           "n_inflated": int(info[4]), "v": read[1], "neck": read[2]}
     return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why,
-                  taken)
+                  taken, int(work[-1][3]))
 
 
 def warm_up(methods=METHODS):

@@ -57,8 +57,12 @@ class Lattice:
         """(K, symbolic_analysis(K)), computed once per process."""
         return lattice_operator(self.sites, self.diagonal_weight)
 
-    def analysis(self):
-        """symbolic_analysis(K) from memory, the cache folder, or SuperLU (cached_analysis)."""
+    def analysis(self, linear_solver="direct"):
+        """What the kernels need to solve with K: symbolic_analysis(K) from memory, the
+        cache folder, or SuperLU (cached_analysis); iterative_analysis(K) for
+        ``linear_solver`` "iterative" (or "auto" on a large lattice: linear_solver_for)."""
+        if linear_solver_for(self.n_sites, linear_solver) == "iterative":
+            return cached_iterative_analysis(self.sites, self.diagonal_weight)
         return cached_analysis(self.sites, self.diagonal_weight)
 
 
@@ -105,11 +109,63 @@ def factor_workspace(K, analysis=None):
     net, sym = analysis or symbolic_analysis(K)
     Krow, Kcol, Klow, Kpos, kmax, Lp, Li, perm, supernodes = sym
     n = perm.size
-    lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, np.zeros(Li.size), np.zeros(n), np.zeros(n), perm,
-          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve), the solves' work vector
+    if Lp.size:
+        values = np.zeros(Li.size)       # L's
+        work = np.zeros(n)
+    else:                                # iterative (iterative_analysis): MINRES's vectors
+        from .kernel import KRYLOV_VECTORS
+        values = np.zeros(KRYLOV_VECTORS * n)
+        work = np.zeros(n)               # the preconditioner
+    lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, np.zeros(n), np.zeros(n), perm,
+          np.zeros(n), work,             # w = A^-1 1 (kernel.solve), the solves' work vector
           supernodes + (np.zeros(n),),   # + the block updates' accumulator
-          np.array([0.0, 1.0, 0.0]))     # [factorised c (0: none), Newton's last eta, w solved]
-    return net, lu
+          np.array([0.0, 1.0, 0.0, 0.0]))  # [factorised c (0: none), Newton's last eta, w solved,
+    return net, lu                       #  iterative solves' iterations]
+
+
+def iterative_analysis(K, side=0):
+    """What kernel.factor and kernel.solve need to solve by MINRES instead of L Delta L^T
+    (kernel.krylov_solve): K as kernel arrays, and no L (an empty pattern marks the
+    mode). No SuperLU, and memory O(n): for large lattices (linear_solver_for).
+    ``side`` (>= 3): K is neighbour_matrix(side, ...), whose products the solve takes as
+    a stencil."""
+    K = K.tocsc()
+    K.sort_indices()
+    n = K.shape[0]
+    if K.nnz and abs(K - K.T).max() > 0.0:
+        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
+    col = np.repeat(np.arange(n), np.diff(K.indptr))
+    i64 = np.int64
+    none = np.zeros(0, i64)
+    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
+           *_padded_rows(K))
+    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
+    if side and (side < 3 or side * side != n):
+        raise ValueError(f"a stencil needs a side of 3 or more with side^2 = {n} sites")
+    # Krow: [the stencil's side, 0 for none] (the direct solver's K rows are not needed)
+    sym = (np.array([side], i64), none, none, none, kmax, none, none, np.arange(n, dtype=i64),
+           (none, none, none, np.zeros(0, np.int32), none))
+    # read-only as symbolic_analysis's are: the same array types, so the kernels compiled
+    # for the direct solver serve this one too (no second specialisation to load)
+    for a in net + sym[:4] + sym[5:-1] + sym[-1]:
+        a.flags.writeable = False
+    return net, sym
+
+
+# From this many sites up, linear_solver "auto" solves iteratively, which is clearly the
+# faster there (docs/benchmarks.md, "Cost against lattice size"); below, the two cost
+# about the same, and the direct solve (exact, the tests' reference) is kept
+ITERATIVE_MIN_SITES = 10000
+LINEAR_SOLVERS = ("auto", "direct", "iterative")
+
+
+def linear_solver_for(n_sites, linear_solver="auto"):
+    """"direct" or "iterative" for a lattice of ``n_sites``; "auto" picks by size."""
+    if linear_solver not in LINEAR_SOLVERS:
+        raise ValueError(f"unknown linear solver {linear_solver!r}")
+    if linear_solver == "auto":
+        return "iterative" if n_sites >= ITERATIVE_MIN_SITES else "direct"
+    return linear_solver
 
 
 def symbolic_analysis(K):
@@ -286,3 +342,10 @@ def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
         a.flags.writeable = False          # shared between replicates
     _ANALYSES[key] = analysis
     return analysis
+
+
+@functools.lru_cache(maxsize=8)
+def cached_iterative_analysis(n_side, diagonal_weight=1.0):
+    """iterative_analysis(neighbour_matrix(n_side, diagonal_weight)), once per process
+    (cheap: not kept on disk)."""
+    return iterative_analysis(neighbour_matrix(n_side, diagonal_weight), n_side if n_side >= 3 else 0)
