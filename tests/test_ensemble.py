@@ -25,7 +25,9 @@ def _summary(folder):
         return list(csv.DictReader(fh))
 
 
-def test_same_numbers_with_one_or_two_workers(tmp_path):
+def test_same_numbers_with_one_or_two_workers(tmp_path, monkeypatch):
+    from blistercli.ensemble import runner
+    monkeypatch.setattr(runner, "POOL_START_S", 0.0)    # the workers take all but the first
     cfg = _write(tmp_path, SMALL)
     invoke("ensemble", cfg, "--out", tmp_path / "a", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
     invoke("ensemble", cfg, "--out", tmp_path / "b", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
@@ -230,3 +232,23 @@ def test_bdf_is_refused_at_loose_tolerances():
     with pytest.raises(InputError, match="integrator.rtol"):
         ensemble.resolve_config(cfg)
     ensemble.resolve_config(dict(SMALL, integrator={"method": "bdf", "rtol": 1e-4}))
+
+
+def test_a_small_run_stays_in_this_process_and_a_large_one_hands_over(monkeypatch):
+    """adaptive_map: the rest goes to the workers once it would take longer here than
+    starting them; every result comes back once."""
+    from blistercli.ensemble import runner
+    handed = []
+
+    def fake_pool(n_jobs):
+        def mapper(fn, args):
+            handed.extend(args)
+            return (fn(*a) for a in args)
+        return mapper
+    monkeypatch.setattr(runner, "joblib_map", fake_pool)
+    quick = lambda k: k
+    assert sorted(runner.adaptive_map(2)(quick, [(k,) for k in range(50)])) == list(range(50))
+    assert handed == []
+    monkeypatch.setattr(runner, "POOL_START_S", 1e-9)
+    assert sorted(runner.adaptive_map(2)(quick, [(k,) for k in range(50)])) == list(range(50))
+    assert len(handed) == 49                 # the first replicate's time alone decided

@@ -4,7 +4,8 @@ Replicate k of case c draws its defect radii from ``SeedSequence(seed,
 spawn_key=(c, k))``, so its numbers do not depend on how many workers run or in
 what order. Every finished replicate is written at once (atomically) to
 ``parts/`` (store.py); a re-run computes only what is missing. The parallel map
-is injected (``mapper``): joblib processes by default, a Dask cluster, or any
+is injected (``mapper``): joblib processes by default (adaptive_map: this process
+runs what is quicker to run than to start workers for), a Dask cluster, or any
 callable ``mapper(fn, arg_tuples)`` that yields ``fn(*args)`` in any order.
 """
 import contextlib
@@ -48,6 +49,42 @@ def joblib_map(n_jobs):
         from joblib import Parallel, delayed
         yield from Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
             delayed(fn)(*args) for args in arg_tuples)
+    return mapper
+
+
+# Starting joblib's workers costs about this much wall time on a warm machine (spawn,
+# imports, each worker loading the compiled kernels; docs/benchmarks.md, "Start-up")
+POOL_START_S = 1.5
+
+
+def _workers(n_jobs):
+    return max(os.cpu_count() or 1, 1) + 1 + n_jobs if n_jobs < 0 else n_jobs
+
+
+def adaptive_map(n_jobs):
+    """joblib_map, but replicates run in this process while the rest of them would take
+    less, in series, than starting the workers would save: a small run then finishes in
+    the time one worker needs to start, and a large one hands over after one or two
+    replicates. The first replicate's time may include loading the kernels, so it only
+    decides alone when it is longer than that budget. Results do not depend on where a
+    replicate ran (its seed is its own)."""
+    def mapper(fn, arg_tuples):
+        import statistics
+        import time
+        pending = list(arg_tuples)
+        workers = _workers(n_jobs)
+        budget = POOL_START_S * workers / max(workers - 1, 1)
+        times = []
+        while pending:
+            t = time.perf_counter()
+            yield fn(*pending.pop(0))
+            times.append(time.perf_counter() - t)
+            rest = times[0] if len(times) == 1 else statistics.median(times[1:]) * len(pending)
+            if rest > budget:
+                break
+        if pending:
+            log.debug("%d replicates in this process, %d to %d workers", len(times), len(pending), workers)
+            yield from joblib_map(n_jobs)(fn, pending)
     return mapper
 
 
@@ -162,7 +199,7 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
         # connect first: a bad scheduler address is an input error, reported before any work
         parallel = backend == "dask" or (n_jobs != 1 and len(todo) > 1)
         mapper = (dask_map(scheduler, n_jobs) if backend == "dask" else
-                  joblib_map(n_jobs) if parallel else serial_map)
+                  adaptive_map(n_jobs) if parallel else serial_map)
         if parallel and not _kernels_compiled(cfg["integrator"]["method"]):
             from ..lattice.integrate import warm_up
             log.info("compiling the lattice kernels once, before the workers start")
