@@ -475,21 +475,30 @@ def bench_scaling(lines):
     import tempfile
 
     from blistercli import ensemble
+    from blistercli.ensemble.runner import joblib_map
     lines += ["## Ensemble wall time against replicates and workers", "",
-              "alpha = 1, 20 x 20 sites, one case; joblib processes.", "",
-              "| replicates | 1 worker [s] | 2 workers [s] | speed-up |", "|---:|---:|---:|---:|"]
-    reps, t1s, t2s = (2, 4, 8, 16), [], []
+              "alpha = 1, 20 x 20 sites, one case, in this (warm) process: 1 worker; 2 joblib workers "
+              "for every replicate; and `n_jobs: 2` as the runner runs it (replicates in its own process "
+              "while the rest would take less than starting the workers). joblib keeps its workers "
+              "between calls, so they are started (and load the kernels) once before the table: a fresh "
+              "command pays that start-up on top (see Start-up).", "",
+              "| replicates | 1 worker [s] | 2 workers [s] | speed-up | n_jobs 2, as run [s] |",
+              "|---:|---:|---:|---:|---:|"]
+    reps, t1s = (2, 4, 8, 16, 64), []
+    warm = ensemble.resolve_config({"replicates": 4, "alpha": [1.0], "lattice": {"sites": 20}})
+    with tempfile.TemporaryDirectory() as d:
+        ensemble.run_ensemble(warm, Path(d) / "run", n_jobs=2, mapper=joblib_map(2))
+        ensemble.run_ensemble(warm, Path(d) / "here", n_jobs=1)        # and this process's kernels
     for r in reps:
         cfg = ensemble.resolve_config({"replicates": r, "alpha": [1.0], "lattice": {"sites": 20}})
         row = []
-        for jobs in (1, 2):
+        for jobs, mapper in ((1, None), (2, joblib_map(2)), (2, None)):
             with tempfile.TemporaryDirectory() as d:
                 t = time.perf_counter()
-                ensemble.run_ensemble(cfg, Path(d) / "run", n_jobs=jobs)
+                ensemble.run_ensemble(cfg, Path(d) / "run", n_jobs=jobs, mapper=mapper)
                 row.append(time.perf_counter() - t)
         t1s.append(row[0])
-        t2s.append(row[1])
-        lines.append(f"| {r} | {row[0]:.2f} | {row[1]:.2f} | {row[0] / row[1]:.2f}x |")
+        lines.append(f"| {r} | {row[0]:.2f} | {row[1]:.2f} | {row[0] / row[1]:.2f}x | {row[2]:.2f} |")
     k1 = np.polyfit(np.log(reps), np.log(t1s), 1)[0]
     lines += ["", f"Fitted exponent against replicates (1 worker): time ~ replicates^{k1:.2f}.", ""]
 
@@ -603,7 +612,7 @@ def bench_startup(lines):
               "`blister ensemble default` (configs/default.yaml: 5 alpha cases x 8 replicates, 20 x 20, "
               "2 workers), each run into a fresh folder, in a fresh venv after `pip install .` "
               f"({t_install:.0f} s; not counted): the first run compiles the lattice kernels once (numba) "
-              "before its workers start, and fills the user cache (master curve, lattice analysis). "
+              "before any replicate starts, and fills the user cache (master curve, lattice analysis). "
               "To the first replicate: from the command to the start of the earliest replicate (its part "
               "records when it started).", "",
               "| run | to the first replicate [s] | whole run [s] |", "|---|---:|---:|"]
@@ -616,7 +625,7 @@ def bench_startup(lines):
     # where a warm first replicate's time goes, in this process
     code = ("import time; t=time.perf_counter(); import blistercli.commands.main; a=time.perf_counter(); "
             "import blistercli.ensemble.cases; b=time.perf_counter(); import numba; c=time.perf_counter(); "
-            "from blistercli.lattice import integrate; integrate.warm_up(('bdf',)); e=time.perf_counter(); "
+            "from blistercli import lattice; lattice.warm_up(('bdf',)); e=time.perf_counter(); "
             "print(a-t, b-a, c-b, e-c)")
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout.split()
     cli, setup, numba_import, kernel = map(float, out)
@@ -626,46 +635,65 @@ def bench_startup(lines):
               f"the compiled kernels from its cache (with a 2 x 2 warm-up run) {1e3 * kernel:.0f} ms.", ""]
 
 
-def bench_size(lines, sizes=(10, 20, 40, 80, 160, 200, 400)):
-    """Cost against N at the default tolerance (bdf, rtol 1e-4), each size in a process of
-    its own (size_probe.py) for its peak memory."""
+def bench_size(lines, sizes=(10, 20, 40, 80, 100, 160, 200, 400)):
+    """Cost against N at the default tolerance (bdf, rtol 1e-4) with each linear solver,
+    each size and solver in a process of its own (size_probe.py) for its peak memory."""
     import json
     import subprocess
-    rows = []
+
+    from blistercli.lattice.network import ITERATIVE_MIN_SITES
+    rows = {}
     for n_side in sizes:
-        out = subprocess.run([sys.executable, str(Path(__file__).parent / "size_probe.py"), str(n_side)],
-                             check=True, capture_output=True, text=True).stdout
-        rows.append(json.loads(out.strip().splitlines()[-1]))
+        for solver in ("direct", "iterative"):
+            out = subprocess.run([sys.executable, str(Path(__file__).parent / "size_probe.py"), str(n_side),
+                                  solver], check=True, capture_output=True, text=True).stdout
+            rows[n_side, solver] = json.loads(out.strip().splitlines()[-1])
     lines += ["## Cost against lattice size", "",
-              "One replicate, alpha = 1, 20 V_c per site, at the default tolerance (bdf, rtol 1e-4), each "
-              "size in a process of its own; the symbolic analysis (ordering, pattern of L, supernodes) "
-              "timed apart, as runs keep it in the user cache. Memory per site: the arrays a run holds "
-              "(the analysis, read-only and shared by replicates, and the factorisation's workspace), and "
-              "the process's peak resident set above what it held before the lattice was built (that peak "
-              "is the analysis's temporaries). A factorisation and a solve at each size are timed apart "
-              "(called from Python: a fixed ~0.1 ms of call overhead at small N).", "",
-              "| N | sites | run [s] | steps | Newton iterations | factorisations | one factorisation [ms] "
-              "| one solve [ms] | nnz(L) per site | analysis [s] | arrays per site [KiB] | peak per site [KiB] |",
-              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for r in rows:
-        n = r["N"] ** 2
+              "One replicate, alpha = 1, 20 V_c per site, at the default tolerance (bdf, rtol 1e-4), with "
+              "each linear solver (`integrator.linear_solver`), each size and solver in a process of its "
+              "own, the two solvers one after the other at each size. Direct: the symbolic analysis "
+              "(ordering, pattern of L, supernodes; timed apart, as runs keep it in the user cache), then "
+              "L Delta L^T factorisations and triangular solves. Iterative: MINRES on the same matrix, "
+              "no analysis, no factors (a \"factorisation\" only stores the matrix and its "
+              "preconditioner). Memory per site: the arrays a run holds (analysis and workspace), and "
+              "the process's peak resident set during the set-up and the run above what it held before the lattice was built. One "
+              "factorisation and one solve are timed apart, with the final state's slopes and a late "
+              "step (called from Python: ~0.1 ms of call overhead at small N).", "",
+              "| N | sites | solver | run [s] | steps | Newton iterations | factorisations | "
+              "one factorisation [ms] | one solve [ms] | MINRES iterations per solve | analysis [s] | "
+              "arrays per site [KiB] | peak per site [KiB] |",
+              "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for (n_side, solver), r in rows.items():
+        n = n_side**2
         held = (r["analysis_bytes"] + r["workspace_bytes"]) / 1024 / n
-        lines.append(f"| {r['N']} | {n} | {r['run_s']:.3f} | {r['steps']} | {r['newton']} | "
+        per_solve = (f"{r['linear_iterations'] / max(r['newton'], 1):.1f}" if solver == "iterative" else "")
+        lines.append(f"| {n_side} | {n} | {solver} | {r['run_s']:.3f} | {r['steps']} | {r['newton']} | "
                      f"{r['factorisations']} | {1e3 * r['factor_s']:.2f} | {1e3 * r['solve_s']:.3f} | "
-                     f"{r['nnz_L'] / n:.1f} | {r['analysis_s']:.2f} | {held:.2f} | "
+                     f"{per_solve} | {r['analysis_s']:.2f} | {held:.2f} | "
                      f"{(r['rss_kib'] - r['base_kib']) / n:.2f} |")
-    sites = np.array([r["N"] ** 2 for r in rows], float)
-    t = np.array([r["run_s"] for r in rows])
-    per_iter = t / np.array([r["newton"] for r in rows])
-    fit = lambda x, y, keep: np.polyfit(np.log(x[keep]), np.log(y[keep]), 1)[0]
-    big = sites >= 400
-    lines += ["", f"Fitted exponent, time ~ sites^k: k = {fit(sites, t, big):.2f} (N = 20 to {rows[-1]['N']}), "
-              f"{fit(sites, t, sites >= 6400):.2f} (N = 80 to {rows[-1]['N']}); per Newton iteration "
-              f"{fit(sites, per_iter, big):.2f} (the rest of the growth is more steps: a larger lattice has "
-              "more sites that end near their peak). At the largest size the factorisations take "
-              f"{rows[-1]['factorisations'] * rows[-1]['factor_s'] / rows[-1]['run_s'] * 100:.0f} % of the run "
-              f"and the solves about {rows[-1]['newton'] * rows[-1]['solve_s'] / rows[-1]['run_s'] * 100:.0f} % "
-              "(one per Newton iteration, more for error estimates).", ""]
+    sites = np.array([n**2 for n in sizes], float)
+    fit = lambda y, keep: np.polyfit(np.log(sites[keep]), np.log(y[keep]), 1)[0]
+    big, top = sites >= 400, sites >= 6400
+    time_of = {s: np.array([rows[n, s]["run_s"] for n in sizes]) for s in ("direct", "iterative")}
+    auto = np.array([rows[n, "iterative" if n * n >= ITERATIVE_MIN_SITES else "direct"]["run_s"] for n in sizes])
+    newton = np.array([rows[n, "iterative"]["newton"] for n in sizes], float)
+    last = sizes[-1]
+    d, it = rows[last, "direct"], rows[last, "iterative"]
+    faster = [n for n in sizes if time_of["iterative"][sizes.index(n)] < time_of["direct"][sizes.index(n)]]
+    lines += ["", "Fitted exponents, time ~ sites^k, N = 20 to {0} (N = 80 to {0}): direct k = {1:.2f} ({2:.2f}), "
+              "iterative {3:.2f} ({4:.2f}), the default (`auto`: iterative from {5} sites) {6:.2f} ({7:.2f}); "
+              "the iterative solver's time per Newton iteration {8:.2f} ({9:.2f}): the rest of the growth is "
+              "more steps (a larger lattice has more sites that end near their peak).".format(
+                  last, fit(time_of["direct"], big), fit(time_of["direct"], top), fit(time_of["iterative"], big),
+                  fit(time_of["iterative"], top), ITERATIVE_MIN_SITES, fit(auto, big), fit(auto, top),
+                  fit(time_of["iterative"] / newton, big), fit(time_of["iterative"] / newton, top)),
+              "",
+              f"The iterative solver was the faster at N = {', '.join(map(str, faster)) or 'none'}. At N = {last} "
+              f"the direct solver's factorisations took {d['factorisations'] * d['factor_s'] / d['run_s'] * 100:.0f} % "
+              f"of its run and its solves about {d['newton'] * d['solve_s'] / d['run_s'] * 100:.0f} %; the iterative "
+              f"run took {it['run_s'] / d['run_s']:.2f}x the direct one's time and "
+              f"{(it['rss_kib'] - it['base_kib']) / max(d['rss_kib'] - d['base_kib'], 1):.2f}x its peak memory, "
+              f"with {it['linear_iterations'] / max(it['newton'], 1):.1f} MINRES iterations per Newton iteration.", ""]
 
 
 SECTIONS = {"master": bench_master, "lattice": bench_lattice, "size": bench_size,
