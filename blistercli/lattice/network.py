@@ -152,9 +152,10 @@ def iterative_analysis(K, side=0):
     return net, sym
 
 
-# From this many sites up, linear_solver "auto" solves iteratively, which is clearly the
-# faster there (docs/benchmarks.md, "Cost against lattice size"); below, the two cost
-# about the same, and the direct solve (exact, the tests' reference) is kept
+# From this many sites up, linear_solver "auto" solves iteratively: from about here it is
+# at least as fast, faster the larger the lattice, and needs a fraction of the memory
+# (docs/benchmarks.md, "Cost against lattice size"); below, the direct solve (exact, the
+# tests' reference) costs no more
 ITERATIVE_MIN_SITES = 10000
 LINEAR_SOLVERS = ("auto", "direct", "iterative")
 
