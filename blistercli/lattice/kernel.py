@@ -495,7 +495,7 @@ def krylov_solve(c, net, d, diag_part, minv, r, out, work, memory, side):
     ``work`` holds KRYLOV_VECTORS vectors. Adds its iterations to memory[3]; False if it
     did not converge in KRYLOV_MAX_ITER. ``side`` > 0: K is the periodic side x side
     lattice's (network.neighbour_matrix, side >= 3), and K u is taken as its stencil,
-    reading only u (three times faster than the rows' gathers at N = 400)."""
+    reading only u (nearly three times faster than the rows' gathers at N = 400)."""
     cols, weights = net[3], net[4]
     n, width = cols.shape
     w_side, w_diag, w_self = 0.0, 0.0, 0.0

@@ -129,17 +129,10 @@ def iterative_analysis(K, side=0):
     mode). No SuperLU, and memory O(n): for large lattices (linear_solver_for).
     ``side`` (>= 3): K is neighbour_matrix(side, ...), whose products the solve takes as
     a stencil."""
-    K = K.tocsc()
-    K.sort_indices()
+    K, col, net, kmax = _kernel_form(K)
     n = K.shape[0]
-    if K.nnz and abs(K - K.T).max() > 0.0:
-        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
-    col = np.repeat(np.arange(n), np.diff(K.indptr))
     i64 = np.int64
     none = np.zeros(0, i64)
-    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
-           *_padded_rows(K))
-    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
     if side and (side < 3 or side * side != n):
         raise ValueError(f"a stencil needs a side of 3 or more with side^2 = {n} sites")
     # Krow: [the stencil's side, 0 for none] (the direct solver's K rows are not needed)
@@ -180,12 +173,8 @@ def symbolic_analysis(K):
     """
     import scipy.sparse as sp
     from scipy.sparse.linalg import splu
-    K = K.tocsc()
-    K.sort_indices()
+    K, col, net, kmax = _kernel_form(K)
     n = K.shape[0]
-    if K.nnz and abs(K - K.T).max() > 0.0:
-        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
-    col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
     diag = np.nonzero(K.indices == col)[0]                        # positions of K_ii
     assert diag.size == n, "K must store its diagonal"
     def factor_probe(seed):
@@ -223,16 +212,29 @@ def symbolic_analysis(K):
     # the entries of K that land in the lower triangle of P A P^T, and where in L
     rows, cols = perm[K.indices], perm[col]
     lower = np.nonzero(rows >= cols)[0]
-    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
-           *_padded_rows(K))
-    # the largest column sum of |K|: kernel.factor's floor on the slopes is relative to it
-    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
     sym = (K.indices.astype(i64), col.astype(i64), lower.astype(i64),
            positions(rows[lower], cols[lower]), kmax, Lp, Li, perm,
            supernode_analysis(Lp, Li, positions))
     for a in net + sym[:4] + sym[5:-1] + sym[-1]:
         a.flags.writeable = False        # shared between replicates
     return net, sym
+
+
+def _kernel_form(K):
+    """(K as sorted CSC, the column of each entry, ``net`` for the kernels, kmax): what
+    both solvers' analyses need. K must be symmetric."""
+    K = K.tocsc()
+    K.sort_indices()
+    n = K.shape[0]
+    if K.nnz and abs(K - K.T).max() > 0.0:
+        raise ValueError("the neighbour matrix K must be symmetric (kernel.factor relies on it)")
+    col = np.repeat(np.arange(n), np.diff(K.indptr))             # column of each entry
+    i64 = np.int64                       # one index type: one compiled specialisation
+    net = (K.indptr.astype(i64), K.indices.astype(i64), np.ascontiguousarray(K.data, float),
+           *_padded_rows(K))
+    # the largest column sum of |K|: kernel.factor's floor on the slopes is relative to it
+    kmax = float(max(np.bincount(col, weights=np.abs(K.data), minlength=n).max(initial=0.0), 1e-300))
+    return K, col, net, kmax
 
 
 def _positions_in(Lp, Li):
