@@ -660,7 +660,7 @@ def bench_size(lines, sizes=(10, 20, 40, 80, 100, 160, 200, 400)):
               "factorisation and one solve are timed apart, with the final state's slopes and a late "
               "step (called from Python: ~0.1 ms of call overhead at small N).", "",
               "| N | sites | solver | run [s] | steps | Newton iterations | factorisations | "
-              "one factorisation [ms] | one solve [ms] | MINRES iterations per solve | analysis [s] | "
+              "one factorisation [ms] | one solve [ms] | MINRES iterations per Newton iteration | analysis [s] | "
               "arrays per site [KiB] | peak per site [KiB] |",
               "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for (n_side, solver), r in rows.items():

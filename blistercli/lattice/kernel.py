@@ -18,7 +18,10 @@ osmotic, chi0, chi1, P_c), ``lu`` = (K's rows and columns, its entries in the
 lower triangle and their places in L, K's largest column sum, L's pattern and
 values, the pivots, the row scaling, the ordering, w = A^-1 1, a work vector,
 the supernodes of L (:func:`ldl_refactor`), memory) with memory =
-[factorised c (0: none), Newton's last eta, 1 if w = A^-1 1 is solved for]. Every function is a plain
+[factorised c (0: none), Newton's last eta, 1 if w = A^-1 1 is solved for, MINRES
+iterations so far]. Without L (an empty pattern) the solves are iterative
+(:func:`krylov_solve`): Lx then holds MINRES's vectors and K's rows hold the stencil's
+side. Every function is a plain
 function of its arguments (no global state) and writes into arrays it is
 given; ``cache=True`` keeps the compiled code on disk, so only the first run
 on a machine compiles (the ensemble runner warms it before its workers start,
@@ -380,8 +383,9 @@ SLOPE_FLOOR = 1e-12
 # The iterative solve (a workspace without L: network.iterative_analysis): MINRES on the
 # same symmetric D (I - c J), preconditioned by its rows' absolute sums. The Newton
 # matrices are well conditioned (c times the largest column sum of |K| times the largest
-# |p'| stays below ~20 on the shipped runs), so a few iterations reach this relative
-# residual whatever N, and a solve then costs O(n) with no factorisation.
+# |p'| stayed below ~20 in the alpha and Darcy runs measured: the step follows the
+# fastest site), so about ten iterations reach this relative residual whatever N, and a
+# solve then costs O(n) with no factorisation.
 KRYLOV_VECTORS = 8                   # MINRES's work vectors (in lu's Lx)
 KRYLOV_RTOL = 1e-6                  # relative preconditioned residual: below Newton's tolerances
 KRYLOV_MAX_ITER = 500
@@ -407,20 +411,17 @@ def factor(c, dp, dq, net, lu):
             a = floor if a >= 0.0 else -floor
         scale[i] = a
     if Lp.size == 0:                                         # iterative: keep the matrix, not factors
-        if not krylov_setup(c, dq, net, scale, pivots, work):
-            memory[0] = 0.0
-            return False
-        memory[0] = c
-        memory[2] = 0.0
-        return True
-    Lx[:] = 0.0
-    for q in range(Klow.size):                               # D - c D K D - c D diag(dq), lower
-        t = Klow[q]
-        Lx[Kpos[q]] -= c * Kx[t] * scale[Krow[t]] * scale[Kcol[t]]
-    for i in range(dq.size):
-        Lx[Lp[perm[i]]] += scale[i] * (1.0 - c * dq[i])
-    start, Rp, Ri, Wpos, Woff, acc = sn
-    if not ldl_refactor(Lp, Lx, pivots, start, Rp, Wpos, Woff, acc):
+        ok = krylov_setup(c, dq, net, scale, pivots, work)
+    else:
+        Lx[:] = 0.0
+        for q in range(Klow.size):                           # D - c D K D - c D diag(dq), lower
+            t = Klow[q]
+            Lx[Kpos[q]] -= c * Kx[t] * scale[Krow[t]] * scale[Kcol[t]]
+        for i in range(dq.size):
+            Lx[Lp[perm[i]]] += scale[i] * (1.0 - c * dq[i])
+        start, Rp, Ri, Wpos, Woff, acc = sn
+        ok = ldl_refactor(Lp, Lx, pivots, start, Rp, Wpos, Woff, acc)
+    if not ok:
         memory[0] = 0.0
         return False
     memory[0] = c
@@ -813,7 +814,8 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
                 # filtered through (I - (gamma/2) dt J) so stiff modes are not over-estimated
                 for i in range(n):
                     dd[i] = err_const * dt * ((f[i] - fz[i]) / (1 - g) - (fz[i] - f_old[i]) / g)
-                solve(lu, s, dd, est, net)
+                if not solve(lu, s, dd, est, net):           # unfiltered: an over-estimate
+                    est[:] = dd
             err = 0.0
             for i in range(n):
                 err = max(err, abs(est[i]) / (rtol * abs(v_new[i]) + atol))

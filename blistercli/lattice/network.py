@@ -111,13 +111,12 @@ def factor_workspace(K, analysis=None):
     n = perm.size
     if Lp.size:
         values = np.zeros(Li.size)       # L's
-        work = np.zeros(n)
     else:                                # iterative (iterative_analysis): MINRES's vectors
         from .kernel import KRYLOV_VECTORS
         values = np.zeros(KRYLOV_VECTORS * n)
-        work = np.zeros(n)               # the preconditioner
     lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, np.zeros(n), np.zeros(n), perm,
-          np.zeros(n), work,             # w = A^-1 1 (kernel.solve), the solves' work vector
+          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve); the solves' work vector
+                                         # (iterative: the preconditioner)
           supernodes + (np.zeros(n),),   # + the block updates' accumulator
           np.array([0.0, 1.0, 0.0, 0.0]))  # [factorised c (0: none), Newton's last eta, w solved,
     return net, lu                       #  iterative solves' iterations]
