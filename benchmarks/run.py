@@ -348,8 +348,10 @@ def _other_lattices(lines, alpha, t_end, rtols, seeds=(1, 2, 3, 4)):
 
 def bench_replicates(lines):
     """One replicate as `blister ensemble` runs it (ensemble.run_replicate), per shipped config."""
-    from blistercli import ensemble, lattice, parameters
-    from blistercli.io.resources import shipped
+    from blistercli import lattice
+    from blistercli.workflows import ensemble
+    from blistercli.config import sections as parameters
+    from blistercli.config.resources import shipped
     curve = master.load_or_build()
     lattice.warm_up()
     lines += ["## One replicate as the ensemble runs it", "",
@@ -381,7 +383,8 @@ def bench_replicates(lines):
 
 
 def _sweep_replicate(cfg, setup, curve, seed):
-    from blistercli import ensemble, parameters
+    from blistercli.workflows import ensemble
+    from blistercli.config import sections as parameters
     t = time.process_time()
     out = ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve, seed)
     return time.process_time() - t, int(out["inflated"].sum()), out["v"], out["skipped"]
@@ -393,8 +396,9 @@ def bench_default(lines):
 
     from joblib import Parallel, delayed
 
-    from blistercli import ensemble, lattice
-    from blistercli.io.resources import shipped
+    from blistercli import lattice
+    from blistercli.workflows import ensemble
+    from blistercli.config.resources import shipped
     curve = master.load_or_build()
     # load the compiled kernels in the (reused) worker processes before anything is timed
     Parallel(n_jobs=2)(delayed(lattice.warm_up)() for _ in range(4))
@@ -457,7 +461,8 @@ def bench_default(lines):
 
 
 def bench_phase(lines):
-    from blistercli import parameters, phasediagram
+    from blistercli.config import sections as parameters
+    from blistercli.workflows import phasediagram
     from blistercli.physics import single_blister
     curve = master.load_or_build()
     p = parameters.blister_model(phasediagram.resolve({}))
@@ -474,8 +479,8 @@ def bench_scaling(lines):
     """Ensemble wall time against replicates and workers (same seeds: same numbers)."""
     import tempfile
 
-    from blistercli import ensemble
-    from blistercli.ensemble.runner import joblib_map
+    from blistercli.workflows import ensemble
+    from blistercli.workflows.ensemble.runner import joblib_map
     lines += ["## Ensemble wall time against replicates and workers", "",
               "alpha = 1, 20 x 20 sites, one case, in this (warm) process: 1 worker; 2 joblib workers "
               "for every replicate; and `n_jobs: 2` as the runner runs it (replicates in its own process "
@@ -537,9 +542,9 @@ def bench_calibrate(lines):
 
     import yaml
 
-    from blistercli.ensemble import calibrate as cal
-    from blistercli.ensemble.runner import joblib_map
-    from blistercli.io.resources import shipped
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import joblib_map
+    from blistercli.config.resources import shipped
     curve = master.load_or_build()
     obs_path = shipped("observations/paper-experiment.yaml")
     base, fit, observations, trends = cal.load_observations(obs_path)
@@ -624,7 +629,7 @@ def bench_startup(lines):
               f"for the run; the first run after the install took {rows[0][2] / med_total:.1f}x a warm one.", ""]
     # where a warm first replicate's time goes, in this process
     code = ("import time; t=time.perf_counter(); import blistercli.commands.main; a=time.perf_counter(); "
-            "import blistercli.ensemble.cases; b=time.perf_counter(); import numba; c=time.perf_counter(); "
+            "import blistercli.workflows.ensemble.cases; b=time.perf_counter(); import numba; c=time.perf_counter(); "
             "from blistercli import lattice; lattice.warm_up(('bdf',)); e=time.perf_counter(); "
             "print(a-t, b-a, c-b, e-c)")
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout.split()

@@ -22,7 +22,8 @@ REPLICATES = 10
 
 def densities(cfg, curve):
     """(mean, std, later mean) blister density [1/mm^2] per case of ``cfg``."""
-    from blistercli import ensemble, parameters
+    from blistercli.workflows import ensemble
+    from blistercli.config import sections as parameters
     lat = parameters.lattice(cfg["lattice"])
     out = []
     for ci, setup in enumerate(ensemble.setups_of(cfg, curve)):
@@ -36,7 +37,8 @@ def densities(cfg, curve):
 
 
 def main():
-    from blistercli import ensemble, parameters
+    from blistercli.workflows import ensemble
+    from blistercli.config import sections as parameters
     from blistercli.physics import master
     curve = master.load_or_build()
     t0 = time.perf_counter()

@@ -1,3 +1,3 @@
-from .commands.main import entry
+from blistercli.commands.main import entry
 
 entry()

@@ -61,8 +61,8 @@ def assert_one_line_error(proc, *words):
 
 def run_case(cfg, setup, curve, seed_seq, allow_skip=True):
     """One replicate of ``setup`` with the lattice and integrator of the resolved ``cfg``."""
-    from blistercli import parameters
-    from blistercli.ensemble.replicate import run_replicate
+    from blistercli.config import sections as parameters
+    from blistercli.workflows.ensemble.replicate import run_replicate
     return run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve, seed_seq,
                          allow_skip, read=cfg["read"])
 
@@ -72,7 +72,7 @@ def ensemble_run(folder, cfg):
     path, output folder, summary rows)."""
     import yaml
 
-    from blistercli.ensemble import results
+    from blistercli.store import results
     path = folder / "c.yaml"
     path.write_text(yaml.safe_dump(cfg))
     invoke("ensemble", path, "--out", folder / "out", "-q", cwd=folder, check=True)

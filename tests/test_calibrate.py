@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli.ensemble import calibrate as cal
-from blistercli.ensemble.config import resolve_config
-from blistercli.ensemble.runner import serial_map
-from blistercli.io.resources import shipped
+from blistercli.workflows import calibrate as cal
+from blistercli.config.ensemble import resolve_config
+from blistercli.workflows.ensemble.runner import serial_map
+from blistercli.config.resources import shipped
 from helpers import assert_one_line_error, invoke
 
 BASE = {"seed": 5, "replicates": 3, "n_jobs": 1, "lattice": {"sites": 8}}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli import ensemble
+from blistercli.workflows import ensemble
 from blistercli.errors import InputError
 from helpers import assert_one_line_error, invoke, run_case
 
@@ -26,7 +26,7 @@ def _summary(folder):
 
 
 def test_same_numbers_with_one_or_two_workers(tmp_path, monkeypatch):
-    from blistercli.ensemble import runner
+    from blistercli.workflows.ensemble import runner
     monkeypatch.setattr(runner, "POOL_START_S", 0.0)    # the workers take all but the first
     cfg = _write(tmp_path, SMALL)
     invoke("ensemble", cfg, "--out", tmp_path / "a", "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
@@ -201,8 +201,8 @@ def test_overlap_is_flagged_only_when_neighbouring_defects_overlap(tmp_path):
 
 def test_example_config_lists_every_key_with_its_default():
     """configs/example.yaml says it holds every key with its default: check both."""
-    from blistercli.io.resources import shipped
-    from blistercli.io.schema import validate
+    from blistercli.config.resources import shipped
+    from blistercli.config.schema import validate
     raw = yaml.safe_load(shipped("example.yaml").read_text())
     for section in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
         defaults = validate({}, ensemble.SCHEMA[section].items, section)
@@ -237,7 +237,7 @@ def test_bdf_is_refused_at_loose_tolerances():
 def test_a_small_run_stays_in_this_process_and_a_large_one_hands_over(monkeypatch):
     """adaptive_map: the rest goes to the workers once it would take longer here than
     starting them; every result comes back once."""
-    from blistercli.ensemble import runner
+    from blistercli.workflows.ensemble import runner
     handed = []
 
     def fake_pool(n_jobs):

@@ -7,9 +7,10 @@ import h5py
 import numpy as np
 import pytest
 
-from blistercli import __version__, pvtable
-from blistercli.ensemble import results
-from blistercli.io import hdf5
+from blistercli import __version__
+from blistercli.workflows import pvtable
+from blistercli.store import results
+from blistercli.store import hdf5
 from helpers import assert_one_line_error, ensemble_run, invoke
 
 SMALL = {"replicates": 3, "lattice": {"sites": 4}, "alpha": [1.0, 3.0],

@@ -92,7 +92,7 @@ def test_both_solvers_integrate_a_lattice_alike(feed, curve):
 
 
 def test_auto_picks_by_size_and_the_config_records_it():
-    from blistercli import ensemble
+    from blistercli.workflows import ensemble
     assert linear_solver_for(ITERATIVE_MIN_SITES - 1) == "direct"
     assert linear_solver_for(ITERATIVE_MIN_SITES) == "iterative"
     assert linear_solver_for(4, "iterative") == "iterative"

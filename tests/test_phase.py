@@ -3,7 +3,8 @@ import h5py
 import numpy as np
 import pytest
 
-from blistercli import parameters, phasediagram
+from blistercli.config import sections as parameters
+from blistercli.workflows import phasediagram
 from blistercli.constants import RHO0
 from blistercli.physics import calibration, gel, lattice_criterion
 from blistercli.physics import single_blister as sb

@@ -7,7 +7,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from blistercli import ensemble, lattice
+from blistercli import lattice
+from blistercli.workflows import ensemble
 from blistercli.errors import InputError
 from blistercli.physics import delamination
 
@@ -86,7 +87,7 @@ def test_fuzzed_configs_are_accepted_or_rejected_with_a_named_field(doc):
 @settings(max_examples=150, deadline=None)
 @given(raw=st.binary(max_size=200))
 def test_fuzzed_bytes_as_yaml(tmp_path_factory, raw):
-    from blistercli.io.schema import load_yaml
+    from blistercli.config.schema import load_yaml
     path = tmp_path_factory.mktemp("fz") / "c.yaml"
     path.write_bytes(raw)
     try:

@@ -3,10 +3,11 @@ and the geometry every shipped config describes."""
 import numpy as np
 import pytest
 
-from blistercli import ensemble, parameters
-from blistercli.ensemble import results
-from blistercli.io.resources import shipped, shipped_configs
-from blistercli.io.schema import load_yaml
+from blistercli.workflows import ensemble
+from blistercli.config import sections as parameters
+from blistercli.store import results
+from blistercli.config.resources import shipped, shipped_configs
+from blistercli.config.schema import load_yaml
 from blistercli.physics import scaling
 from helpers import invoke, run_case
 

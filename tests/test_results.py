@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from blistercli import ensemble, parameters
+from blistercli.workflows import ensemble
+from blistercli.config import sections as parameters
 from blistercli.constants import RHO0
 from helpers import run_case
 

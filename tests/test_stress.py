@@ -2,13 +2,14 @@
 import numpy as np
 import pytest
 
-from blistercli import ensemble, lattice
+from blistercli import lattice
+from blistercli.workflows import ensemble
 from blistercli.errors import ConvergenceError, InputError
 from blistercli.physics import delamination
 
 
 def _replicate(curve, raw, seed=1, setup_too=False):
-    from blistercli import parameters
+    from blistercli.config import sections as parameters
     cfg = ensemble.resolve_config(dict(raw, replicates=1))
     (setup,) = ensemble.setups_of(cfg, curve)
     out = ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve,

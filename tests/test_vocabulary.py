@@ -5,10 +5,13 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli import parameters, phasediagram
+from blistercli.config import sections as parameters
+from blistercli.workflows import phasediagram
 from blistercli.constants import RHO0
-from blistercli.ensemble import config, results
-from blistercli.io import cache, resources
+from blistercli.config import ensemble as config
+from blistercli.store import results
+from blistercli.store import cache
+from blistercli.config import resources
 from helpers import invoke, run
 
 

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import click
 
-from .options import quiet, verbosity
+from blistercli.commands.options import quiet, verbosity
 
 log = logging.getLogger("blistercli")
 
@@ -23,9 +23,9 @@ def command(ctx, observations_path, config_path, out, n_jobs):
     OBSERVATIONS.yaml is a path, or a shipped file: observations/paper-experiment.yaml.
     An interrupted fit resumes: the same command reuses the evaluations already made.
     """
-    from ..ensemble.calibrate import calibrate
-    from ..errors import InputError
-    from ..io.resources import shipped
+    from blistercli.workflows.calibrate import calibrate
+    from blistercli.errors import InputError
+    from blistercli.config.resources import shipped
     path = Path(observations_path)
     if not path.exists():
         try:

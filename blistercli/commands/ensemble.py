@@ -4,7 +4,7 @@ from pathlib import Path
 
 import click
 
-from .options import quiet, verbosity
+from blistercli.commands.options import quiet, verbosity
 
 log = logging.getLogger("blistercli")
 
@@ -25,9 +25,9 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler):
     CONFIG.yaml is a path, or the name of a shipped config (default, alpha-sweep,
     rho-T). Every key, with its default and unit: the shipped example.yaml.
     """
-    from ..ensemble.config import check_n_jobs, load_config
-    from ..ensemble.runner import run_ensemble
-    from ..io.resources import resolve_config_path
+    from blistercli.config.ensemble import check_n_jobs, load_config
+    from blistercli.workflows.ensemble.runner import run_ensemble
+    from blistercli.config.resources import resolve_config_path
     cfg = load_config(resolve_config_path(config_path, "CONFIG.yaml"))
     if n_jobs is not None:
         check_n_jobs(n_jobs, "--n-jobs")

@@ -7,10 +7,10 @@ import sys
 
 import click
 
-from .. import __version__
-from ..errors import BlisterError, ConvergenceError, InputError
-from . import calibrate, ensemble, paper, phase_diagram, plot, pv_table
-from .options import configure_logging, verbosity
+from blistercli import __version__
+from blistercli.errors import BlisterError, ConvergenceError, InputError
+from blistercli.commands import calibrate, ensemble, paper, phase_diagram, plot, pv_table
+from blistercli.commands.options import configure_logging, verbosity
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})

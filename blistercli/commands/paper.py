@@ -1,7 +1,7 @@
 """``blister paper``: the paper's figures and the table of its quoted numbers."""
 import click
 
-from .options import verbosity
+from blistercli.commands.options import verbosity
 
 
 @click.command("paper")
@@ -10,6 +10,6 @@ from .options import verbosity
 @verbosity
 def command(out, quick):
     """Reproduce the paper's figures and the side-by-side table of quoted numbers."""
-    from ..paper import make_paper
+    from blistercli.workflows.paper import make_paper
     for p in make_paper(out, quick=quick):
         click.echo(str(p))

@@ -3,7 +3,7 @@ import logging
 
 import click
 
-from .options import verbosity
+from blistercli.commands.options import verbosity
 
 log = logging.getLogger("blistercli")
 
@@ -20,8 +20,8 @@ log = logging.getLogger("blistercli")
 @verbosity
 def command(out, config_path, chi_model, rho_points, T_points, plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
-    from .. import phasediagram
-    from ..io.schema import load_yaml
+    from blistercli.workflows import phasediagram
+    from blistercli.config.schema import load_yaml
     raw = load_yaml(config_path, "--config") if config_path else {}
     for section, key, value in (("gel", "chi_model", chi_model), ("grid", "rho_points", rho_points),
                                 ("grid", "T_points", T_points)):

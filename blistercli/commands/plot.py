@@ -3,7 +3,7 @@ from pathlib import Path
 
 import click
 
-from .options import verbosity
+from blistercli.commands.options import verbosity
 
 
 @click.command("plot")
@@ -12,8 +12,8 @@ from .options import verbosity
 @verbosity
 def command(run_path, out):
     """Standard figures of an output: an ensemble folder, a phase diagram or a P-V table."""
-    from ..errors import InputError
-    from ..plots import plot_run
+    from blistercli.errors import InputError
+    from blistercli.viz.figures import plot_run
     if not Path(run_path).exists():
         raise InputError("RUN", f"{run_path} does not exist", "give an ensemble folder or an .h5 output")
     for p in plot_run(run_path, out):

@@ -1,7 +1,7 @@
 """``blister pv-table``: the master P-V curve and dimensional cases, into HDF5."""
 import click
 
-from .options import verbosity
+from blistercli.commands.options import verbosity
 
 
 def _many(name, help, *aliases):
@@ -31,8 +31,8 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
     Repeated options form the cartesian product of cases; skin values not given
     are the shared defaults (docs/glossary.md), as in every other command.
     """
-    from .. import pvtable
-    from ..io.schema import load_yaml
+    from blistercli.workflows import pvtable
+    from blistercli.config.schema import load_yaml
     raw = load_yaml(config_path, "--config") if config_path else {}
     for key, value in (("nodes", nodes), ("v_max", v_max)):
         if value is not None:

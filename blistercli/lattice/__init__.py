@@ -7,8 +7,8 @@ jitted callees in other files) and the skip rule.
 - :mod:`.kernel`     compiled right-hand side, factorisation, Newton and time loops
 - :mod:`.skiprule`   replicates whose answer is known without integrating
 """
-from .integrate import (BDF_NEWTON_TOL, METHODS, NEWTON_TOL, Feed, Result, SiteModel,  # noqa: F401
+from blistercli.lattice.integrate import (BDF_NEWTON_TOL, METHODS, NEWTON_TOL, Feed, Result, SiteModel,  # noqa: F401
                         draw_radii, integrate, warm_up)
-from .network import (LINEAR_SOLVERS, Lattice, factor_workspace, iterative_analysis,  # noqa: F401
+from blistercli.lattice.network import (LINEAR_SOLVERS, Lattice, factor_workspace, iterative_analysis,  # noqa: F401
                       lattice_operator, linear_solver_for, neighbour_matrix, pair_matrix,
                       supernode_analysis, symbolic_analysis)

@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ConvergenceError
-from .network import factor_workspace, iterative_analysis
+from blistercli.errors import ConvergenceError
+from blistercli.lattice.network import factor_workspace, iterative_analysis
 
 
 def draw_radii(rng, n_sites, spread):
@@ -46,7 +46,7 @@ def draw_radii(rng, n_sites, spread):
 def _kernel():
     """The compiled kernels, imported on first use: numba's import (~0.4 s) is
     then paid only by commands that integrate a lattice."""
-    from . import kernel
+    from blistercli.lattice import kernel
     return kernel
 
 
@@ -240,8 +240,8 @@ def warm_up(methods=METHODS):
     """Compile, or load from numba's on-disk cache, the kernels of ``methods`` on a 2 x 2
     lattice with both feeds. The ensemble runner calls it once before its workers start,
     so that they load the compiled code instead of each compiling it."""
-    from ..physics.master import build_master_curve
-    from .network import neighbour_matrix
+    from blistercli.physics.master import build_master_curve
+    from blistercli.lattice.network import neighbour_matrix
     curve = build_master_curve(np.geomspace(1e-3, 8.0, 40))
     model = SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array([0.9, 1.0, 1.1, 1.2]))
     K = neighbour_matrix(2)

@@ -112,7 +112,7 @@ def factor_workspace(K, analysis=None):
     if Lp.size:
         values = np.zeros(Li.size)       # L's
     else:                                # iterative (iterative_analysis): MINRES's vectors
-        from .kernel import KRYLOV_VECTORS
+        from blistercli.lattice.kernel import KRYLOV_VECTORS
         values = np.zeros(KRYLOV_VECTORS * n)
     lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, np.zeros(n), np.zeros(n), perm,
           np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve); the solves' work vector
@@ -320,7 +320,7 @@ def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
     (and kept there when under CACHE_MAX_BYTES)."""
     from pathlib import Path
 
-    from ..io import cache
+    from blistercli.store import cache
     key = (int(n_side), float(diagonal_weight))
     if key in _ANALYSES:
         return _ANALYSES[key]

@@ -7,9 +7,9 @@ and eq. 1; docs/model.md states the argument. ``setup`` is the case's
 """
 import numpy as np
 
-from ..constants import RHO0
-from ..errors import ConvergenceError
-from ..physics.lattice_criterion import RisingBranch
+from blistercli.constants import RHO0
+from blistercli.errors import ConvergenceError
+from blistercli.physics.lattice_criterion import RisingBranch
 
 
 def gel_pressure_profile(setup, samples=4001):
@@ -56,7 +56,7 @@ def resting_state(setup, curve, radii, levels=128):
     the state the integration approaches as the gel stalls; used for the
     replicates that :func:`can_inflate` answers without integrating.
     """
-    from ..physics.roots import brentq
+    from blistercli.physics.roots import brentq
     branch = RisingBranch(curve, setup.v_c)
     r = np.sort(radii)                    # sorted for the sums: np.interp's searches predict well
 

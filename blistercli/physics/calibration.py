@@ -10,8 +10,8 @@ ensembles themselves.
 """
 import numpy as np
 
-from ..constants import RHO0
-from . import lattice_criterion, single_blister
+from blistercli.constants import RHO0
+from blistercli.physics import lattice_criterion, single_blister
 
 CRITERIA = ("lattice", "gamma")
 
@@ -24,8 +24,8 @@ BOUNDS = {"gel.volume_per_site_m3": (1e-13, 1e-5), "skin.modulus_factor": (0.1, 
 def statements(path=None):
     """The yes/no observations of an observations file as (rho_rel, T_K, blisters) tuples;
     default: the shipped experiment file (configs/observations/paper-experiment.yaml)."""
-    from ..io.resources import shipped
-    from ..io.schema import load_yaml
+    from blistercli.config.resources import shipped
+    from blistercli.config.schema import load_yaml
     raw = load_yaml(path or shipped("observations/paper-experiment.yaml"))
     return tuple((float(o["rho_rel"]), float(o["T_K"]), bool(o["blisters"]))
                  for o in raw["observations"] if "blisters" in o)

@@ -14,7 +14,7 @@ decreases, and a deflating blister follows the curve of its larger neck.
 """
 import numpy as np
 
-from ..errors import InputError
+from blistercli.errors import InputError
 
 
 def onset_volume(curve, g0):

@@ -12,8 +12,8 @@ Used by the tests and benchmarks, not on a hot path.
 import numpy as np
 from scipy.optimize import minimize
 
-from ..errors import ConvergenceError
-from .membrane import nominal_tensions, strain_energy
+from blistercli.errors import ConvergenceError
+from blistercli.physics.membrane import nominal_tensions, strain_energy
 
 
 def _unpack(X, m):

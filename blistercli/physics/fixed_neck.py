@@ -22,8 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ConvergenceError
-from .membrane import energy_release_rate, nominal_tensions, tension_jacobian
+from blistercli.errors import ConvergenceError
+from blistercli.physics.membrane import energy_release_rate, nominal_tensions, tension_jacobian
 
 DEFAULT_NODES = 40
 

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import GAS_CONSTANT, RHO0, T_PREPARATION, WATER_MOLAR_VOLUME
-from ..errors import ConvergenceError, InputError
+from blistercli.constants import GAS_CONSTANT, RHO0, T_PREPARATION, WATER_MOLAR_VOLUME
+from blistercli.errors import ConvergenceError, InputError
 
 
 @dataclass(frozen=True)
@@ -113,7 +113,7 @@ def swelling_roots(T, rho, model, prefactor=1.0, J_max=1e4, samples=4000):
     Brackets sign changes on a log grid in J, then refines each with Brent's
     method to machine precision. The Cai-Suo model has three roots near 305 K.
     """
-    from .roots import brentq
+    from blistercli.physics.roots import brentq
     J = np.geomspace(1.0 + 1e-9, J_max, samples)
     P = gel_pressure(J, T, rho, model, prefactor)
     idx = np.nonzero(np.sign(P[:-1]) != np.sign(P[1:]))[0]

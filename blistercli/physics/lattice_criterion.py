@@ -62,7 +62,7 @@ def representative_radii(quantile, n_sites, spread, points=64):
 def lattice_inflation_ratio(model, curve, rho, T, radii, samples=200):
     """gamma_L of the module docstring, for sites of radii ``radii`` [R0] (vectorised over
     rho [mol/m^3] and T [K]); ``model`` is a :class:`BlisterModel`."""
-    from .single_blister import critical_point, forcing_pressure, swelling_reference
+    from blistercli.physics.single_blister import critical_point, forcing_pressure, swelling_reference
     rho, T = np.broadcast_arrays(np.asarray(rho, float), np.asarray(T, float))
     shape = rho.shape
     rho, T = rho.ravel(), T.ravel()

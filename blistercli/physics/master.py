@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ConvergenceError
-from . import fixed_neck
+from blistercli.errors import ConvergenceError
+from blistercli.physics import fixed_neck
 
 log = logging.getLogger("blistercli")
 
@@ -176,7 +176,7 @@ def locate_maximum(states, grid, xtol=1e-13):
     if idx.size == 0:
         raise ConvergenceError("the P-V curve has no pressure maximum inside the table; "
                                "raise v_max")
-    from .roots import brentq
+    from blistercli.physics.roots import brentq
     lo = states[idx[0]]
     cache = {}
 
@@ -228,7 +228,7 @@ def build_from_inputs(inputs):
 
 def write_group(group, curve):
     """The curve into an HDF5 group (datasets with units and descriptions)."""
-    from ..io.hdf5 import add_dataset
+    from blistercli.store.hdf5 import add_dataset
     add_dataset(group, "v", curve.v, "1", "V/R^3, volume over neck radius cubed (strictly increasing)")
     add_dataset(group, "p", curve.p, "1", "P R/(mu H), pressure at fixed neck")
     add_dataset(group, "dp_dv", curve.dp_dv, "1", "dp/dv along the curve (exact, from the branch tangent)")
@@ -263,8 +263,8 @@ def load_or_build(inputs=None, cache_dir=None):
     """
     import hashlib
 
-    from ..io import cache
-    from ..io.hdf5 import canonical_json
+    from blistercli.store import cache
+    from blistercli.store.hdf5 import canonical_json
     inputs = inputs or master_inputs()
     text = canonical_json(inputs)
     key = hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -7,7 +7,7 @@ scipy.optimize, which costs a quarter of a second at start-up.
 """
 import math
 
-from ..errors import ConvergenceError
+from blistercli.errors import ConvergenceError
 
 EPS = 2.220446049250313e-16
 

@@ -12,9 +12,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..constants import RHO0
-from .gel import Gel
-from .skin import SkinParams
+from blistercli.constants import RHO0
+from blistercli.physics.gel import Gel
+from blistercli.physics.skin import SkinParams
 
 
 @dataclass(frozen=True)
@@ -151,7 +151,7 @@ def equilibria(model, curve, rho, T, samples=4000):
 
     Stable where d(P_g - P)/dV* < 0: a small extra volume is pushed back.
     """
-    from .roots import brentq
+    from blistercli.physics.roots import brentq
     J_s = float(swelling_reference(model, rho)[0])
     vs_max = 1.0 - 1.0 / J_s
     grid = np.concatenate([np.geomspace(1e-8, 1e-2, samples // 4) * vs_max,
@@ -189,9 +189,9 @@ def boundary(model, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), criteri
     (gamma_L of the median largest defect of ``lattice``, a
     :class:`blistercli.lattice.Lattice`; lattice_criterion.py).
     """
-    from .roots import brentq
+    from blistercli.physics.roots import brentq
 
-    from . import lattice_criterion
+    from blistercli.physics import lattice_criterion
     if criterion == "lattice":
         radii = lattice_criterion.representative_radii(lattice_criterion.QUANTILE_INFLATES,
                                                        lattice.n_sites, lattice.defect_spread)
@@ -218,7 +218,7 @@ def _sampled_pressures(model, curve, rho_rel, T_K, rho, T, J_s, v_d, samples):
     sample serves every temperature (a 200 x 200 grid in well under a second).
     Otherwise every point is evaluated on its own samples.
     """
-    from .gel import pressure_coefficients
+    from blistercli.physics.gel import pressure_coefficients
     vs_max = (1.0 - 1.0 / J_s) * (1 - 1e-9)
     if np.any(np.isfinite(v_d)):
         grid = _volume_samples(vs_max, samples)

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import GAS_CONSTANT
-from ..errors import InputError
-from . import delamination
+from blistercli.constants import GAS_CONSTANT
+from blistercli.errors import InputError
+from blistercli.physics import delamination
 
 
 def skin_modulus(rho, T):

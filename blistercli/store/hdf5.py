@@ -7,8 +7,8 @@ import json
 
 import numpy as np
 
-from .. import __version__
-from .atomic import atomic_path
+from blistercli import __version__
+from blistercli.store.atomic import atomic_path
 
 FORMAT_VERSION = 3
 

@@ -7,7 +7,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..errors import InputError
+from blistercli.errors import InputError
 
 
 def check_writable(path, field="--out"):

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import parameters
-from ..io.atomic import write_text_atomic
-from ..io.hdf5 import add_dataset, atomic_h5
+from blistercli.config import sections as parameters
+from blistercli.store.atomic import write_text_atomic
+from blistercli.store.hdf5 import add_dataset, atomic_h5
 
 log = logging.getLogger("blistercli")
 

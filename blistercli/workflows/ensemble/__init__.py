@@ -8,8 +8,8 @@ parts, the runner (lock, resume, an injectable parallel map) and the results fil
 - :mod:`.runner`     run_ensemble: what is missing, in parallel, then the outputs
 - :mod:`.results`    the one owner of results.h5 and summary.csv
 """
-from .cases import CaseSetup, case_setups, setups_of  # noqa: F401
-from .config import SCHEMA, check_n_jobs, load_config, resolve_config  # noqa: F401
-from .replicate import run_replicate, seed_for  # noqa: F401
-from .results import SUMMARY_COLUMNS, alpha_fit, read_summary, stored_rows, summarise  # noqa: F401
-from .runner import run_ensemble, warn_if_defects_overlap  # noqa: F401
+from blistercli.workflows.ensemble.cases import CaseSetup, case_setups, setups_of  # noqa: F401
+from blistercli.config.ensemble import SCHEMA, check_n_jobs, load_config, resolve_config  # noqa: F401
+from blistercli.workflows.ensemble.replicate import run_replicate, seed_for  # noqa: F401
+from blistercli.store.results import SUMMARY_COLUMNS, alpha_fit, read_summary, stored_rows, summarise  # noqa: F401
+from blistercli.workflows.ensemble.runner import run_ensemble, warn_if_defects_overlap  # noqa: F401

@@ -20,7 +20,7 @@ def read_arrays(path, stamp):
     damaged, or made by another version or from other inputs)."""
     import numpy as np
 
-    from .. import __version__
+    from blistercli import __version__
     stamp = dict(stamp, package_version=__version__)
     try:
         with np.load(path, allow_pickle=False) as z:
@@ -36,8 +36,8 @@ def write_arrays(path, stamp, arrays):
     (a read-only or full cache folder) is the caller's to report or ignore."""
     import numpy as np
 
-    from .. import __version__
-    from .atomic import atomic_path
+    from blistercli import __version__
+    from blistercli.store.atomic import atomic_path
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:

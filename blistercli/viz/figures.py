@@ -4,14 +4,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .constants import RHO0
+from blistercli.constants import RHO0
 
 
 def _plt():
     try:
         import matplotlib
     except ImportError:
-        from .errors import InputError
+        from blistercli.errors import InputError
         raise InputError("--plot", "matplotlib is not installed",
                          "pip install 'blistercli[plot]'") from None
     matplotlib.use("Agg")
@@ -24,9 +24,10 @@ def phase_figures(h5_path):
     phase-diagram file, beside it."""
     import h5py
 
-    from . import parameters, phasediagram
-    from .physics import master
-    from .physics import single_blister as sb
+    from blistercli.config import sections as parameters
+    from blistercli.workflows import phasediagram
+    from blistercli.physics import master
+    from blistercli.physics import single_blister as sb
     plt = _plt()
     h5_path = Path(h5_path)
     model = parameters.blister_model(phasediagram.read_config(h5_path))
@@ -98,7 +99,7 @@ def phase_figures(h5_path):
 # ---------------------------------------------------------------------------- helpers
 
 def _save(plt, fig, path):
-    from .io.atomic import atomic_path
+    from blistercli.store.atomic import atomic_path
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
@@ -120,7 +121,7 @@ def _inset(ax, box, x, y, xlabel, ylabel):
 
 def gel_figure(path, chi_model="paper", prefactor="paper", T_ref=293.0, rho=RHO0,
                temperatures=(300.0, 305.0, 310.0, 320.0)):
-    from .physics import gel
+    from blistercli.physics import gel
     plt = _plt()
     model = gel.chi_model(chi_model)
     c = gel.ELASTIC_PREFACTORS[prefactor]
@@ -165,7 +166,7 @@ def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
 
 def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3)):
     """Fig. 4a-b: neck radius and pressure along inflation for several g0, with profiles."""
-    from .physics import delamination, fixed_neck
+    from blistercli.physics import delamination, fixed_neck
     plt = _plt()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
     v0 = np.geomspace(1e-2, 200, 800)
@@ -200,7 +201,7 @@ def pv_table_figures(h5_path, out_stem):
     """Standard figures of a `blister pv-table` file."""
     import h5py
 
-    from .physics.master import read_group
+    from blistercli.physics.master import read_group
     with h5py.File(h5_path) as f:
         curve = read_group(f["master"])
         cases = [(name, g["V_m3"][()], g["P_Pa"][()], dict(g.attrs)) for name, g in f["cases"].items()]
@@ -228,7 +229,7 @@ def two_blister_figure(path, curve, radii=(1.0, 1.04), alphas=(0.02, 20.0)):
     The lattice code with two sites (lattice.pair_matrix); alpha small: the
     network equilibrates pressures at once (strong); alpha large: weak.
     """
-    from . import lattice
+    from blistercli import lattice
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     r = np.array(radii)
@@ -278,8 +279,8 @@ def ensemble_figures(folder, out_stem=None, surface_cases=None, predictions=None
     plt = _plt()
     folder = Path(folder)
     out_stem = Path(out_stem) if out_stem else folder / "figures" / "ensemble"
-    from . import parameters
-    from .ensemble.results import read_cases
+    from blistercli.config import sections as parameters
+    from blistercli.store.results import read_cases
     cases, cfg = read_cases(folder)
     lat = cfg["lattice"]
     area = parameters.lattice(lat).area_mm2
@@ -397,5 +398,5 @@ def plot_run(path, out_stem=None):
         return sorted(Path(path).parent.glob(f"{path.stem}-fig*.png"))
     if kind == "ensemble":
         return ensemble_figures(path.parent, out_stem)
-    from .errors import InputError
+    from blistercli.errors import InputError
     raise InputError("RUN", f"{path} is not a blistercli output", "give a results folder or an .h5 file")

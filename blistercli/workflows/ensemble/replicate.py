@@ -9,8 +9,8 @@ water is in.
 """
 import numpy as np
 
-from ..lattice import skiprule
-from ..lattice.integrate import draw_radii, integrate
+from blistercli.lattice import skiprule
+from blistercli.lattice.integrate import draw_radii, integrate
 
 # the history's columns, as results.h5 stores them
 HISTORY_COLUMNS = ("t", "V_star", "n_inflated", "influx")
@@ -32,7 +32,7 @@ def run_replicate(setup, lattice, integrator, curve, seed_seq, allow_skip=True, 
     ``allow_skip=False`` integrates even where :func:`skiprule.can_inflate` knows n = 0
     (for the test that checks the skip rule against the integration).
     """
-    from .config import LATE_STALL_FRACTION, STALL_FRACTION
+    from blistercli.config.ensemble import LATE_STALL_FRACTION, STALL_FRACTION
     read = read or {"stall_fraction": STALL_FRACTION, "late_stall_fraction": LATE_STALL_FRACTION}
     rng = np.random.default_rng(seed_seq)
     n_sites = lattice.n_sites

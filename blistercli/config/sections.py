@@ -15,8 +15,8 @@ surface, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geometry`).
 """
 import math
 
-from .constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
-from .io.schema import Field
+from blistercli.constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
+from blistercli.config.schema import Field
 
 # The calibration (docs/model.md, "Calibration"): the skin modulus factor (where blisters
 # appear) and l/l_c (how strongly they compete) are fitted by `blister calibrate
@@ -84,7 +84,7 @@ SECTIONS = {"skin": SKIN, "gel": GEL, "lattice": LATTICE, "specimen": SPECIMEN}
 
 def defaults_of(name):
     """The shared section ``name`` with every default filled in."""
-    from .io.schema import defaults
+    from blistercli.config.schema import defaults
     return defaults(SECTIONS[name])
 
 
@@ -115,25 +115,25 @@ def resolve_geometry(cfg):
 
 def skin_params(skin):
     """A validated ``skin`` section as a :class:`SkinParams`."""
-    from .physics.skin import SkinParams
+    from blistercli.physics.skin import SkinParams
     return SkinParams(**skin)
 
 
 def gel_model(gel):
     """A validated ``gel`` section as a :class:`Gel` (the volume per site and l/l_c
     belong to the blister and the lattice, not to the gel's equation of state)."""
-    from .physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, Gel
+    from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, Gel
     return Gel(CHI_MODELS[gel["chi_model"]], ELASTIC_PREFACTORS[gel["elastic_prefactor"]],
                gel["T_ref_K"], gel["reference_swelling"])
 
 
 def blister_model(cfg):
     """The :class:`BlisterModel` of a config holding validated ``skin`` and ``gel`` sections."""
-    from .physics.single_blister import BlisterModel
+    from blistercli.physics.single_blister import BlisterModel
     return BlisterModel(gel_model(cfg["gel"]), skin_params(cfg["skin"]), cfg["gel"]["volume_per_site_m3"])
 
 
 def lattice(section):
     """A validated ``lattice`` section as a :class:`Lattice`."""
-    from .lattice.network import Lattice
+    from blistercli.lattice.network import Lattice
     return Lattice(**section)

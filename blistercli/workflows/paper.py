@@ -14,17 +14,19 @@ from pathlib import Path
 
 import numpy as np
 
-from . import parameters, phasediagram, plots
-from .constants import RHO0
-from .ensemble import results
-from .ensemble.calibrate import calibrate
-from .ensemble.config import resolve_config
-from .ensemble.runner import run_ensemble
-from .io import hdf5
-from .io.atomic import write_text_atomic
-from .io.resources import shipped
-from .io.schema import load_yaml
-from .physics import calibration, delamination, gel, master, scaling, single_blister
+from blistercli.config import sections as parameters
+from blistercli.workflows import phasediagram
+from blistercli.viz import figures as plots
+from blistercli.constants import RHO0
+from blistercli.store import results
+from blistercli.workflows.calibrate import calibrate
+from blistercli.config.ensemble import resolve_config
+from blistercli.workflows.ensemble.runner import run_ensemble
+from blistercli.store import hdf5
+from blistercli.store.atomic import write_text_atomic
+from blistercli.config.resources import shipped
+from blistercli.config.schema import load_yaml
+from blistercli.physics import calibration, delamination, gel, master, scaling, single_blister
 
 log = logging.getLogger("blistercli")
 
@@ -76,7 +78,7 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     out = Path(out)
     figs = _Figures(out / "figures")
     curve = master.load_or_build()
-    from . import __version__
+    from blistercli import __version__
     stamp = {"version": __version__}
 
     c2 = _load("fig2b")

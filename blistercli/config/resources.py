@@ -3,7 +3,7 @@ folder after ``pip install``."""
 from importlib import resources
 from pathlib import Path
 
-from ..errors import InputError
+from blistercli.errors import InputError
 
 
 def shipped_configs():

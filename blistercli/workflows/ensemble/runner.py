@@ -15,11 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import parameters
-from ..errors import InputError
-from ..io.atomic import check_writable
-from . import cases, replicate, results, store
-from .config import check_n_jobs
+from blistercli.config import sections as parameters
+from blistercli.errors import InputError
+from blistercli.store.atomic import check_writable
+from blistercli.workflows.ensemble import cases
+from blistercli.workflows.ensemble import replicate
+from blistercli.store import results
+from blistercli.store import ensemble as store
+from blistercli.config.ensemble import check_n_jobs
 
 log = logging.getLogger("blistercli")
 
@@ -136,7 +139,7 @@ def _check_reachable(scheduler):
 def _kernels_compiled(method):
     """Whether numba's on-disk cache already holds this method's time loop for the
     current kernel source (then workers load it; else one process compiles first)."""
-    from ..lattice import kernel
+    from blistercli.lattice import kernel
     loop = kernel.integrate_bdf if method == "bdf" else kernel.integrate_loop
     try:
         index = Path(loop._cache._cache_file._index_path)
@@ -175,7 +178,7 @@ def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=No
 
 
 def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler, mapper):
-    from ..physics import master
+    from blistercli.physics import master
     cfg_hash = store.prepare_folder(folder, cfg, force)
     curve = curve or master.load_or_build()
     setups = cases.setups_of(cfg, curve)
@@ -201,7 +204,7 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
         mapper = (dask_map(scheduler, n_jobs) if backend == "dask" else
                   adaptive_map(n_jobs) if parallel else serial_map)
         if parallel and not _kernels_compiled(cfg["integrator"]["method"]):
-            from ..lattice.integrate import warm_up
+            from blistercli.lattice.integrate import warm_up
             log.info("compiling the lattice kernels once, before the workers start")
             warm_up((cfg["integrator"]["method"],))
     if todo:
@@ -226,7 +229,7 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
     finally:
         if bar:
             bar.close()
-    from ..io.hdf5 import stamp_matches
+    from blistercli.store.hdf5 import stamp_matches
     if not todo and stamp_matches(folder / "results.h5", cfg, "ensemble") \
             and (folder / "summary.csv").exists():
         log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are

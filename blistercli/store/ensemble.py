@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
-from ..errors import InputError
-from ..io.atomic import atomic_path, check_writable, write_text_atomic
-from ..io.hdf5 import config_hash
+from blistercli import __version__
+from blistercli.errors import InputError
+from blistercli.store.atomic import atomic_path, check_writable, write_text_atomic
+from blistercli.store.hdf5 import config_hash
 
 log = logging.getLogger("blistercli")
 

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import parameters
-from ..constants import RHO0
-from ..lattice.integrate import Feed, SiteModel
-from ..physics.gel import Gel
+from blistercli.config import sections as parameters
+from blistercli.constants import RHO0
+from blistercli.lattice.integrate import Feed, SiteModel
+from blistercli.physics.gel import Gel
 
 
 @dataclass(frozen=True)

@@ -5,11 +5,11 @@ the rest is the ensemble's own: the cases, the seeds and the integrator. The
 resolved config (every default filled in) is what ``config.yaml`` of a run records
 and what its hash stamps on every output.
 """
-from .. import parameters
-from ..constants import T_RANGE_K
-from ..errors import InputError
-from ..io.schema import Field, load_yaml, validate
-from ..lattice.network import ITERATIVE_MIN_SITES, LINEAR_SOLVERS, linear_solver_for
+from blistercli.config import sections as parameters
+from blistercli.constants import T_RANGE_K
+from blistercli.errors import InputError
+from blistercli.config.schema import Field, load_yaml, validate
+from blistercli.lattice.network import ITERATIVE_MIN_SITES, LINEAR_SOLVERS, linear_solver_for
 
 METHODS = ("tr-bdf2", "backward-euler", "bdf")
 STALL_FRACTION, LATE_STALL_FRACTION = 1e-2, 1e-4

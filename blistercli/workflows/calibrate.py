@@ -41,14 +41,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__, parameters
-from ..constants import RHO0, RHO_REL_RANGE, T_RANGE_K
-from ..errors import InputError
-from ..io import hdf5
-from ..io.atomic import atomic_path, check_writable, write_text_atomic
-from ..io.schema import Field, check_value, load_yaml, validate
-from . import config as ensemble_config
-from . import replicate, store
+from blistercli import __version__
+from blistercli.config import sections as parameters
+from blistercli.constants import RHO0, RHO_REL_RANGE, T_RANGE_K
+from blistercli.errors import InputError
+from blistercli.store import hdf5
+from blistercli.store.atomic import atomic_path, check_writable, write_text_atomic
+from blistercli.config.schema import Field, check_value, load_yaml, validate
+from blistercli.config import ensemble as ensemble_config
+from blistercli.workflows.ensemble import replicate
+from blistercli.store import ensemble as store
 
 log = logging.getLogger("blistercli")
 
@@ -191,7 +193,7 @@ def config_at(base, fit_keys, x, conditions):
 def _condition_task(setup, lattice, integrator, read, curve, model, seed, c, replicates):
     """Replicates of one condition: counts per mm^2 at both read points, and each
     replicate's log gamma_L with its own radii."""
-    from ..physics.lattice_criterion import lattice_inflation_ratio
+    from blistercli.physics.lattice_criterion import lattice_inflation_ratio
     dens, late, margin = [], [], []
     for r in range(replicates):
         out = replicate.run_replicate(setup, lattice, integrator, curve, replicate.seed_for(seed, c, r),
@@ -207,7 +209,7 @@ def _condition_task(setup, lattice, integrator, read, curve, model, seed, c, rep
 def evaluate(cfg, curve, mapper):
     """Per condition of ``cfg`` (its cases): (densities, late densities, log gamma_L margins),
     one entry per replicate."""
-    from .cases import setups_of
+    from blistercli.workflows.ensemble.cases import setups_of
     setups = setups_of(cfg, curve)
     lattice, model = parameters.lattice(cfg["lattice"]), parameters.blister_model(cfg)
     args = [(s, lattice, cfg["integrator"], cfg["read"], curve, model, cfg["seed"], c, cfg["replicates"])
@@ -288,8 +290,8 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
               max_evaluations=None):
     """Fit, write DIR/calibrated.yaml, DIR/report.md and DIR/calibration.h5; returns a dict
     with the fitted values, the objective and the trace."""
-    from ..physics import master
-    from .runner import joblib_map, serial_map
+    from blistercli.physics import master
+    from blistercli.workflows.ensemble.runner import joblib_map, serial_map
     base, fit, observations, trends = load_observations(obs_path, base_override)
     out = Path(out)
     check_writable(out / "calibrated.yaml", "--out")
@@ -364,7 +366,7 @@ def _start(base, keys, conditions, curve, lo, hi):
         section, name = key.split(".", 1)
         value = cfg[section][name]
         if key == "gel.l_over_lc":
-            from .cases import setups_of
+            from blistercli.workflows.ensemble.cases import setups_of
             V_c = setups_of(cfg, curve)[0].V_c_m3
             value = cfg["lattice"]["spacing_m"] / V_c ** (1.0 / 3.0)
         out.append(value if value is not None else math.exp(0.5 * (lo[j] + hi[j])))

@@ -11,12 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import parameters
-from .constants import RHO0, T_RANGE_K
-from .errors import InputError
-from .io import hdf5
-from .io.atomic import check_writable, write_text_atomic
-from .io.schema import Field, validate
+from blistercli.config import sections as parameters
+from blistercli.constants import RHO0, T_RANGE_K
+from blistercli.errors import InputError
+from blistercli.store import hdf5
+from blistercli.store.atomic import check_writable, write_text_atomic
+from blistercli.config.schema import Field, validate
 
 log = logging.getLogger("blistercli")
 
@@ -53,7 +53,7 @@ def resolve(raw):
 def compute(model, lattice, grid, curve):
     """The phase diagram of ``model`` (a :class:`BlisterModel`) on ``grid`` (a resolved
     grid section): a dict of arrays and the eq. 5 fit."""
-    from .physics import single_blister as sb
+    from blistercli.physics import single_blister as sb
     rho_rel = np.linspace(grid["rho_rel_min"], grid["rho_rel_max"], grid["rho_points"])
     T_K = np.linspace(grid["T_min_K"], grid["T_max_K"], grid["T_points"])
     b, V_eq, inflated, gamma = sb.phase_grid(model, curve, rho_rel, T_K)
@@ -70,7 +70,7 @@ def compute(model, lattice, grid, curve):
 
 def run(cfg, out, plot=False, force=False):
     """Compute and write the phase diagram; returns (path, result or None if up to date)."""
-    from .physics import master
+    from blistercli.physics import master
     out = Path(out)
     check_writable(out)
     curve = master.load_or_build()
@@ -80,7 +80,7 @@ def run(cfg, out, plot=False, force=False):
     r = compute(parameters.blister_model(cfg), parameters.lattice(cfg["lattice"]), cfg["grid"], curve)
     write(out, cfg, r)
     if plot:
-        from . import plots
+        from blistercli.viz import figures as plots
         plots.phase_figures(out)
     return out, r
 

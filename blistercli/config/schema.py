@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from ..errors import InputError
+from blistercli.errors import InputError
 
 
 @dataclass(frozen=True)

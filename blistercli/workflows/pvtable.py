@@ -23,12 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import parameters
-from .constants import RHO0
-from .io import hdf5
-from .io.atomic import check_writable
-from .io.schema import Field, validate
-from .physics import fixed_neck, master
+from blistercli.config import sections as parameters
+from blistercli.constants import RHO0
+from blistercli.store import hdf5
+from blistercli.store.atomic import check_writable
+from blistercli.config.schema import Field, validate
+from blistercli.physics import fixed_neck, master
 
 log = logging.getLogger("blistercli")
 

@@ -1,2 +1,0 @@
-"""Files: config schema and YAML loading, atomic writes, self-describing HDF5, the
-user cache folder, and the configs shipped with the package."""
