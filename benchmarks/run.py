@@ -173,7 +173,7 @@ def _parallel_reference(pieces=8, n=2 * 10**7):
 
 def _lattice_setup(n_side, seed=0):
     from blistercli import lattice
-    curve = master.load_or_build()
+    curve = curves.master_curve()
     r = lattice.draw_radii(np.random.default_rng(seed), n_side**2, 0.1)
     # the calibrated defaults have no delamination: a plain ODE system, fair to solve_ivp
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
@@ -285,7 +285,7 @@ def _errors_against_reference(model, K, analysis, alpha, t_end):
     volumes of sites above 0.1 V_c, against TR-BDF2 at rtol 1e-8 (ref)."""
     from blistercli import lattice
     ref = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=t_end, rtol=1e-8,
-                            newton_tol=1e-12, analysis=analysis)
+                            newton_tol=1e-12, analysis=analysis, method="tr-bdf2")
     mask = ref.v > 0.1
 
     def errors(v):
@@ -352,7 +352,7 @@ def bench_replicates(lines):
     from blistercli.workflows import ensemble
     from blistercli.config import sections as parameters
     from blistercli.config.resources import shipped
-    curve = master.load_or_build()
+    curve = curves.master_curve()
     lattice.warm_up()
     lines += ["## One replicate as the ensemble runs it", "",
               "ensemble.run_replicate on the shipped configs (radii drawn, skip rule, integration at "
@@ -399,7 +399,7 @@ def bench_default(lines):
     from blistercli import lattice
     from blistercli.workflows import ensemble
     from blistercli.config.resources import shipped
-    curve = master.load_or_build()
+    curve = curves.master_curve()
     # load the compiled kernels in the (reused) worker processes before anything is timed
     Parallel(n_jobs=2)(delayed(lattice.warm_up)() for _ in range(4))
     specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
@@ -464,7 +464,7 @@ def bench_phase(lines):
     from blistercli.config import sections as parameters
     from blistercli.workflows import phasediagram
     from blistercli.physics import single_blister
-    curve = master.load_or_build()
+    curve = curves.master_curve()
     p = parameters.blister_model(phasediagram.resolve({}))
     lines += ["## Phase diagram", "", "| grid | time [s] |", "|---|---:|"]
     for n in (50, 200):
@@ -545,7 +545,7 @@ def bench_calibrate(lines):
     from blistercli.workflows import calibrate as cal
     from blistercli.workflows.ensemble.runner import joblib_map
     from blistercli.config.resources import shipped
-    curve = master.load_or_build()
+    curve = curves.master_curve()
     obs_path = shipped("observations/paper-experiment.yaml")
     base, fit, observations, trends = cal.load_observations(obs_path)
     conditions = cal.conditions_of(observations, trends)

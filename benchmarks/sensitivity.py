@@ -39,8 +39,8 @@ def densities(cfg, curve):
 def main():
     from blistercli.workflows import ensemble
     from blistercli.config import sections as parameters
-    from blistercli.physics import master
-    curve = master.load_or_build()
+    from blistercli.store import curves
+    curve = curves.master_curve()
     t0 = time.perf_counter()
     base = ensemble.resolve_config({"alpha": [1.0]})
     full = 1.0 / (base["lattice"]["spacing_m"] * 1e3) ** 2

@@ -36,8 +36,8 @@ def reset_peak():
 def main(n_side, solver):
     from blistercli import lattice
     from blistercli.lattice import kernel
-    from blistercli.physics import master
-    curve = master.load_or_build()
+    from blistercli.store import curves
+    curve = curves.master_curve()
     lattice.warm_up(("bdf",))
     reset_peak()
     base = status_kib("VmRSS")

@@ -18,7 +18,8 @@ os.environ["BLISTERCLI_CACHE_DIR"] = _CACHE
 
 import pytest  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parent))                 # helpers
+sys.path.insert(0, str(Path(__file__).parent / "reference"))   # the independent solvers
 
 
 def pytest_unconfigure(config):
@@ -29,8 +30,9 @@ def pytest_unconfigure(config):
 def curve():
     """The default master curve, built once per test session (and cached on disk for
     the commands the tests run)."""
+    from blistercli.store import curves
     from blistercli.physics import master
-    return master.load_or_build()
+    return curves.master_curve()
 
 
 @pytest.fixture(scope="session")

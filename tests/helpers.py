@@ -59,12 +59,10 @@ def assert_one_line_error(proc, *words):
         assert w in lines[0], lines[0]
 
 
-def run_case(cfg, setup, curve, seed_seq, allow_skip=True):
-    """One replicate of ``setup`` with the lattice and integrator of the resolved ``cfg``."""
-    from blistercli.config import sections as parameters
+def run_case(spec, setup, curve, seed_seq, allow_skip=True):
+    """One replicate of ``setup`` with the lattice, integrator and read points of ``spec``."""
     from blistercli.workflows.ensemble.replicate import run_replicate
-    return run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve, seed_seq,
-                         allow_skip, read=cfg["read"])
+    return run_replicate(setup, spec.lattice, spec.integrator, spec.read, curve, seed_seq, allow_skip)
 
 
 def ensemble_run(folder, cfg):
@@ -72,8 +70,8 @@ def ensemble_run(folder, cfg):
     path, output folder, summary rows)."""
     import yaml
 
-    from blistercli.store import results
+    from blistercli.store import ensemble as ensemble_store
     path = folder / "c.yaml"
     path.write_text(yaml.safe_dump(cfg))
     invoke("ensemble", path, "--out", folder / "out", "-q", cwd=folder, check=True)
-    return path, folder / "out", results.read_summary(folder / "out")
+    return path, folder / "out", ensemble_store.read_summary(folder / "out")

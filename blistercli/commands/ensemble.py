@@ -25,15 +25,15 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler):
     CONFIG.yaml is a path, or the name of a shipped config (default, alpha-sweep,
     rho-T). Every key, with its default and unit: the shipped example.yaml.
     """
-    from blistercli.config.ensemble import check_n_jobs, load_config
-    from blistercli.workflows.ensemble.runner import run_ensemble
+    from blistercli.config import ensemble as config
     from blistercli.config.resources import resolve_config_path
-    cfg = load_config(resolve_config_path(config_path, "CONFIG.yaml"))
+    from blistercli.workflows.ensemble.runner import run_ensemble
+    spec = config.load(resolve_config_path(config_path, "CONFIG.yaml"))
     if n_jobs is not None:
-        check_n_jobs(n_jobs, "--n-jobs")
-    folder = Path(out) if out else Path("runs") / cfg["name"]
+        config.check_n_jobs(n_jobs, "--n-jobs")
+    folder = Path(out) if out else Path("runs") / spec.name
     try:
-        rows = run_ensemble(cfg, folder, n_jobs=n_jobs, force=force, progress=not quiet(ctx),
+        rows = run_ensemble(spec, folder, n_jobs=n_jobs, force=force, progress=not quiet(ctx),
                             backend=backend, scheduler=scheduler)
     except KeyboardInterrupt:
         click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "

@@ -10,6 +10,10 @@ from blistercli.commands.options import verbosity
 @verbosity
 def command(out, quick):
     """Reproduce the paper's figures and the side-by-side table of quoted numbers."""
+    from blistercli.viz import common
+    from blistercli.viz.paper import paper_figures
     from blistercli.workflows.paper import make_paper
-    for p in make_paper(out, quick=quick):
+    common.plt()                    # a missing matplotlib is said before the work
+    paper = make_paper(out, quick=quick)
+    for p in paper_figures(paper) + [paper.comparison_path]:
         click.echo(str(p))

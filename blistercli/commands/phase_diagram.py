@@ -4,6 +4,7 @@ import logging
 import click
 
 from blistercli.commands.options import verbosity
+from blistercli.physics.gel import CHI_MODELS
 
 log = logging.getLogger("blistercli")
 
@@ -12,7 +13,7 @@ log = logging.getLogger("blistercli")
 @click.option("--out", type=click.Path(), default="runs/phase-diagram/phase-diagram.h5", show_default=True)
 @click.option("--config", "config_path", type=click.Path(),
               help="YAML with grid, skin, gel and lattice sections.")
-@click.option("--chi-model", type=click.Choice(["paper", "cai-suo"]), help="gel.chi_model.")
+@click.option("--chi-model", type=click.Choice(list(CHI_MODELS)), help="gel.chi_model.")
 @click.option("--rho-points", type=int, help="grid.rho_points.")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
 @click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
@@ -20,8 +21,9 @@ log = logging.getLogger("blistercli")
 @verbosity
 def command(out, config_path, chi_model, rho_points, T_points, plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
-    from blistercli.workflows import phasediagram
+    from blistercli.config import phase as config
     from blistercli.config.schema import load_yaml
+    from blistercli.workflows import phasediagram
     raw = load_yaml(config_path, "--config") if config_path else {}
     for section, key, value in (("gel", "chi_model", chi_model), ("grid", "rho_points", rho_points),
                                 ("grid", "T_points", T_points)):
@@ -30,11 +32,21 @@ def command(out, config_path, chi_model, rho_points, T_points, plot, force):
             if not isinstance(raw[section], dict):
                 break                         # validation names the section
             raw[section][key] = value
-    cfg = phasediagram.resolve(raw)
-    path, r = phasediagram.run(cfg, out, plot=plot, force=force)
-    if r is not None:
-        b0, b1, b2 = r["coef"]
-        log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, r["rms"])
-        for T, one, lat in zip(r["boundary_T_K"], r["rho_rel_gamma"], r["rho_rel_lattice"]):
+    spec = config.resolve(raw)
+    if plot:
+        from blistercli.viz import common
+        common.plt()                          # a missing matplotlib is said before the work
+    path, d = phasediagram.run(spec, out, force=force)
+    if d is not None:
+        b0, b1, b2 = d.coef
+        log.info("beta = %.4g + %.4g/rho + %.4g T/rho (rms residual %.2g)", b0, b1, b2, d.rms)
+        for T, one, lat in zip(d.boundary_T_K, d.rho_rel_gamma, d.rho_rel_lattice):
             log.info("boundary at %g K: rho_c = %.4g rho0 (one blister), %.4g rho0 (lattice)", T, one, lat)
     click.echo(str(path))
+    if plot:
+        from blistercli.store import curves
+        from blistercli.store import phase as phase_file
+        from blistercli.viz.phase import phase_figures
+        d = d or phase_file.read(path)
+        for p in phase_figures(d, spec.model, curves.master_curve(), path.with_suffix("")):
+            click.echo(str(p))

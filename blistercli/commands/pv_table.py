@@ -31,14 +31,15 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
     Repeated options form the cartesian product of cases; skin values not given
     are the shared defaults (docs/glossary.md), as in every other command.
     """
-    from blistercli.workflows import pvtable
+    from blistercli.config import pvtable as config
     from blistercli.config.schema import load_yaml
+    from blistercli.workflows.pvtable import write_table
     raw = load_yaml(config_path, "--config") if config_path else {}
     for key, value in (("nodes", nodes), ("v_max", v_max)):
         if value is not None:
             raw[key] = value
     skin = dict(R0_m=R0_m, H_m=H_m, G0_J_per_m2=G0_J_per_m2, modulus_factor=modulus_factor, E_Pa=E_Pa)
     if rho_rel or T_K or any(skin.values()):
-        raw["cases"] = list(raw.get("cases") or []) + pvtable.cases_from_options(rho_rel, T_K, **skin)
-    path, cached = pvtable.write_table(out, pvtable.resolve_inputs(raw), force=force)
+        raw["cases"] = list(raw.get("cases") or []) + config.cases_from_options(rho_rel, T_K, **skin)
+    path, cached = write_table(out, config.resolve(raw), force=force)
     click.echo(f"{path}{' (cached)' if cached else ''}")

@@ -1,17 +1,18 @@
-"""The ensemble config: what ``blister ensemble CONFIG.yaml`` reads.
+"""The ensemble config: what ``blister ensemble CONFIG.yaml`` reads, resolved once.
 
-Shared sections (``skin``, ``gel``, ``lattice``) come from :mod:`blistercli.parameters`;
-the rest is the ensemble's own: the cases, the seeds and the integrator. The
-resolved config (every default filled in) is what ``config.yaml`` of a run records
-and what its hash stamps on every output.
+Shared sections (``skin``, ``gel``, ``site``, ``lattice``, ``specimen``) come from
+:mod:`blistercli.config.sections`; the rest is the ensemble's own: the cases, the
+seeds, the integrator and the read points. :func:`resolve` fills in every default
+and returns a :class:`~blistercli.config.spec.RunSpec`; its ``resolved`` dict is what
+``config.yaml`` of a run records and its hash what every output is stamped with.
 """
-from blistercli.config import sections as parameters
-from blistercli.constants import T_RANGE_K
-from blistercli.errors import InputError
+from blistercli.config import sections
 from blistercli.config.schema import Field, load_yaml, validate
+from blistercli.config.spec import run_spec
+from blistercli.errors import InputError
+from blistercli.lattice.integrate import METHODS
 from blistercli.lattice.network import ITERATIVE_MIN_SITES, LINEAR_SOLVERS, linear_solver_for
 
-METHODS = ("tr-bdf2", "backward-euler", "bdf")
 STALL_FRACTION, LATE_STALL_FRACTION = 1e-2, 1e-4
 BDF_MAX_RTOL = 1e-4
 # The default: BDF at rtol 1e-4. On the shipped sweeps it costs what TR-BDF2 at 1e-3
@@ -40,37 +41,42 @@ READ = {
                             help="alpha: read, and stop, once this multiple of the water each site's "
                                  "gel holds, V_g (1 - 1/J_s), has been injected per site"),
 }
-ALPHA_REFERENCE = {
-    "rho_rel": Field(float, default=1.0, low=0.01, high=100.0, unit="1"),
-    "T_K": Field(float, default=320.0, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K"),
-}
 SCHEMA = {
     "name": Field(str, default="default", help="outputs go to runs/<name>/ unless --out is given"),
     "seed": Field(int, default=12345, low=0, high=2**63 - 1,
                   help="replicate k of case c draws from SeedSequence(seed, spawn_key=(c, k))"),
     "replicates": Field(int, default=20, low=1, high=100000, help="seeds per case"),
     "n_jobs": Field(int, default=1, low=-1, high=1024, help="joblib workers (-1: all cores)"),
-    "lattice": parameters.section_fields("lattice"),
-    "cases": Field(list, default=[], items=parameters.CASE, help="rho-T cases: Darcy influx from the gel (eq. 9)"),
+    "lattice": sections.section_fields("lattice"),
+    "cases": Field(list, default=[], items=sections.CASE, help="rho-T cases: Darcy influx from the gel (eq. 9)"),
     "alpha": Field(list, default=[], items=Field(float, low=1e-4, high=1e4),
                    help="prescribed-influx cases (eq. 8)"),
-    "alpha_reference": Field(dict, items=ALPHA_REFERENCE,
+    "alpha_reference": Field(dict, items=sections.case_fields(rho_rel=1.0, T_K=320.0),
                              help="the skin state that sets P_c and g0 for the alpha cases"),
-    "skin": parameters.section_fields("skin"),
-    "gel": parameters.section_fields("gel"),
-    "specimen": parameters.section_fields("specimen"),
+    "skin": sections.section_fields("skin"),
+    "gel": sections.section_fields("gel"),
+    "site": sections.section_fields("site"),
+    "specimen": sections.section_fields("specimen"),
     "integrator": Field(dict, items=INTEGRATOR),
     "read": Field(dict, items=READ),
 }
 # keys of earlier layouts, with where they are now
-MOVED = {"gel.gel_volume_per_site_m3": "gel.volume_per_site_m3",
+MOVED = {**sections.MOVED,
          "integrator.stall_fraction": "read.stall_fraction",
          "integrator.stop_injected_per_site_Vc": "read.water_fraction (a multiple of the water each site's gel holds)"}
 
 
-def resolve_config(raw):
-    """Validated config with every default filled in (what ``config.yaml`` records)."""
-    cfg = parameters.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
+def resolve(raw):
+    """The :class:`RunSpec` of a raw config: validated, every default and derived value
+    filled in (its ``resolved`` dict is what ``config.yaml`` records)."""
+    from blistercli.store.stamps import config_hash
+    cfg = resolve_dict(raw)
+    return run_spec(cfg, config_hash(cfg))
+
+
+def resolve_dict(raw):
+    """The resolved config dict of a raw config (what :func:`resolve` wraps)."""
+    cfg = sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
     rd = cfg["read"]
     if rd["late_stall_fraction"] > rd["stall_fraction"]:
         raise InputError("read.late_stall_fraction", f"{rd['late_stall_fraction']:g} is above "
@@ -100,5 +106,6 @@ def check_n_jobs(n_jobs, field):
     return n_jobs
 
 
-def load_config(path):
-    return resolve_config(load_yaml(path, "config"))
+def load(path, field="config"):
+    """The :class:`RunSpec` of an ensemble config file."""
+    return resolve(load_yaml(path, field))

@@ -30,9 +30,10 @@ gel:
   chi_model: paper       # paper (chi0 + chi1 T, Sec. 2.1) or cai-suo (chi(T, phi), Cai & Suo 2011)
   elastic_prefactor: paper   # paper: 3 rho R T (eq. 1 as printed); flory: rho R T
   T_ref_K: 293.0         # swollen reference state (J_s)
-  volume_per_site_m3: null   # swollen gel V_g feeding one site [m^3]; null: the specimen's
-                             # volume per unit surface x spacing^2
   reference_swelling: rho0   # J_s: rho0's for every rho (rho0), or each rho's own (per-rho)
+site:                    # what one defect draws on
+  gel_volume_m3: null    # swollen gel V_g feeding one site [m^3]; null: the specimen's
+                         # volume per unit surface x spacing^2
   l_over_lc: 0.15        # l / l_c of eq. 9 (calibrated; eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))
 integrator:
   method: auto           # auto: bdf at rtol <= 1e-4, tr-bdf2 above; or tr-bdf2 (2nd order, L-stable),

@@ -92,23 +92,47 @@ class SiteModel:
 class Feed:
     """How the gel feeds the sites.
 
-    ``alpha`` set: q_I = alpha. Otherwise Darcy (eq. 9): q_I = k (p_G(V*) - p_I),
-    k = l/l_c, V* = sum(v) * vc_over_vs, with the gel's pressure (eq. 1) from
+    ``alpha`` set: q_I = alpha. Otherwise Darcy (eq. 9): q_I = (l/l_c) (p_G(V*) - p_I),
+    V* = sum(v) * vc_over_vs, with the gel's pressure (eq. 1) from
     ``gel`` = (J_s, c rho R T, R T / v_w, chi0, chi1, P_c) in SI units: chi =
     chi0 + chi1 phi at the case's T, p_G in units of P_c (kernel.gel_pressure).
     """
 
     alpha: float = None
-    k: float = 1.0
+    l_over_lc: float = 1.0
     vc_over_vs: float = 0.0
     gel: tuple = None
 
     @property
+    def darcy(self):
+        return self.alpha is None
+
+    @property
     def kernel_args(self):
-        """(alpha, k, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c); alpha < 0: Darcy."""
+        """(alpha, l/l_c, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c); alpha < 0: Darcy."""
         if self.alpha is not None:
             return (float(self.alpha), 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0)
-        return (-1.0, float(self.k), float(self.vc_over_vs)) + tuple(float(x) for x in self.gel)
+        return (-1.0, float(self.l_over_lc), float(self.vc_over_vs)) + tuple(float(x) for x in self.gel)
+
+
+@dataclass(frozen=True)
+class Integrator:
+    """How a lattice is integrated (the ``integrator`` config section, resolved).
+
+    Parameters
+    ----------
+    method : str         one of METHODS
+    rtol : float         local error tolerance [-]
+    linear_solver : str  "direct" (factorised) or "iterative" (MINRES); network.LINEAR_SOLVERS
+    """
+
+    method: str
+    rtol: float
+    linear_solver: str
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise ValueError(f"unknown integration method {self.method!r}; one of {', '.join(METHODS)}")
 
 
 @dataclass
@@ -138,16 +162,15 @@ BDF_NEWTON_TOL = 0.03
 BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 
 
-def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
-              stall_fraction=1e-3, max_steps=200000, newton_tol=None,
-              fixed_dt=None, v0=None, record_every=1, method="tr-bdf2", analysis=None,
+def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None, atol=None, dt0=None,
+              max_steps=200000, newton_tol=None, fixed_dt=None, v0=None, record_every=1, analysis=None,
               read_fraction=None, linear_solver="direct"):
     """Integrate the lattice from ``v0`` (default empty) with an implicit method.
 
-    ``analysis``: :func:`symbolic_analysis` of K, if already at hand
-    (:func:`.network.lattice_operator` keeps one per lattice). The defaults here
-    (tr-bdf2, rtol 1e-3) are the tests' and benchmarks' reference settings; ``blister
-    ensemble`` defaults to bdf at rtol 1e-4 (ensemble.config.DEFAULT_RTOL, docs/model.md).
+    ``method`` and ``rtol`` have no defaults here: the ``integrator`` config section
+    holds the only ones (an :class:`Integrator` carries them). ``stall_fraction`` is
+    required with a Darcy feed. ``analysis``: :func:`symbolic_analysis` of K, if
+    already at hand (:func:`.network.lattice_operator` keeps one per lattice).
 
     ``method``:
       * ``"backward-euler"`` (the paper's scheme, first order): local error
@@ -188,6 +211,9 @@ def integrate(model, K, feed, t_end=np.inf, rtol=1e-3, atol=None, dt0=None,
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}")
+    if feed.darcy and stall_fraction is None:
+        raise ValueError("a Darcy feed stops when the gel stalls: give stall_fraction")
+    stall_fraction = 0.0 if stall_fraction is None else stall_fraction
     if method == "bdf" and fixed_dt:
         raise ValueError("bdf chooses its own steps and orders: use tr-bdf2 or backward-euler "
                          "for fixed_dt")
@@ -246,6 +272,6 @@ def warm_up(methods=METHODS):
     model = SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array([0.9, 1.0, 1.1, 1.2]))
     K = neighbour_matrix(2)
     gel_terms = (10.0, 1e6, 1.4e8, 0.5, 0.0, 1e6)
-    for feed in (Feed(alpha=1.0), Feed(k=0.5, vc_over_vs=0.01, gel=gel_terms)):
+    for feed in (Feed(alpha=1.0), Feed(l_over_lc=0.5, vc_over_vs=0.01, gel=gel_terms)):
         for method in methods:
-            integrate(model, K, feed, t_end=1.0, method=method)
+            integrate(model, K, feed, t_end=1.0, method=method, rtol=1e-4, stall_fraction=1e-4)

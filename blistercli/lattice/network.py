@@ -314,18 +314,31 @@ _SYM = ("Krow", "Kcol", "lower", "Kpos", "kmax", "Lp", "Li", "perm")
 _SN = ("start", "Rp", "Ri", "Wpos", "Woff")
 
 
+def _check_analysis(n_sites):
+    def check(arrays):
+        from blistercli.store.cache import require
+        require(arrays, [f"net_{k}" for k in _NET] + [f"sym_{k}" for k in _SYM] + [f"sn_{k}" for k in _SN])
+        for name in ("net_indptr", "sym_Lp"):
+            if arrays[name].shape != (n_sites + 1,):
+                raise ValueError(f"{name} is not of a lattice of {n_sites} sites")
+        if not np.array_equal(np.sort(arrays["sym_perm"]), np.arange(n_sites)):
+            raise ValueError(f"sym_perm is not a permutation of {n_sites} sites")
+    return check
+
+
 def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
     """symbolic_analysis(neighbour_matrix(n_side, diagonal_weight)): from memory, from
-    the user's cache folder (a .npz stamped with the package version), or computed
-    (and kept there when under CACHE_MAX_BYTES)."""
+    the user's cache folder (a .npz stamped with the lattice it analyses and checked
+    against it when read), or computed (and kept there when under CACHE_MAX_BYTES)."""
     from pathlib import Path
 
     from blistercli.store import cache
     key = (int(n_side), float(diagonal_weight))
     if key in _ANALYSES:
         return _ANALYSES[key]
+    inputs = {"n_side": key[0], "diagonal_weight": key[1]}
     path = Path(cache_dir or cache.cache_dir()) / f"lattice-{n_side}-{diagonal_weight:.17g}.npz"
-    z = cache.read_arrays(path, {})
+    z = cache.read_arrays(path, "lattice-analysis", inputs, _check_analysis(key[0] ** 2))
     if z is not None:
         sym = tuple(float(z["sym_kmax"]) if k == "kmax" else z[f"sym_{k}"] for k in _SYM)
         analysis = tuple(z[f"net_{k}"] for k in _NET), sym + (tuple(z[f"sn_{k}"] for k in _SN),)
@@ -337,7 +350,7 @@ def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
         arrays.update({f"sn_{k}": a for k, a in zip(_SN, sym[-1])})
         if sum(np.asarray(a).nbytes for a in arrays.values()) <= CACHE_MAX_BYTES:
             try:
-                cache.write_arrays(path, {}, arrays)
+                cache.write_arrays(path, "lattice-analysis", inputs, arrays)
             except OSError:
                 pass                       # a read-only cache only costs the analysis again
     for a in analysis[0] + tuple(x for x in analysis[1][:-1] if isinstance(x, np.ndarray)) + analysis[1][-1]:

@@ -2,10 +2,11 @@
 
 The signed log-margin of a criterion (gamma_L of the lattice's largest defect, or
 the single blister's gamma) is > 0 where the model agrees with a statement
-"blisters appear / do not appear at (rho, T)". :func:`best_compromise` maximises
+"blisters appear / do not appear at (rho, T)", a (rho_rel, T_K, blisters) tuple
+(config.observations.statements reads them from a file). :func:`best_compromise` maximises
 the worst margin over named parameters (dotted config keys): fast and smooth, it
 says whether *any* parameter value meets a set of statements and by how much the
-best one misses. ``blister calibrate`` (ensemble/calibrate.py) fits on the lattice
+best one misses. ``blister calibrate`` (workflows/calibrate.py) fits on the lattice
 ensembles themselves.
 """
 import numpy as np
@@ -14,21 +15,6 @@ from blistercli.constants import RHO0
 from blistercli.physics import lattice_criterion, single_blister
 
 CRITERIA = ("lattice", "gamma")
-
-# Physically sensible search box (log-uniform). R0 >= 5 H keeps the skin thin
-# against the defect: a membrane.
-BOUNDS = {"gel.volume_per_site_m3": (1e-13, 1e-5), "skin.modulus_factor": (0.1, 2e3),
-          "skin.R0_m": (1e-4, 5e-3)}
-
-
-def statements(path=None):
-    """The yes/no observations of an observations file as (rho_rel, T_K, blisters) tuples;
-    default: the shipped experiment file (configs/observations/paper-experiment.yaml)."""
-    from blistercli.config.resources import shipped
-    from blistercli.config.schema import load_yaml
-    raw = load_yaml(path or shipped("observations/paper-experiment.yaml"))
-    return tuple((float(o["rho_rel"]), float(o["T_K"]), bool(o["blisters"]))
-                 for o in raw["observations"] if "blisters" in o)
 
 
 def margins(model, curve, lattice, observations, criterion="lattice"):
@@ -53,8 +39,9 @@ def margins(model, curve, lattice, observations, criterion="lattice"):
     return np.where(want, lb, -lb)
 
 
-def best_compromise(model, curve, lattice, observations, fit=("skin.modulus_factor",), criterion="lattice"):
-    """Fit the named parameters (log-scale) to maximise the worst margin.
+def best_compromise(model, curve, lattice, observations, bounds, criterion="lattice"):
+    """Fit the parameters of ``bounds`` ({dotted key: (low, high)}, log-scale) to maximise
+    the worst margin.
 
     A coarse grid search then Nelder-Mead on -min(margins). Returns the new
     model and the margins; all margins > 0 means every observation is met.
@@ -64,8 +51,9 @@ def best_compromise(model, curve, lattice, observations, fit=("skin.modulus_fact
     def make(x):
         return model.with_values({k: float(np.exp(v)) for k, v in zip(fit, x)})
 
-    lo = np.log([BOUNDS[k][0] for k in fit])
-    hi = np.log([BOUNDS[k][1] for k in fit])
+    fit = tuple(bounds)
+    lo = np.log([bounds[k][0] for k in fit])
+    hi = np.log([bounds[k][1] for k in fit])
 
     def cost(x):
         if np.any(x < lo) or np.any(x > hi):

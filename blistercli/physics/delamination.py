@@ -14,7 +14,6 @@ decreases, and a deflating blister follows the curve of its larger neck.
 """
 import numpy as np
 
-from blistercli.errors import InputError
 
 
 def onset_volume(curve, g0):
@@ -28,8 +27,7 @@ def onset_volume(curve, g0):
     scalar = np.ndim(g0) == 0
     g0 = np.atleast_1d(np.asarray(g0, float))
     if np.any(g0 < 0) or np.any(np.isnan(g0)):
-        raise InputError("skin.G0_J_per_m2", f"must be >= 0, got {g0.min()}",
-                         "give a non-negative adhesion energy")
+        raise ValueError(f"dimensionless adhesion energy g0 must be >= 0, got {g0.min()}")
     out = np.full(g0.shape, np.inf)
     below = g0 <= curve.g[0]
     # g ~ v^4 at small v; no adhesion at all (g0 = 0) peels at once: a tiny positive

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from blistercli.constants import GAS_CONSTANT, RHO0, T_PREPARATION, WATER_MOLAR_VOLUME
-from blistercli.errors import ConvergenceError, InputError
+from blistercli.errors import ConvergenceError
 
 
 @dataclass(frozen=True)
@@ -49,15 +49,9 @@ CHI_MODELS = {
     # Cai & Suo (2011): chi also depends on the polymer fraction
     "cai-suo": ChiModel("cai-suo", -12.947, 0.04496, 17.92, -0.0569),
 }
-ELASTIC_PREFACTORS = {"flory": 1.0, "paper": 3.0}
-
-
-def chi_model(name):
-    try:
-        return CHI_MODELS[name]
-    except KeyError:
-        raise InputError("gel.chi_model", f"unknown model {name!r}",
-                         f"use one of {', '.join(CHI_MODELS)}") from None
+ELASTIC_PREFACTORS = {"paper": 3.0, "flory": 1.0}
+# the swollen reference J_s: one as-prepared gel (rho0's) for every rho, or each rho's own
+REFERENCE_SWELLINGS = ("rho0", "per-rho")
 
 
 def elastic_pressure(J, T, rho, prefactor=1.0):

@@ -1,4 +1,4 @@
-"""The dimensionless master P-V curve of the fixed-neck skin, and its cache.
+"""The dimensionless master P-V curve of the fixed-neck skin.
 
 Nothing in eqs. 2-4 carries a length, so p = P R/(mu H) is one function of
 v = V/R^3: one curve serves every defect radius R, shear modulus mu and
@@ -10,13 +10,11 @@ and evaluates it anywhere, also past the table:
 * above ``v[-1]``: the large-inflation law p ~ v^k with the local slope k at
   v[-1] (k -> -1/3, a bubble whose pressure falls like a sphere's, 1/radius).
 
-:func:`load_or_build` keeps the curve in memory and in the user's cache folder
-(:mod:`blistercli.io.cache`), keyed by its inputs and the package version, so
-every command and every folder share one solve.
+:func:`blistercli.store.curves.master_curve` keeps the curve in memory and in the
+user's cache folder, so every command and every folder share one solve.
 """
 import logging
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -226,66 +224,5 @@ def build_from_inputs(inputs):
     return build_master_curve(volumes, nodes=inputs["nodes"])
 
 
-def write_group(group, curve):
-    """The curve into an HDF5 group (datasets with units and descriptions)."""
-    from blistercli.store.hdf5 import add_dataset
-    add_dataset(group, "v", curve.v, "1", "V/R^3, volume over neck radius cubed (strictly increasing)")
-    add_dataset(group, "p", curve.p, "1", "P R/(mu H), pressure at fixed neck")
-    add_dataset(group, "dp_dv", curve.dp_dv, "1", "dp/dv along the curve (exact, from the branch tangent)")
-    add_dataset(group, "g", curve.g, "1", "G/(mu H), energy release rate at the neck (eq. 4)")
-    add_dataset(group, "pole_stretch", curve.pole_stretch, "1", "stretch at the pole")
-    add_dataset(group, "neck_stretch", curve.neck_stretch, "1", "meridional stretch at the neck")
-    add_dataset(group, "neck_angle", curve.neck_angle, "rad", "meridian angle at the neck (peel angle)")
-    group.attrs["p_max"] = curve.p_max
-    group.attrs["v_at_max"] = curve.v_at_max
-    group.attrs["nodes"] = curve.nodes
-    group.attrs["extension"] = EXTENSION
-
-
-def read_group(group):
-    return MasterCurve(
-        v=group["v"][()], p=group["p"][()], dp_dv=group["dp_dv"][()], g=group["g"][()],
-        pole_stretch=group["pole_stretch"][()], neck_stretch=group["neck_stretch"][()],
-        neck_angle=group["neck_angle"][()], p_max=float(group.attrs["p_max"]),
-        v_at_max=float(group.attrs["v_at_max"]), nodes=int(group.attrs["nodes"]))
-
-
-_MEMORY = {}
-
-
-def load_or_build(inputs=None, cache_dir=None):
-    """The master curve for ``inputs``: from memory, the on-disk cache, or a solve.
-
-    The cache is a .npz (numpy alone reads it, quicker to start than HDF5), stamped
-    with the package version and the inputs' hash. A cache folder that cannot be
-    written is not an error: the curve is solved (a fraction of a second) and a warning
-    says why it was not kept.
-    """
-    import hashlib
-
-    from blistercli.store import cache
-    from blistercli.store.hdf5 import canonical_json
-    inputs = inputs or master_inputs()
-    text = canonical_json(inputs)
-    key = hashlib.sha256(text.encode()).hexdigest()[:16]
-    if key in _MEMORY:
-        return _MEMORY[key]
-    path = Path(cache_dir or cache.cache_dir()) / f"master-{key}.npz"
-    z = cache.read_arrays(path, {"inputs": text})
-    if z is not None:
-        curve = MasterCurve(**{k: z[k] for k in _ARRAYS}, p_max=float(z["p_max"]),
-                            v_at_max=float(z["v_at_max"]), nodes=int(z["nodes"]))
-    else:
-        curve = build_from_inputs(inputs)
-        try:
-            cache.write_arrays(path, {"inputs": text}, dict(
-                p_max=curve.p_max, v_at_max=curve.v_at_max, nodes=curve.nodes,
-                **{k: getattr(curve, k) for k in _ARRAYS}))
-        except OSError as exc:
-            log.warning("could not write the master-curve cache %s: %s (set %s to a writable "
-                        "folder to keep it)", path, exc.strerror or exc, cache.ENV)
-    _MEMORY[key] = curve
-    return curve
-
-
-_ARRAYS = ("v", "p", "dp_dv", "g", "pole_stretch", "neck_stretch", "neck_angle")
+# the arrays that make a curve (what a stored curve must hold)
+ARRAYS = ("v", "p", "dp_dv", "g", "pole_stretch", "neck_stretch", "neck_angle")

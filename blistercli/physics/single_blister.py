@@ -34,14 +34,16 @@ class BlisterModel:
     gel_volume_m3: float
 
     def with_values(self, values):
-        """A copy with dotted parameters replaced: {"skin.modulus_factor": 300.0, ...}."""
-        gel, skin, top = {}, {}, {}
+        """A copy with dotted parameters replaced: {"skin.modulus_factor": 300.0,
+        "gel.chi": ChiModel(...), "site.gel_volume_m3": 1e-9}."""
+        parts = {"gel": {}, "skin": {}, "site": {}}
         for key, value in values.items():
             section, _, name = key.partition(".")
-            {"gel": gel, "skin": skin}.get(section, top)[name or section] = value
-        if "volume_per_site_m3" in gel:
-            top["gel_volume_m3"] = gel.pop("volume_per_site_m3")
-        return replace(self, gel=replace(self.gel, **gel), skin=replace(self.skin, **skin), **top)
+            if section not in parts or (section == "site" and name != "gel_volume_m3"):
+                raise ValueError(f"a BlisterModel has no parameter {key!r}")
+            parts[section][name] = value
+        return replace(self, gel=replace(self.gel, **parts["gel"]), skin=replace(self.skin, **parts["skin"]),
+                       **parts["site"])
 
 
 def swelling_reference(model, rho):
@@ -179,35 +181,6 @@ def fit_eq5(rho, T, b):
     coef, *_ = np.linalg.lstsq(A, b[ok], rcond=None)
     resid = b[ok] - A @ coef
     return coef, float(np.sqrt(np.mean(resid**2))), float(np.max(np.abs(resid)))
-
-
-def boundary(model, curve, T_values, rho_range=(0.05 * RHO0, 20 * RHO0), criterion="gamma",
-             lattice=None):
-    """rho_c(T) [mol/m^3] where the criterion = 1; nan where it does not cross.
-
-    ``criterion``: "gamma" (one blister), "beta" (the paper's) or "lattice"
-    (gamma_L of the median largest defect of ``lattice``, a
-    :class:`blistercli.lattice.Lattice`; lattice_criterion.py).
-    """
-    from blistercli.physics.roots import brentq
-
-    from blistercli.physics import lattice_criterion
-    if criterion == "lattice":
-        radii = lattice_criterion.representative_radii(lattice_criterion.QUANTILE_INFLATES,
-                                                       lattice.n_sites, lattice.defect_spread)
-    out = []
-    for T in np.atleast_1d(T_values):
-        if criterion == "beta":
-            f = lambda lr: float(np.ravel(beta(model, curve, np.exp(lr), T)[0])[0]) - 1.0
-        elif criterion == "lattice":
-            f = lambda lr: float(lattice_criterion.lattice_inflation_ratio(
-                model, curve, np.exp(lr), T, radii)) - 1.0
-        else:
-            f = lambda lr: float(np.ravel(inflation_ratio(model, curve, np.exp(lr), T))[0]) - 1.0
-        a, b = np.log(rho_range[0]), np.log(rho_range[1])
-        fa, fb = f(a), f(b)
-        out.append(np.exp(brentq(f, a, b, xtol=1e-12)) if np.sign(fa) != np.sign(fb) else np.nan)
-    return np.array(out)
 
 
 def _sampled_pressures(model, curve, rho_rel, T_K, rho, T, J_s, v_d, samples):

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from blistercli.constants import GAS_CONSTANT
-from blistercli.errors import InputError
 from blistercli.physics import delamination
 
 
@@ -53,10 +52,9 @@ class Skin:
     def __post_init__(self):
         for name, value in (("R0", self.R0), ("H", self.H), ("E", self.E)):
             if not (np.isfinite(value) and value > 0):
-                raise InputError(name, f"must be a positive finite number, got {value}",
-                                 "give a value > 0 in SI units")
+                raise ValueError(f"skin {name} must be a positive finite number [SI], got {value}")
         if not (self.G0 >= 0):
-            raise InputError("G0", f"must be >= 0, got {self.G0}", "give a non-negative adhesion energy")
+            raise ValueError(f"adhesion energy G0 must be >= 0 [J/m^2], got {self.G0}")
 
     @property
     def mu(self):

@@ -43,3 +43,24 @@ def atomic_path(path):
 def write_text_atomic(path, text):
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+
+
+@contextlib.contextmanager
+def folder_lock(folder, what="blister run"):
+    """An exclusive lock on ``folder`` for this process (released when it exits); a
+    second run into the same folder is refused at once."""
+    import fcntl
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    fh = open(folder / ".lock", "a")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.close()
+        raise InputError("--out", f"another {what} is writing to {folder}",
+                         "wait for it to finish, or choose another name/--out") from None
+    try:
+        yield folder
+    finally:
+        fcntl.flock(fh, fcntl.LOCK_UN)
+        fh.close()

@@ -1,48 +1,22 @@
 """Self-describing HDF5 outputs (as emcee's ``backends/hdf.py``): every file carries
-the package and format version, its kind, the inputs it was made from and their
-hash; every dataset its units and a description."""
+the stamp of :mod:`.stamps` (package, version, format, kind, input hash) and the
+inputs it was made from; every dataset its units and a description."""
 import contextlib
-import hashlib
-import json
 
 import numpy as np
 
-from blistercli import __version__
 from blistercli.store.atomic import atomic_path
-
-FORMAT_VERSION = 3
-
-
-def canonical_json(obj):
-    """Stable JSON text of a config (sorted keys, floats as repr)."""
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=_jsonable)
-
-
-def _jsonable(x):
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
-
-
-def config_hash(obj):
-    """SHA-256 of the canonical JSON of ``obj`` (hex, 16 characters)."""
-    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:16]
+from blistercli.store.stamps import canonical_json, mismatch, stamp
 
 
 @contextlib.contextmanager
 def atomic_h5(path, inputs, kind):
-    """Open a new HDF5 file for writing, stamped with version, inputs and hash."""
+    """Open a new HDF5 file for writing, stamped as a ``kind`` made from ``inputs``."""
     import h5py                 # here: reading a config or a cache must not pay for h5py
     with atomic_path(path) as tmp:
         with h5py.File(tmp, "w") as f:
-            f.attrs["package"] = "blistercli"
-            f.attrs["package_version"] = __version__
-            f.attrs["format_version"] = FORMAT_VERSION
-            f.attrs["kind"] = kind
+            f.attrs.update(stamp(kind, inputs))
             f.attrs["inputs"] = canonical_json(inputs)
-            f.attrs["input_hash"] = config_hash(inputs)
             yield f
 
 
@@ -63,16 +37,26 @@ def describe_stamp(path, inputs, kind):
     import h5py
     try:
         with h5py.File(path, "r") as f:
-            if f.attrs.get("kind") != kind:
-                return f"is not a {kind} file"
-            if f.attrs.get("package_version") != __version__:
-                return f"was made by version {f.attrs.get('package_version')} (this is {__version__})"
-            if f.attrs.get("format_version") != FORMAT_VERSION:
-                return f"has format {f.attrs.get('format_version')} (this version writes {FORMAT_VERSION})"
-            if f.attrs.get("input_hash") != config_hash(inputs):
-                return f"was made from other inputs (hash {f.attrs.get('input_hash')})"
-            return None
+            return mismatch(f.attrs, kind, inputs)
     except FileNotFoundError:
         return "does not exist"
     except (OSError, KeyError):
         return "is not a readable HDF5 file"
+
+
+def kind_of(path):
+    """The kind a blistercli HDF5 output records ("ensemble", "pv-table", ...); an
+    InputError naming the file when it is not readable HDF5 or not the tool's."""
+    import h5py
+
+    from blistercli.errors import InputError
+    try:
+        with h5py.File(path, "r") as f:
+            kind, package = f.attrs.get("kind"), f.attrs.get("package")
+    except OSError:
+        raise InputError("RUN", f"{path} is not a readable HDF5 file",
+                         "give an ensemble folder or an .h5 output of blister") from None
+    if package != "blistercli" or not kind:
+        raise InputError("RUN", f"{path} was not written by blistercli",
+                         "give an ensemble folder or an .h5 output of blister")
+    return str(kind)

@@ -1,16 +1,7 @@
 """``blister calibrate``: fit config parameters to observations, on the lattice ensembles.
 
-An observations file (format fixed, so users can write their own)::
-
-    base: ../rho-T.yaml              # optional ensemble config: the starting point
-    fit:                             # dotted config keys to fit, with bounds
-      skin.modulus_factor: [10, 1000]
-      gel.l_over_lc: [0.1, 3]
-    observations:                    # any mix of the two kinds
-      - {rho_rel: 2.23, T_K: 330, blisters: false}
-      - {rho_rel: 1.0, T_K: 320, density_per_mm2: 0.12, std_per_mm2: 0.02}
-    trends:                          # optional: density orderings, fitted as penalties
-      - {density: rises_with_T, rho_rel: [0.54, 1.0, 1.58]}
+The observations file's format is config.observations'; the evaluations and the
+trace on disk are store.calibration's.
 
 Every evaluation of the objective runs the base config's replicates at every
 observed condition, with the *same* seeds for every parameter value (common random
@@ -31,9 +22,7 @@ log scale within the bounds: a grid, then Brent's method (one parameter) or
 Nelder-Mead (more). Evaluations are kept in ``DIR/evaluations/`` as they finish,
 so an interrupted fit resumes where it stopped.
 """
-import copy
-import hashlib
-import json
+
 import logging
 import math
 import time
@@ -42,15 +31,15 @@ from pathlib import Path
 import numpy as np
 
 from blistercli import __version__
-from blistercli.config import sections as parameters
-from blistercli.constants import RHO0, RHO_REL_RANGE, T_RANGE_K
-from blistercli.errors import InputError
-from blistercli.store import hdf5
-from blistercli.store.atomic import atomic_path, check_writable, write_text_atomic
-from blistercli.config.schema import Field, check_value, load_yaml, validate
-from blistercli.config import ensemble as ensemble_config
+from blistercli.config.ensemble import check_n_jobs
+from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
+                                            value_at)
+from blistercli.constants import RHO0
+from blistercli.store import calibration as calibration_store
+from blistercli.store.atomic import check_writable, folder_lock, write_text_atomic
+from blistercli.store.stamps import config_hash
 from blistercli.workflows.ensemble import replicate
-from blistercli.store import ensemble as store
+from blistercli.workflows.ensemble.cases import case_setups
 
 log = logging.getLogger("blistercli")
 
@@ -58,134 +47,6 @@ MARGIN = 0.05             # log gamma_L beyond which the criterion and the latti
 # A weak pull towards the base config's values (log scale): where the data leave a range
 # of values equally good, the fit moves a parameter only as far from its base as they need.
 PRIOR = 1e-3
-OBSERVATION = {
-    "rho_rel": Field(float, low=RHO_REL_RANGE[0], high=RHO_REL_RANGE[1], unit="1"),
-    "T_K": Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K"),
-    "blisters": Field(bool, optional=True, help="blisters seen (true) or fully hindered (false)"),
-    "density_per_mm2": Field(float, optional=True, low=0.0, high=1e6, unit="1/mm^2"),
-    "std_per_mm2": Field(float, optional=True, low=1e-12, high=1e6, unit="1/mm^2"),
-    "note": Field(str, optional=True, help="where the observation comes from"),
-}
-TRENDS = ("rises_with_T", "falls_with_rho")
-TREND = {
-    "density": Field(str, choices=TRENDS),
-    "rho_rel": Field(list, optional=True, items=Field(float, low=RHO_REL_RANGE[0], high=RHO_REL_RANGE[1])),
-    "T_K": Field(list, optional=True, items=Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1])),
-    "note": Field(str, optional=True),
-}
-FILE = {
-    "base": Field(str, optional=True, help="ensemble config to start from (relative to this file)"),
-    "fit": Field(dict, items={}, help="dotted config keys to fit, each with [low, high] (checked apart)"),
-    "observations": Field(list, items=OBSERVATION),
-    "trends": Field(list, default=[], items=TREND),
-}
-
-
-# ---------------------------------------------------------------------------- the file
-
-def _fit_fields():
-    """{dotted key: Field} of every number a fit may move (the ensemble config's floats)."""
-    out = {}
-    for section, f in ensemble_config.SCHEMA.items():
-        if f.kind is dict and section not in ("integrator", "read", "alpha_reference"):
-            for key, g in f.items.items():
-                if g.kind is float:
-                    out[f"{section}.{key}"] = g
-    return out
-
-
-def load_observations(path, base_override=None):
-    """(base, fit {key: (low, high)}, observations, trends) of a file; ``base`` is the base
-    config as written (validated), so that what it leaves to be derived (the spacing, V_g)
-    is derived again for every fitted value."""
-    import difflib
-    path = Path(path)
-    raw = load_yaml(path, "OBSERVATIONS.yaml")
-    if not isinstance(raw.get("fit"), dict) or not raw["fit"]:
-        raise InputError("fit", "must map dotted config keys to [low, high]",
-                         "write e.g. fit: {skin.modulus_factor: [10, 1000]}")
-    fit_raw = raw.pop("fit")
-    data = validate(dict(raw, fit={}), FILE)
-    fields, fit = _fit_fields(), {}
-    for key, bounds in fit_raw.items():
-        name = f"fit.{key}"
-        if key not in fields:
-            near = difflib.get_close_matches(str(key), list(fields), n=1, cutoff=0.6)
-            raise InputError(name, "is not a number in an ensemble config",
-                             f"did you mean {near[0]!r}?" if near else
-                             f"fit one of {', '.join(sorted(fields))}")
-        if not isinstance(bounds, list) or len(bounds) != 2:
-            raise InputError(name, f"must be [low, high], got {bounds!r}", "give two numbers")
-        lo, hi = (check_value(b, fields[key], f"{name}[{i}]") for i, b in enumerate(bounds))
-        if not (0.0 < lo < hi < math.inf):
-            raise InputError(name, f"bounds [{lo:g}, {hi:g}] are not 0 < low < high < inf",
-                             "give a positive low below high (the search is on a log scale)")
-        fit[key] = (lo, hi)
-    if not data["observations"]:
-        raise InputError("observations", "is empty", "add at least one observation")
-    for i, o in enumerate(data["observations"]):
-        kinds = (o["blisters"] is not None) + (o["density_per_mm2"] is not None)
-        if kinds != 1:
-            raise InputError(f"observations[{i}]", "needs exactly one of blisters or density_per_mm2",
-                             "write blisters: true/false, or density_per_mm2 with std_per_mm2")
-        if o["density_per_mm2"] is not None and o["std_per_mm2"] is None:
-            raise InputError(f"observations[{i}].std_per_mm2", "is required with density_per_mm2",
-                             "give the measured spread (it weighs the residual)")
-    if base_override is not None:
-        base_path = Path(base_override)
-        field = "--config"
-    elif data["base"]:
-        base_path = (path.parent / data["base"]).resolve()
-        field = "base"
-    else:
-        base_path, field = None, "base"
-    base = load_yaml(base_path, field) if base_path else {}
-    base = dict(base, cases=[], alpha=[])
-    try:
-        config_at(base, [], [], conditions_of(data["observations"], data["trends"]))
-    except InputError as exc:
-        where = base_path.name if base_path else "the defaults"
-        raise InputError(f"{field} ({where}): {exc.field}", exc.problem, exc.fix) from None
-    return base, fit, data["observations"], data["trends"]
-
-
-def trend_pairs(trend, conditions):
-    """The (lower, higher) condition pairs a trend orders by density: for rises_with_T,
-    each rho's consecutive temperatures; for falls_with_rho, each T's consecutive rho
-    (higher rho first). Lists not given are every observed value."""
-    rhos = sorted(trend["rho_rel"] or {r for r, _ in conditions})
-    Ts = sorted(trend["T_K"] or {T for _, T in conditions})
-    if trend["density"] == "rises_with_T":
-        return [((r, a), (r, b)) for r in rhos for a, b in zip(Ts, Ts[1:])]
-    return [((b, T), (a, T)) for T in Ts for a, b in zip(rhos, rhos[1:])]
-
-
-def conditions_of(observations, trends=()):
-    """The distinct (rho_rel, T_K) of the observations and the trends, in first-seen order."""
-    seen = []
-    keys = [(o["rho_rel"], o["T_K"]) for o in observations]
-    for t in trends:
-        for pair in trend_pairs(t, keys):
-            keys += list(pair)
-    for key in keys:
-        if key not in seen:
-            seen.append(key)
-    return seen
-
-
-def config_at(base, fit_keys, x, conditions):
-    """The resolved ensemble config of ``base`` (as written) with the fitted keys at ``x``
-    and the observed conditions as its cases. It is resolved after the values are set, so
-    a fitted spacing or specimen carries a derived V_g with it."""
-    raw = copy.deepcopy(base)
-    for key, value in zip(fit_keys, x):
-        section, name = key.split(".", 1)
-        if not isinstance(raw.get(section), dict):
-            raw[section] = {}
-        raw[section][name] = float(value)
-    raw["cases"] = [{"rho_rel": r, "T_K": T} for r, T in conditions]
-    raw["alpha"] = []
-    return ensemble_config.resolve_config(raw)
 
 
 # ---------------------------------------------------------------------------- one evaluation
@@ -196,23 +57,20 @@ def _condition_task(setup, lattice, integrator, read, curve, model, seed, c, rep
     from blistercli.physics.lattice_criterion import lattice_inflation_ratio
     dens, late, margin = [], [], []
     for r in range(replicates):
-        out = replicate.run_replicate(setup, lattice, integrator, curve, replicate.seed_for(seed, c, r),
-                                      read=read)
-        dens.append(out["inflated"].sum() / lattice.area_mm2)
-        late.append(out["inflated_late"].sum() / lattice.area_mm2)
+        out = replicate.run_replicate(setup, lattice, integrator, read, curve, replicate.seed_for(seed, c, r))
+        dens.append(out.inflated.sum() / lattice.area_mm2)
+        late.append(out.inflated_late.sum() / lattice.area_mm2)
         with np.errstate(divide="ignore", invalid="ignore"):
-            g = float(lattice_inflation_ratio(model, curve, setup.rho_rel * RHO0, setup.T_K, out["radii"]))
+            g = float(lattice_inflation_ratio(model, curve, setup.rho_rel * RHO0, setup.T_K, out.radii))
         margin.append(math.log(g) if g > 0 else -5.0)
     return c, np.array(dens), np.array(late), np.array(margin)
 
 
-def evaluate(cfg, curve, mapper):
-    """Per condition of ``cfg`` (its cases): (densities, late densities, log gamma_L margins),
-    one entry per replicate."""
-    from blistercli.workflows.ensemble.cases import setups_of
-    setups = setups_of(cfg, curve)
-    lattice, model = parameters.lattice(cfg["lattice"]), parameters.blister_model(cfg)
-    args = [(s, lattice, cfg["integrator"], cfg["read"], curve, model, cfg["seed"], c, cfg["replicates"])
+def evaluate(spec, curve, mapper):
+    """Per condition of ``spec`` (its cases): (densities, late densities, log gamma_L
+    margins), one entry per replicate."""
+    setups = case_setups(spec, curve)
+    args = [(s, spec.lattice, spec.integrator, spec.read, curve, spec.model, spec.seed, c, spec.replicates)
             for c, s in enumerate(setups)]
     out = {}
     for c, dens, late, margin in mapper(_condition_task, args):
@@ -255,42 +113,11 @@ def objective(values, observations, conditions, trends=(), full=1.0):
 
 # ---------------------------------------------------------------------------- the search
 
-class _Evaluations:
-    """Evaluations on disk (one small file each, written atomically): the resume."""
-
-    def __init__(self, folder, inputs_hash):
-        self.folder = Path(folder) / "evaluations"
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.hash = inputs_hash
-
-    def _path(self, x):
-        key = hashlib.sha256((self.hash + json.dumps([float(f"{v:.12g}") for v in x])).encode()).hexdigest()[:16]
-        return self.folder / f"{key}.npz"
-
-    def get(self, x):
-        path = self._path(x)
-        try:
-            with np.load(path) as z:
-                if str(z["inputs_hash"]) == self.hash and str(z["package_version"]) == __version__:
-                    n = int(z["conditions"])
-                    return [tuple(z[f"{k}_{c}"] for k in ("dens", "late", "margin")) for c in range(n)]
-        except Exception:                 # missing, damaged or another version's: evaluate again
-            pass
-        return None
-
-    def put(self, x, values):
-        arrays = {f"{k}_{c}": v for c, vals in enumerate(values) for k, v in zip(("dens", "late", "margin"), vals)}
-        with atomic_path(self._path(x)) as tmp:
-            with open(tmp, "wb") as fh:
-                np.savez(fh, inputs_hash=self.hash, package_version=__version__, conditions=len(values),
-                         x=np.asarray(x, float), **arrays)
-
-
 def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, curve=None, mapper=None,
               max_evaluations=None):
     """Fit, write DIR/calibrated.yaml, DIR/report.md and DIR/calibration.h5; returns a dict
     with the fitted values, the objective and the trace."""
-    from blistercli.physics import master
+    from blistercli.store import curves
     from blistercli.workflows.ensemble.runner import joblib_map, serial_map
     base, fit, observations, trends = load_observations(obs_path, base_override)
     out = Path(out)
@@ -298,10 +125,9 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     keys = list(fit)
     conditions = conditions_of(observations, trends)
     inputs = {"base": base, "fit": fit, "observations": observations, "trends": trends}
-    inputs_hash = hdf5.config_hash(inputs)
-    curve = curve or master.load_or_build()
-    n_jobs = (config_at(base, [], [], conditions)["n_jobs"] if n_jobs is None
-              else ensemble_config.check_n_jobs(n_jobs, "--n-jobs"))
+    inputs_hash = config_hash(inputs)
+    curve = curve or curves.master_curve()
+    n_jobs = run_at(base, [], [], conditions).n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     mapper = mapper or (serial_map if n_jobs == 1 else joblib_map(n_jobs))
     lo = np.log([fit[k][0] for k in keys])
     hi = np.log([fit[k][1] for k in keys])
@@ -309,8 +135,8 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     budget = max_evaluations or (30 if len(keys) == 1 else 25 * len(keys) + 5 ** min(len(keys), 3))
     trace = []
     bar = None
-    with store.lock(out):
-        cache = _Evaluations(out, inputs_hash)
+    with folder_lock(out, "blister calibrate"):
+        cache = calibration_store.Evaluations(out, inputs_hash)
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=budget, unit="evaluation", desc="calibrate", leave=False)
@@ -318,12 +144,12 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
 
         def f(u):
             x = np.exp(np.clip(u, lo, hi))
-            cfg = config_at(base, keys, x, conditions)
+            spec = run_at(base, keys, x, conditions)
             values = cache.get(x)
             if values is None:
-                values = evaluate(cfg, curve, mapper)
+                values = evaluate(spec, curve, mapper)
                 cache.put(x, values)
-            total, terms, worst = objective(values, observations, conditions, trends, _full(cfg))
+            total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
             total += PRIOR * float(np.sum((np.clip(u, lo, hi) - u0) ** 2))
             trace.append((x, total, terms, worst, values))
             if bar:
@@ -335,12 +161,12 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             if bar:
                 bar.close()
         x_best = np.exp(np.clip(best_u, lo, hi))
-        cfg = config_at(base, keys, x_best, conditions)
-        values = cache.get(x_best) or evaluate(cfg, curve, mapper)
-        total, terms, worst = objective(values, observations, conditions, trends, _full(cfg))
+        spec = run_at(base, keys, x_best, conditions)
+        values = cache.get(x_best) or evaluate(spec, curve, mapper)
+        total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
         total += PRIOR * float(np.sum((np.log(x_best) - u0) ** 2))
         elapsed = time.perf_counter() - started
-        cfg["name"] = "calibrated"
+        cfg = dict(spec.resolved, name="calibrated")
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
                   "worst_margin": worst, "values": values, "config": cfg, "trace": trace,
@@ -352,7 +178,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                           f"# fitted values; its cases are the observed conditions.\n"
                           + yaml.safe_dump(cfg, sort_keys=False))
         write_text_atomic(out / "report.md", report(result, Path(obs_path).name))
-        _write_trace(out / "calibration.h5", inputs, result)
+        calibration_store.write_trace(out / "calibration.h5", inputs, result)
     return result
 
 
@@ -360,22 +186,15 @@ def _start(base, keys, conditions, curve, lo, hi):
     """Where the prior pulls each fitted key: its value in the base config, but for
     l_over_lc its geometric value (eq. 9's l_c = V_c^(1/3): spacing / V_c^(1/3)), and the
     middle of its bounds where the base leaves a key null."""
-    cfg = config_at(base, [], [], conditions)
+    spec = run_at(base, [], [], conditions)
     out = []
     for j, key in enumerate(keys):
-        section, name = key.split(".", 1)
-        value = cfg[section][name]
-        if key == "gel.l_over_lc":
-            from blistercli.workflows.ensemble.cases import setups_of
-            V_c = setups_of(cfg, curve)[0].V_c_m3
-            value = cfg["lattice"]["spacing_m"] / V_c ** (1.0 / 3.0)
+        value = value_at(spec, key)
+        if key == "site.l_over_lc":
+            V_c = case_setups(spec, curve)[0].V_c_m3
+            value = spec.lattice.spacing_m / V_c ** (1.0 / 3.0)
         out.append(value if value is not None else math.exp(0.5 * (lo[j] + hi[j])))
     return np.clip(out, np.exp(lo), np.exp(hi))
-
-
-def _full(cfg):
-    """The density with every site inflated [1/mm^2]."""
-    return 1.0 / (cfg["lattice"]["spacing_m"] * 1e3) ** 2
 
 
 def _search(f, lo, hi, budget):
@@ -482,24 +301,3 @@ def report(result, source):
         lines.append("")
     lines += ["## Not met", ""] + ([f"- {u}" for u in unmet] if unmet else ["- none"]) + [""]
     return "\n".join(lines)
-
-
-def _write_trace(path, inputs, result):
-    keys = list(result["fit"])
-    with hdf5.atomic_h5(path, inputs, "calibration") as f:
-        trace = result["trace"]
-        hdf5.add_dataset(f, "x", np.array([t[0] for t in trace]).reshape(len(trace), len(keys)), "config units",
-                         "parameter values evaluated, columns in the order of attribute fit_keys")
-        hdf5.add_dataset(f, "objective", [t[1] for t in trace], "1", "objective at each evaluation")
-        hdf5.add_dataset(f, "terms", np.array([t[2] for t in trace]), "1",
-                         "each observation's term, then each trend's, at each evaluation, in the file's order")
-        hdf5.add_dataset(f, "worst_margin", [t[3] for t in trace], "1",
-                         "worst yes/no margin (log gamma_L, signed) at each evaluation")
-        dens = np.array([[v[0].mean() for v in t[4]] for t in trace])
-        hdf5.add_dataset(f, "density_mean_per_mm2", dens, "1/mm^2",
-                         "model density at each condition (attribute conditions) at each evaluation")
-        f.attrs["fit_keys"] = json.dumps(keys)
-        f.attrs["conditions"] = json.dumps(result["conditions"])
-        f.attrs["fitted"] = json.dumps(result["fit"])
-        f.attrs["best_objective"] = result["objective"]
-        f.attrs["seconds"] = result["seconds"]

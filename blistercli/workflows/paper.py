@@ -8,64 +8,57 @@ evaluations); a figure is redrawn only when its inputs changed
 The experiments' statements (Sec. 2.1) and the paper's model results (Figs. 5-9)
 are kept apart in the table.
 """
-import json
 import logging
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from blistercli.config import sections as parameters
-from blistercli.workflows import phasediagram
-from blistercli.viz import figures as plots
-from blistercli.constants import RHO0
-from blistercli.store import results
-from blistercli.workflows.calibrate import calibrate
-from blistercli.config.ensemble import resolve_config
-from blistercli.workflows.ensemble.runner import run_ensemble
-from blistercli.store import hdf5
-from blistercli.store.atomic import write_text_atomic
+from blistercli.config import ensemble as ensemble_config
+from blistercli.config import observations
+from blistercli.config import phase as phase_config
 from blistercli.config.resources import shipped
 from blistercli.config.schema import load_yaml
-from blistercli.physics import calibration, delamination, gel, master, scaling, single_blister
+from blistercli.constants import RHO0
+from blistercli.physics import calibration, criteria, delamination, gel, scaling, single_blister
+from blistercli.store import curves
+from blistercli.store import ensemble as ensemble_store
+from blistercli.store.atomic import write_text_atomic
+from blistercli.store.stamps import config_hash
+from blistercli.workflows import phasediagram
+from blistercli.workflows.calibrate import calibrate
+from blistercli.workflows.ensemble.runner import run_ensemble
+from blistercli.workflows.ensemble.summary import alpha_fit
 
 log = logging.getLogger("blistercli")
 
 CHI = ("paper", "cai-suo")
 RHOS, TEMPS = (0.54, 1.0, 1.58, 2.23), (310.0, 320.0, 330.0)
+# Cases A-F of Fig. 9b: rho rising at 330 K (A-C), then T falling at 1.58 rho0 (C-E), F: 2.23 at 320 K
+SURFACE_CASES = ((0.54, 330), (1.0, 330), (1.58, 330), (1.58, 320), (1.58, 310), (2.23, 320))
+
+
+@dataclass
+class PaperRuns:
+    """What ``blister paper`` computed: the figure configs, the phase diagram, the
+    ensemble runs ({name: (RunSpec, folder)}), the calibrations, eq. 11, Fig. 7's paths,
+    and the comparison table's path. viz.paper draws the figures from it."""
+
+    out: Path
+    curve: object
+    figure_configs: dict
+    phase_spec: object
+    phase_path: Path
+    runs: dict
+    fits: dict
+    eq11: dict
+    two_blisters: tuple
+    surface_labels: list
+    comparison_path: Path
 
 
 def _load(name):
     return load_yaml(shipped(f"paper/{name}.yaml"), f"configs/paper/{name}.yaml")
-
-
-class _Figures:
-    """Redraw a figure only when the hash of its inputs changed."""
-
-    def __init__(self, folder):
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.stamp_file = self.folder / ".stamps.json"
-        try:
-            self.stamps = json.loads(self.stamp_file.read_text())
-        except (OSError, ValueError):
-            self.stamps = {}
-        self.paths = []
-
-    def draw(self, names, inputs, fn):
-        key = hdf5.config_hash(inputs)
-        targets = [self.folder / n for n in names]
-        if all(self.stamps.get(t.name) == key and t.exists() for t in targets):
-            self.paths += targets
-            return
-        fn()
-        for t in targets:
-            self.stamps[t.name] = key
-        self.paths += targets
-        write_text_atomic(self.stamp_file, json.dumps(self.stamps, indent=1))
-
-
-def _mtime(path):
-    return Path(path).stat().st_mtime_ns
 
 
 def _small(raw):
@@ -74,40 +67,38 @@ def _small(raw):
     return dict(raw, replicates=2, lattice=dict(lat, sites=8))
 
 
-def make_paper(out="runs/paper", quick=False, n_jobs=None):
-    out = Path(out)
-    figs = _Figures(out / "figures")
-    curve = master.load_or_build()
-    from blistercli import __version__
-    stamp = {"version": __version__}
+def two_blister_paths(curve, radii, alphas, legs=60):
+    """Fig. 7: two neighbouring sites filled at each alpha, integrated in short legs so that
+    each blister's (V, P) path can be drawn: (SiteModel, [(alpha, volumes [legs + 1, 2])])."""
+    from blistercli import lattice
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array(radii, float))
+    K = lattice.pair_matrix()
+    panels = []
+    for alpha in alphas:
+        v, path, t_end = np.zeros(2), [np.zeros(2)], 3.0 / alpha
+        for _ in range(legs):
+            v = lattice.integrate(model, K, lattice.Feed(alpha=alpha), method="tr-bdf2", rtol=1e-6,
+                                  t_end=t_end / legs, v0=v).v
+            path.append(v.copy())
+        panels.append((alpha, np.array(path)))
+    return model, panels
 
-    c2 = _load("fig2b")
-    for chi in CHI:
-        figs.draw([f"fig2b-{chi}.png"], dict(c2, chi=chi, **stamp), lambda chi=chi: plots.gel_figure(
-            figs.folder / f"fig2b-{chi}.png", chi_model=chi, prefactor="paper", T_ref=c2["T_ref_K"],
-            rho=c2["rho_rel"] * RHO0, temperatures=c2["temperatures_K"]))
-    c3 = _load("fig3d")
-    figs.draw(["fig3d.png"], dict(c3, **stamp), lambda: plots.pv_neck_figure(
-        figs.folder / "fig3d.png", curve, c3["neck_ratios"]))
-    c4 = _load("fig4")
-    figs.draw(["fig4.png"], dict(c4, **stamp), lambda: plots.delamination_figure(
-        figs.folder / "fig4.png", curve, c4["g0"]))
-    c7 = _load("fig7")
-    figs.draw(["fig7.png"], dict(c7, **stamp), lambda: plots.two_blister_figure(
-        figs.folder / "fig7.png", curve, c7["radii"], c7["alpha"]))
+
+def make_paper(out="runs/paper", quick=False, n_jobs=None):
+    """Run everything the paper's figures and table need into ``out``; returns
+    :class:`PaperRuns` (the figures are viz.paper's)."""
+    out = Path(out)
+    curve = curves.master_curve()
+    figure_configs = {name: _load(name) for name in ("fig2b", "fig3d", "fig4", "fig7")}
+    c7 = figure_configs["fig7"]
+    two = two_blister_paths(curve, c7["radii"], c7["alpha"])
 
     c6 = _load("fig6")
     if quick:
         c6 = dict(c6, grid=dict(c6.get("grid", {}), rho_points=20, T_points=16))
-    pd_cfg = phasediagram.resolve(c6)
+    pd_spec = phase_config.resolve(c6)
     pd_path = out / "phase-diagram.h5"
-    phasediagram.run(pd_cfg, pd_path)
-
-    def draw_phase():
-        plots.phase_figures(pd_path)
-        for name in ("fig5a", "fig6a", "fig6bc"):
-            (out / f"phase-diagram-{name}.png").replace(figs.folder / f"{name}.png")
-    figs.draw(["fig5a.png", "fig6a.png", "fig6bc.png"], dict(pd_cfg, h5=_mtime(pd_path), **stamp), draw_phase)
+    phasediagram.run(pd_spec, pd_path, curve=curve)
 
     runs = {}
     fig8 = _load("fig8")
@@ -115,16 +106,15 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     # the default lattice for eq. 11 beside Fig. 9's
     specimen8 = dict(fig8, name="paper-fig8-specimen", lattice=dict(fig8["lattice"], domain="specimen"))
     for name, raw in (("fig8", fig8), ("fig8-specimen", specimen8), ("fig9", _load("fig9"))):
-        cfg = resolve_config(_small(raw) if quick else raw)
+        spec = ensemble_config.resolve(_small(raw) if quick else raw)
         # the paper's folders are its own: a changed figure config replaces its run
-        run_ensemble(cfg, out / cfg["name"], n_jobs=n_jobs, force=True)
-        runs[name] = (cfg, out / cfg["name"])
+        run_ensemble(spec, out / spec.name, n_jobs=n_jobs, force=True, curve=curve)
+        runs[name] = (spec, out / spec.name)
     # the same rho-T cases with the Cai-Suo chi model, everything else unchanged
-    cfg9 = runs["fig9"][0]
-    cs = resolve_config(dict(_load("fig9") if not quick else _small(_load("fig9")),
-                             name="paper-fig9-cai-suo", gel={"chi_model": "cai-suo"}))
-    run_ensemble(cs, out / cs["name"], n_jobs=n_jobs, force=True)
-    runs["fig9cs"] = (cs, out / cs["name"])
+    cs = ensemble_config.resolve(dict(_load("fig9") if not quick else _small(_load("fig9")),
+                                      name="paper-fig9-cai-suo", gel={"chi_model": "cai-suo"}))
+    run_ensemble(cs, out / cs.name, n_jobs=n_jobs, force=True, curve=curve)
+    runs["fig9cs"] = (cs, out / cs.name)
 
     # blister calibrate on the experiments' statements, for both chi models
     fits = {}
@@ -140,62 +130,50 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
                               base_override=base_path, n_jobs=n_jobs, curve=curve,
                               max_evaluations=4 if quick else None)
 
-    pred = eq11(cfg9, runs["fig8-specimen"][1], curve)
-    f8 = runs["fig8"][1]
-    figs.draw(["fig8c.png", "fig8d.png"], {"h5": _mtime(f8 / "results.h5"), **stamp}, lambda: [
-        p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
-        plots.ensemble_figures(f8, figs.folder / "ensemble")])
-    f9 = runs["fig9"][1]
-    curves = {T: (pred["rho_rel"], pred["n"][T]) for T in TEMPS}
-    figs.draw(["fig9a.png", "fig9b.png"], {"h5": _mtime(f9 / "results.h5"), "pred": pred["key"], **stamp},
-              lambda: [p.replace(figs.folder / p.name.replace("ensemble-", "")) for p in
-                       plots.ensemble_figures(f9, figs.folder / "ensemble", surface_cases=_surface_cases(cfg9),
-                                              predictions=curves)])
-
-    doc = comparison(curve, pd_cfg, runs, fits, pred, quick)
+    pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
+    doc = comparison(curve, pd_spec, runs, fits, pred, quick)
     write_text_atomic(out / "paper-comparison.md", doc)
-    return figs.paths + [out / "paper-comparison.md"]
+    return PaperRuns(out, curve, figure_configs, pd_spec, pd_path, runs, fits, pred, two,
+                     surface_labels(runs["fig9"][0]), out / "paper-comparison.md")
 
 
-def _surface_cases(cfg):
-    """Cases A-F of Fig. 9b: rho rising at 330 K (A-C), then T falling at 1.58 rho0 (C-E), F: 2.23 at 320 K."""
-    want = [(0.54, 330), (1.0, 330), (1.58, 330), (1.58, 320), (1.58, 310), (2.23, 320)]
+def surface_labels(spec):
+    """The case labels of Fig. 9b's cases A-F in a run of ``spec``."""
     labels = []
-    for r, T in want:
-        for i, c in enumerate(cfg["cases"]):
-            if abs(c["rho_rel"] - r) < 1e-9 and abs(c["T_K"] - T) < 1e-9:
+    for r, T in SURFACE_CASES:
+        for i, c in enumerate(spec.cases):
+            if abs(c.rho_rel - r) < 1e-9 and abs(c.T_K - T) < 1e-9:
                 labels.append(f"rhoT_{i:03d}")
     return labels
 
 
 # ---------------------------------------------------------------------------- eq. 11
 
-def eq11(cfg, alpha_folder, curve):
-    """Eq. 11 for the lattice of ``cfg``, from the model's own beta fit (eq. 5 on a grid,
+def eq11(spec, alpha_folder, curve):
+    """Eq. 11 for the lattice of ``spec``, from the model's own beta fit (eq. 5 on a grid,
     with the lattice's V_g) and S of the alpha sweep in ``alpha_folder`` (same domain)."""
-    model = parameters.blister_model(cfg)
-    lattice = parameters.lattice(cfg["lattice"])
+    model, lattice = spec.model, spec.lattice
     rho = np.linspace(0.4, 2.4, 41) * RHO0
     T = np.linspace(305.0, 335.0, 31)
     R, TT = np.meshgrid(rho, T, indexing="ij")
     coef = single_blister.fit_eq5(R, TT, single_blister.beta(model, curve, R, TT)[0])[0]
-    fit = results.alpha_fit(results.read_summary(alpha_folder))
+    fit = alpha_fit(ensemble_store.read_summary(alpha_folder))
     S = fit[0] if fit else np.nan
     V_c = float(model.skin.critical(curve, RHO0, 320.0)[0])
     k_geometric = lattice.spacing_m / np.cbrt(V_c)
-    k = cfg["gel"]["l_over_lc"] or k_geometric
+    k = spec.l_over_lc
     cap = 1.0 / lattice.area_per_site_m2 / 1e6
     rho_rel = np.linspace(0.4, 2.4, 101)
     n = {t: scaling.eq11_density(S, k, coef, rho_rel * RHO0, t, cap) for t in TEMPS}
     at = {(r, t): float(scaling.eq11_density(S, k, coef, r * RHO0, t, cap)) for r in RHOS for t in TEMPS}
     return {"coef": coef, "S": S, "k": k, "k_geometric": k_geometric, "cap": cap, "rho_rel": rho_rel, "n": n, "at": at,
-            "T0": scaling.boundary_T0(coef), "key": hdf5.config_hash([list(coef), S, k])}
+            "T0": scaling.boundary_T0(coef), "key": config_hash([list(coef), S, k])}
 
 
 # ---------------------------------------------------------------------------- the table
 
 def _gel_numbers(chi_model, prefactor="paper", T_ref=293.0):
-    m = gel.chi_model(chi_model)
+    m = gel.CHI_MODELS[chi_model]
     c = gel.ELASTIC_PREFACTORS[prefactor]
     J_s = gel.swelling_equilibrium(T_ref, RHO0, m, c)
     J = {T: gel.swelling_equilibrium(T, RHO0, m, c) for T in (300.0, 310.0, 330.0)}
@@ -213,24 +191,26 @@ def _fmt(xs, spec=".2f"):
 def _density_at(folder, x):
     """Mean over replicates and cases of n [1/mm^2] at the first history row with V* >= x
     (alpha cases: x = the fraction of the gel's water injected): {alpha: n}."""
-    cases, cfg = results.read_cases(folder)
-    area = parameters.lattice(cfg["lattice"]).area_mm2
+    results = ensemble_store.read_results(folder)
+    lat = results.config["lattice"]
+    area = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
     out = {}
-    for c in cases:
-        if c["kind"] != "alpha":
+    for c in results.cases:
+        if c.kind != "alpha":
             continue
         counts = []
-        for _, _, hist, _ in c["reps"]:
-            i = min(int(np.searchsorted(hist[:, 1], x)), len(hist) - 1)
-            counts.append(hist[i, 2])
-        out[float(c["alpha"])] = float(np.mean(counts)) / area
+        for rep in c.replicates:
+            h = rep.history
+            i = min(int(np.searchsorted(h.V_star, x)), len(h.t) - 1)
+            counts.append(h.n_inflated[i])
+        out[c.alpha] = float(np.mean(counts)) / area
     return out
 
 
-def comparison(curve, pd_cfg, runs, fits, pred, quick=False):
-    lattice = parameters.lattice(pd_cfg["lattice"])
-    model = parameters.blister_model(pd_cfg)
-    statements = calibration.statements()
+def comparison(curve, pd_spec, runs, fits, pred, quick=False):
+    lattice, model = pd_spec.lattice, pd_spec.model
+    statements = observations.statements()
+    bounds = {"skin.modulus_factor": observations.fit_bounds()["skin.modulus_factor"]}
     g = {m: _gel_numbers(m) for m in CHI}
     models = {m: model.with_values({"gel.chi": gel.CHI_MODELS[m]}) for m in CHI}
     single, met, compromise, bnd = {}, {}, {}, {}
@@ -240,32 +220,32 @@ def comparison(curve, pd_cfg, runs, fits, pred, quick=False):
         single[m] = (v, inf)
         met[m] = {c: int(np.sum(calibration.margins(models[m], curve, lattice, statements, criterion=c) > 0))
                   for c in calibration.CRITERIA}
-        best, margins = calibration.best_compromise(models[m], curve, lattice, statements)
+        best, margins = calibration.best_compromise(models[m], curve, lattice, statements, bounds)
         failing = [f"{r:g} rho0 {t:g} K" for (r, t, _), mm in zip(statements, margins) if mm < 0]
         Ts = np.array(TEMPS)
-        rc = single_blister.boundary(best, curve, Ts, criterion="lattice", lattice=lattice) / RHO0
+        rc = criteria.boundary(best, curve, Ts, criterion="lattice", lattice=lattice) / RHO0
         compromise[m] = (best.skin.modulus_factor, float(margins.min()), failing, rc)
         for c in ("gamma", "lattice"):
-            bnd[m, c] = single_blister.boundary(models[m], curve, TEMPS, criterion=c, lattice=lattice) / RHO0
+            bnd[m, c] = criteria.boundary(models[m], curve, TEMPS, criterion=c, lattice=lattice) / RHO0
     T0 = {m: scaling.boundary_T0(single_blister.fit_eq5(*_beta_grid(models[m], curve))[0]) for m in CHI}
 
-    cfg8, folder8 = runs["fig8"]
-    rows8 = results.read_summary(folder8)
-    fit8 = results.alpha_fit(rows8)
-    half = results.alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in
+    spec8, folder8 = runs["fig8"]
+    rows8 = ensemble_store.read_summary(folder8)
+    fit8 = alpha_fit(rows8)
+    half = alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in
                               zip(rows8, _density_at(folder8, 0.5).values())])
     a = np.array([r["alpha"] for r in rows8])
     vol = np.array([np.nan if r["mean_volume_mm3"] is None else r["mean_volume_mm3"] for r in rows8])
     frac3 = [r["inflated_fraction"] for r in rows8 if abs(r["alpha"] - 3.0) < 1e-9]
     lin = a <= 1.0
     vslope = np.polyfit(np.log(a[lin]), np.log(vol[lin]), 1)[0] if lin.sum() > 1 else np.nan
-    lat8 = parameters.lattice(cfg8["lattice"])
+    lat8 = spec8.lattice
 
     def table(key):
-        return {(r["rho_rel"], r["T_K"]): r for r in results.read_summary(runs[key][1])}
+        return {(r["rho_rel"], r["T_K"]): r for r in ensemble_store.read_summary(runs[key][1])}
     n9 = {"paper": table("fig9"), "cai-suo": table("fig9cs")}
-    cfg9 = runs["fig9"][0]
-    lat9 = parameters.lattice(cfg9["lattice"])
+    spec9 = runs["fig9"][0]
+    lat9 = spec9.lattice
     P, C = CHI
     ratio_needed = 2.23 / 1.58
     lines = [
@@ -318,20 +298,20 @@ def comparison(curve, pd_cfg, runs, fits, pred, quick=False):
         f"{ratio_needed:.2f}. The calibration's reports: `runs/paper/calibrate-*/report.md`.",
         "", "## The lattice (Sec. 4, Fig. 8), under the paper's convention", "",
         f"{lat8.sites} x {lat8.sites} sites on a 5 cm square (l = {lat8.spacing_m * 1e3:.2f} mm), each "
-        f"fed by the specimen's gel under it (V_g = {cfg8['gel']['volume_per_site_m3'] * 1e9:.2f} mm^3); "
-        f"{cfg8['replicates']} seeded replicates per alpha, {cfg9['replicates']} per rho-T case.", "",
+        f"fed by the specimen's gel under it (V_g = {spec8.model.gel_volume_m3 * 1e9:.2f} mm^3); "
+        f"{spec8.replicates} seeded replicates per alpha, {spec9.replicates} per rho-T case.", "",
         "| paper | quantity | quoted | tool | note |", "|---|---|---|---|---|",
         (f"| Fig. 8d (model) | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} ({fit8[2]} cases) | read when the gel's water is in (V* = 1 of the injection); read at half of it S = {half[0]:.3f} /mm^2 |"
          if fit8 and half else "| Fig. 8d (model) | n = S alpha | 0.13 /mm^2 | too few cases | |"),
         (f"| Sec. 4 (model) | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | |" if frac3 else ""),
         f"| Sec. 4 (model) | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | |",
-        f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {cfg9['gel']['l_over_lc']:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
+        f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {spec9.l_over_lc:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
         "", "## Fig. 9a: blister density at the twelve conditions [1/mm^2]", "",
         f"On the default lattice ({lat9.sites} x {lat9.sites} sites over the specimen's surface, l = "
-        f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {cfg9['gel']['volume_per_site_m3'] * 1e9:.2f} mm^3, "
-        f"{cfg9['replicates']} seeded replicates): the lattice (paper chi) read when the gel stalls "
-        f"(influx below {cfg9['read']['stall_fraction']:g} of its peak, after any plateau) and later "
-        f"({cfg9['read']['late_stall_fraction']:g}), mean +- seed standard deviation; eq. 11 from "
+        f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {spec9.model.gel_volume_m3 * 1e9:.2f} mm^3, "
+        f"{spec9.replicates} seeded replicates): the lattice (paper chi) read when the gel stalls "
+        f"(influx below {spec9.read.stall_fraction:g} of its peak, after any plateau) and later "
+        f"({spec9.read.late_stall_fraction:g}), mean +- seed standard deviation; eq. 11 from "
         f"this model's own beta0, beta1, beta2 = {pred['coef'][0]:.4f}, {pred['coef'][1]:.1f} mol/m^3, "
         f"{pred['coef'][2]:.3f} mol/(m^3 K) (T0 = {pred['T0']:.1f} K) and S = {pred['S']:.3f} /mm^2 "
         f"of the same alpha sweep on this lattice, l/l_c = {pred['k']:g} (negative: 0, capped at "
@@ -368,9 +348,8 @@ def _beta_grid(model, curve):
 
 def _met_by_runs(folder, statements):
     """Statements met by an ensemble run: every replicate agrees at the read point."""
-    cases, _ = results.read_cases(folder)
-    counts = {(float(c["rho_rel"]), float(c["T_K"])): [int(rep[1].sum()) for rep in c["reps"]]
-              for c in cases if c["kind"] == "rho-T"}
+    counts = {(c.rho_rel, c.T_K): [int(rep.inflated.sum()) for rep in c.replicates]
+              for c in ensemble_store.read_results(folder).cases if c.kind == "rho-T"}
     met = 0
     for r, t, want in statements:
         got = counts.get((r, t))

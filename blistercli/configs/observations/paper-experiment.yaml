@@ -6,7 +6,7 @@
 base: ../calibration.yaml
 fit:
   skin.modulus_factor: [10, 2000]   # where blisters appear (the statements)
-  gel.l_over_lc: [0.01, 3]          # how strongly blisters compete, so how many (the trends)
+  site.l_over_lc: [0.01, 3]          # how strongly blisters compete, so how many (the trends)
 observations:
   # "For high crosslink density (rho = 2.23 rho0), the surface blistering was fully hindered."
   - {rho_rel: 2.23, T_K: 310, blisters: false, note: "Sec. 2.1, fully hindered at 2.23 rho0"}

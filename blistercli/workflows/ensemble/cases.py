@@ -1,14 +1,13 @@
 """A run's cases, resolved once: what every replicate of a case shares.
 
 A case is one (rho, T) pair (Darcy influx from the gel, eq. 9) or one alpha value
-(prescribed influx, eq. 8). :func:`case_setups` takes the model objects;
-:func:`setups_of` resolves them from a config first.
+(prescribed influx, eq. 8); :func:`case_setups` computes each case's shared numbers
+from a :class:`~blistercli.config.spec.RunSpec`.
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-from blistercli.config import sections as parameters
 from blistercli.constants import RHO0
 from blistercli.lattice.integrate import Feed, SiteModel
 from blistercli.physics.gel import Gel
@@ -28,7 +27,7 @@ class CaseSetup:
     v_d: float              # delamination onset V/R^3 (inf: none)
     V_c_m3: float
     P_c_Pa: float
-    k: float                # l / l_c
+    l_over_lc: float        # l / l_c of eq. 9
     vc_over_vs: float       # V_c / V_s, V_s = N^2 V_g: the sites share one gel
     J_s: float
     t_end: float            # alpha cases: when the water is in (rho-T cases run until they stall)
@@ -40,19 +39,20 @@ class CaseSetup:
         if self.kind == "alpha":
             return Feed(alpha=self.alpha)
         terms = self.gel.kernel_terms(self.rho_rel * RHO0, self.T_K, self.J_s, self.P_c_Pa)
-        return Feed(k=self.k, vc_over_vs=self.vc_over_vs, gel=terms)
+        return Feed(l_over_lc=self.l_over_lc, vc_over_vs=self.vc_over_vs, gel=terms)
 
     def site_model(self, curve, radii):
         return SiteModel(curve, self.v_c, self.p_c, self.v_d, radii)
 
 
-def case_setups(model, lattice, cases, alphas, alpha_reference, water_fraction, curve, l_over_lc=None):
-    """One :class:`CaseSetup` per rho-T case (``cases``: dicts with rho_rel, T_K) and
-    per alpha value; ``model`` a :class:`BlisterModel`, ``lattice`` a :class:`Lattice`.
+def case_setups(spec, curve):
+    """One :class:`CaseSetup` per rho-T case and per alpha value of ``spec`` (a
+    :class:`~blistercli.config.spec.RunSpec`).
 
-    An alpha case injects ``water_fraction`` times the water each site's gel holds,
-    V_g (1 - 1/J_s) with the J_s of ``alpha_reference``: what a gel of that size can
-    give at most (all of its water)."""
+    An alpha case injects ``spec.read.water_fraction`` times the water each site's gel
+    holds, V_g (1 - 1/J_s) with the J_s of ``spec.alpha_reference``: what a gel of that
+    size can give at most (all of its water)."""
+    model, lattice = spec.model, spec.lattice
     out = []
 
     def critical(rho_rel, T):
@@ -61,24 +61,17 @@ def case_setups(model, lattice, cases, alphas, alpha_reference, water_fraction, 
         R0, H = model.skin.R0_m, model.skin.H_m
         return V_c / R0**3, P_c * R0 / (mu * H), v_d, V_c, P_c
 
-    for i, case in enumerate(cases):
-        rho_rel, T = case["rho_rel"], case["T_K"]
-        v_c, p_c, v_d, V_c, P_c = critical(rho_rel, T)
-        k = l_over_lc if l_over_lc is not None else lattice.spacing_m / np.cbrt(V_c)
-        J_s = float(model.gel.swollen_ratio(rho_rel * RHO0)[0])
-        out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", rho_rel, T, np.nan, v_c, p_c, v_d, V_c, P_c, k,
-                             V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf, model.gel))
-    v_c, p_c, v_d, V_c, P_c = critical(alpha_reference["rho_rel"], alpha_reference["T_K"])
-    J_s = float(model.gel.swollen_ratio(alpha_reference["rho_rel"] * RHO0)[0])
-    water = water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
-    for i, a in enumerate(alphas):
+    for i, case in enumerate(spec.cases):
+        v_c, p_c, v_d, V_c, P_c = critical(case.rho_rel, case.T_K)
+        J_s = float(model.gel.swollen_ratio(case.rho_rel * RHO0)[0])
+        out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case.rho_rel, case.T_K, np.nan, v_c, p_c, v_d, V_c, P_c,
+                             spec.l_over_lc, V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf,
+                             model.gel))
+    ref = spec.alpha_reference
+    v_c, p_c, v_d, V_c, P_c = critical(ref.rho_rel, ref.T_K)
+    J_s = float(model.gel.swollen_ratio(ref.rho_rel * RHO0)[0])
+    water = spec.read.water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
+    for i, a in enumerate(spec.alphas):
         out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
                              1.0, 0.0, J_s, water / a, injected_per_site=water))
     return out
-
-
-def setups_of(cfg, curve):
-    """The case setups of a resolved ensemble config."""
-    return case_setups(parameters.blister_model(cfg), parameters.lattice(cfg["lattice"]),
-                       cfg["cases"], cfg["alpha"], cfg["alpha_reference"], cfg["read"]["water_fraction"],
-                       curve, cfg["gel"]["l_over_lc"])

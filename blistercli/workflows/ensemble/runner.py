@@ -3,7 +3,7 @@
 Replicate k of case c draws its defect radii from ``SeedSequence(seed,
 spawn_key=(c, k))``, so its numbers do not depend on how many workers run or in
 what order. Every finished replicate is written at once (atomically) to
-``parts/`` (store.py); a re-run computes only what is missing. The parallel map
+``parts/`` (store.ensemble); a re-run computes only what is missing. The parallel map
 is injected (``mapper``): joblib processes by default (adaptive_map: this process
 runs what is quicker to run than to start workers for), a Dask cluster, or any
 callable ``mapper(fn, arg_tuples)`` that yields ``fn(*args)`` in any order.
@@ -13,32 +13,28 @@ import logging
 import os
 from pathlib import Path
 
-import numpy as np
-
-from blistercli.config import sections as parameters
-from blistercli.errors import InputError
-from blistercli.store.atomic import check_writable
-from blistercli.workflows.ensemble import cases
-from blistercli.workflows.ensemble import replicate
-from blistercli.store import results
-from blistercli.store import ensemble as store
 from blistercli.config.ensemble import check_n_jobs
+from blistercli.errors import InputError
+from blistercli.store import ensemble as store
+from blistercli.workflows.ensemble import cases, replicate, summary
 
 log = logging.getLogger("blistercli")
 
-# results kept in memory for write_outputs, up to this many bytes (past it, they are
+# results kept in memory for write_results, up to this many bytes (past it, they are
 # read back from the parts)
 FRESH_BUDGET_BYTES = 256 * 2**20
 
 
 def _task(setup, lattice, integrator, read, curve, seed, case_index, rep, path, ident):
     import time
+    from dataclasses import replace
     started = time.time()
-    result = replicate.run_replicate(setup, lattice, integrator, curve,
-                                     replicate.seed_for(seed, case_index, rep), read=read)
+    result = replicate.run_replicate(setup, lattice, integrator, read, curve,
+                                     replicate.seed_for(seed, case_index, rep))
     # when it ran (unix time), for provenance and the start-up benchmark; not in results.h5
-    store.save_part(path, dict(result, started_at=started, seconds=time.time() - started), ident)
-    return case_index, rep, {k: np.asarray(v) for k, v in result.items()}   # as a part loads
+    result = replace(result, started_at=started, seconds=time.time() - started)
+    store.save_part(path, result, ident)
+    return case_index, rep, result
 
 
 def serial_map(fn, arg_tuples):
@@ -148,11 +144,11 @@ def _kernels_compiled(method):
         return False
 
 
-def warn_if_defects_overlap(cfg):
+def warn_if_defects_overlap(spec):
     """Say so when neighbouring mean defects overlap (2 R0 > l): the lattice never uses a
     site's footprint (each is a pressure-volume reservoir, eq. 7), so it still runs, but
     not as a film of separate blisters."""
-    R0, l = cfg["skin"]["R0_m"], cfg["lattice"]["spacing_m"]
+    R0, l = spec.model.skin.R0_m, spec.lattice.spacing_m
     if 2.0 * R0 > l:
         log.warning("skin.R0_m = %g m is more than half lattice.spacing_m = %g m: neighbouring "
                     "defects overlap (2 R0 = %.3g l); each site is treated as a point reservoir, "
@@ -161,41 +157,39 @@ def warn_if_defects_overlap(cfg):
     return False
 
 
-def run_ensemble(cfg, folder, n_jobs=None, force=False, progress=False, curve=None,
+def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=None,
                  backend="joblib", scheduler=None, mapper=None):
-    """Run every missing replicate of ``cfg`` into ``folder``, then write results.h5 and
-    summary.csv; returns the per-case summary rows.
+    """Run every missing replicate of ``spec`` (a :class:`RunSpec`) into ``folder``, then
+    write results.h5 and summary.csv; returns the per-case summary rows.
 
     Holds the folder's lock, so two runs never mix files. ``backend``: "joblib"
     (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
     ``mapper`` replaces both.
     """
-    folder = Path(folder)
-    check_writable(folder / "config.yaml", "--out")
-    n_jobs = cfg["n_jobs"] if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
-    with store.lock(folder):
-        return _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler, mapper)
+    folder = store.EnsembleFolder(folder)
+    folder.check_writable()
+    n_jobs = spec.n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
+    with folder.lock():
+        return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper)
 
 
-def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler, mapper):
-    from blistercli.physics import master
-    cfg_hash = store.prepare_folder(folder, cfg, force)
-    curve = curve or master.load_or_build()
-    setups = cases.setups_of(cfg, curve)
-    lattice = parameters.lattice(cfg["lattice"])
-    reps = cfg["replicates"]
+def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper):
+    from blistercli.store import curves
+    folder.prepare(spec.resolved, force)
+    curve = curve or curves.master_curve()
+    setups = cases.case_setups(spec, curve)
+    reps = spec.replicates
 
     def ident(c, r):
-        return store.identity(cfg_hash, setups[c].label, r, (c, r))
+        return store.identity(spec.hash, setups[c].label, r, (c, r))
 
     todo, unusable = [], {reason: [] for reason in store.REASONS}
     for c, s in enumerate(setups):
         for r in range(reps):
-            path = store.part_path(folder, s.label, r)
-            status, _ = store.check_part(path, ident(c, r))
+            status, _ = folder.check_part(s.label, r, ident(c, r))
             if status != "ok":
                 todo.append((c, r))
-                unusable.get(status, []).append(path.name)
+                unusable.get(status, []).append(folder.part_path(s.label, r).name)
     store.report_unusable(unusable)
     total = len(setups) * reps
     if mapper is None and todo:
@@ -203,24 +197,24 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
         parallel = backend == "dask" or (n_jobs != 1 and len(todo) > 1)
         mapper = (dask_map(scheduler, n_jobs) if backend == "dask" else
                   adaptive_map(n_jobs) if parallel else serial_map)
-        if parallel and not _kernels_compiled(cfg["integrator"]["method"]):
+        if parallel and not _kernels_compiled(spec.integrator.method):
             from blistercli.lattice.integrate import warm_up
             log.info("compiling the lattice kernels once, before the workers start")
-            warm_up((cfg["integrator"]["method"],))
+            warm_up((spec.integrator.method,))
     if todo:
-        warn_if_defects_overlap(cfg)
+        warn_if_defects_overlap(spec)
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
              total - len(todo))
     bar = None
     if progress and todo:
         from tqdm import tqdm
-        bar = tqdm(total=len(todo), unit="replicate", desc=cfg["name"], leave=False)
+        bar = tqdm(total=len(todo), unit="replicate", desc=spec.name, leave=False)
     fresh, kept_bytes = {}, 0
     try:
-        args = ((setups[c], lattice, cfg["integrator"], cfg["read"], curve, cfg["seed"], c, r,
-                 store.part_path(folder, setups[c].label, r), ident(c, r)) for c, r in todo)
+        args = ((setups[c], spec.lattice, spec.integrator, spec.read, curve, spec.seed, c, r,
+                 folder.part_path(setups[c].label, r), ident(c, r)) for c, r in todo)
         for c, r, result in (mapper(_task, args) if todo else ()):
-            size = sum(a.nbytes for a in result.values())
+            size = sum(a.nbytes for a in result.arrays().values())
             if kept_bytes + size <= FRESH_BUDGET_BYTES:
                 fresh[c, r] = result
                 kept_bytes += size
@@ -229,16 +223,15 @@ def _run_locked(cfg, folder, n_jobs, force, progress, curve, backend, scheduler,
     finally:
         if bar:
             bar.close()
-    from blistercli.store.hdf5 import stamp_matches
-    if not todo and stamp_matches(folder / "results.h5", cfg, "ensemble") \
-            and (folder / "summary.csv").exists():
-        log.info("%s is up to date", folder)          # nothing new: leave the outputs as they are
-        return results.stored_rows(folder / "results.h5", [s.label for s in setups])
+    if not todo and folder.up_to_date(spec.resolved):
+        log.info("%s is up to date", folder.path)          # nothing new: leave the outputs as they are
+        return folder.stored_rows([s.label for s in setups])
 
-    def parts_of(c, s):
-        parts = [fresh.pop((c, r), None) or store.load_part(store.part_path(folder, s.label, r), ident(c, r))
-                 for r in range(reps)]
-        if any(p is None for p in parts):
-            raise RuntimeError(f"replicate of {s.label} missing after the run")
-        return parts
-    return results.write_outputs(cfg, folder, setups, cfg_hash, parts_of)
+    def case_records():
+        for c, s in enumerate(setups):
+            parts = [fresh.pop((c, r), None) or folder.load_part(s.label, r, ident(c, r)) for r in range(reps)]
+            if any(p is None for p in parts):
+                raise RuntimeError(f"replicate of {s.label} missing after the run")
+            yield s, summary.summarise(spec.lattice, s, parts), parts
+    return folder.write_results(spec.resolved, spec.seed, case_records(), spec.model.skin.R0_m,
+                                attrs=summary.fit_attrs)

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from blistercli import __version__
-from blistercli.workflows import pvtable
-from blistercli.store import results
+from blistercli.config import pvtable as pvtable_config
+from blistercli.store import ensemble as ensemble_store
 from blistercli.store import hdf5
+from blistercli.workflows import pvtable
 from helpers import assert_one_line_error, ensemble_run, invoke
 
 SMALL = {"replicates": 3, "lattice": {"sites": 4}, "alpha": [1.0, 3.0],
@@ -50,7 +51,7 @@ def test_parts_from_another_version_are_recomputed(clean_run, tmp_path):
         np.savez(fh, **data)
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert "another version or config" in proc.stderr and "1 of 6 replicates to run" in proc.stderr
-    assert results.read_summary(out) == summary
+    assert ensemble_store.read_summary(out) == summary
 
 
 @pytest.mark.parametrize("damage", ["truncated", "other bytes", "empty"])
@@ -65,7 +66,7 @@ def test_a_damaged_part_is_reported_in_one_line_and_recomputed(clean_run, tmp_pa
     lines = [line for line in proc.stderr.splitlines() if parts[2].name in line]
     assert len(lines) == 1 and "damaged" in lines[0] and "Traceback" not in proc.stderr
     assert "1 of 6 replicates to run" in proc.stderr
-    assert results.read_summary(out) == summary
+    assert ensemble_store.read_summary(out) == summary
 
 
 def test_a_part_under_another_replicates_name_is_not_reused(clean_run, tmp_path):
@@ -77,7 +78,7 @@ def test_a_part_under_another_replicates_name_is_not_reused(clean_run, tmp_path)
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     line, = [line for line in proc.stderr.splitlines() if "another replicate" in line]
     assert dst.name in line
-    assert results.read_summary(out) == summary
+    assert ensemble_store.read_summary(out) == summary
 
 
 @pytest.mark.parametrize("text, key, lines", [
@@ -94,14 +95,14 @@ def test_a_repeated_key_is_refused_naming_it_and_its_lines(tmp_path, text, key, 
 
 def test_disk_full_while_writing_leaves_the_previous_table_intact(tmp_path, monkeypatch):
     out = tmp_path / "t.h5"
-    inputs = pvtable.resolve_inputs({})
+    inputs = pvtable_config.resolve({})
     pvtable.write_table(out, inputs)
     before = out.read_bytes()
 
     def full(*args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device")
     monkeypatch.setattr(hdf5, "add_dataset", full)
-    other = pvtable.resolve_inputs({"cases": [{"skin": {"R0_m": 1e-3, "H_m": 2e-5, "E_Pa": 1e6}}]})
+    other = pvtable_config.resolve({"cases": [{"skin": {"R0_m": 1e-3, "H_m": 2e-5, "E_Pa": 1e6}}]})
     with pytest.raises(OSError):
         pvtable.write_table(out, other)
     assert out.read_bytes() == before

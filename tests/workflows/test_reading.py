@@ -3,9 +3,9 @@ and the geometry every shipped config describes."""
 import numpy as np
 import pytest
 
+from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
-from blistercli.config import sections as parameters
-from blistercli.store import results
+from blistercli.store import ensemble as ensemble_store
 from blistercli.config.resources import shipped, shipped_configs
 from blistercli.config.schema import load_yaml
 from blistercli.physics import scaling
@@ -14,24 +14,24 @@ from helpers import invoke, run_case
 
 @pytest.fixture(scope="module")
 def rho_T(curve):
-    cfg = ensemble.resolve_config({"lattice": {"sites": 10}, "replicates": 1,
+    cfg = config.resolve({"lattice": {"sites": 10}, "replicates": 1,
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}]})
-    (setup,) = ensemble.setups_of(cfg, curve)
-    return cfg, setup, run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], 0, 0))
+    (setup,) = ensemble.case_setups(cfg, curve)
+    return cfg, setup, run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, 0, 0))
 
 
 def test_the_read_point_comes_first_and_the_run_stops_at_the_later_one(rho_T):
     cfg, setup, out = rho_T
-    h = out["history"]
-    assert not out["skipped"] and 0 < out["read_t"] < out["late_t"] == out["t"] == pytest.approx(h[-1, 0])
+    h = out.history
+    assert not out.skipped and 0 < out.read_t < out.late_t == out.t == pytest.approx(h.t[-1])
     # the count at the read point is the history's count at that time
-    i = int(np.searchsorted(h[:, 0], out["read_t"]))
-    assert out["inflated"].sum() == h[i, 2] and out["inflated_late"].sum() == h[-1, 2]
+    i = int(np.searchsorted(h.t, out.read_t))
+    assert out.inflated.sum() == h.n_inflated[i] and out.inflated_late.sum() == h.n_inflated[-1]
     # read where the gel's influx is below stall_fraction of its peak, two steps running
-    q, peak = np.abs(h[:, 3]), np.max(np.abs(h[: i + 1, 3]))
-    assert q[i] < cfg["read"]["stall_fraction"] * peak and q[i - 1] < cfg["read"]["stall_fraction"] * peak
-    assert q[-1] < cfg["read"]["late_stall_fraction"] * np.max(q)
-    assert out["read_V_star"] == pytest.approx(h[i, 1]) and out["late_V_star"] == pytest.approx(h[-1, 1])
+    q, peak = np.abs(h.influx), np.max(np.abs(h.influx[: i + 1]))
+    assert q[i] < cfg.read.stall_fraction * peak and q[i - 1] < cfg.read.stall_fraction * peak
+    assert q[-1] < cfg.read.late_stall_fraction * np.max(q)
+    assert out.read_V_star == pytest.approx(h.V_star[i]) and out.late_V_star == pytest.approx(h.V_star[-1])
 
 
 def test_every_summary_row_says_when_it_was_read(tmp_path):
@@ -39,7 +39,7 @@ def test_every_summary_row_says_when_it_was_read(tmp_path):
     cfg.write_text("replicates: 2\nlattice: {sites: 6}\ncases: [{rho_rel: 0.54, T_K: 330}]\nalpha: [1.0]\n"
                    "read: {water_fraction: 0.2}\n")
     invoke("ensemble", cfg, "--out", tmp_path / "o", "-q", cwd=tmp_path, check=True)
-    rho_T, alpha = results.read_summary(tmp_path / "o")
+    rho_T, alpha = ensemble_store.read_summary(tmp_path / "o")
     assert {"density_late_mean_per_mm2", "density_late_std_per_mm2", "read_V_star", "late_V_star"} <= set(rho_T)
     assert rho_T["density_late_mean_per_mm2"] is not None and 0 < rho_T["read_V_star"] <= rho_T["late_V_star"] + 1e-3
     assert alpha["density_late_mean_per_mm2"] is None and alpha["read_V_star"] == pytest.approx(1.0)
@@ -48,15 +48,15 @@ def test_every_summary_row_says_when_it_was_read(tmp_path):
 def test_a_later_read_point_is_refused_above_the_read_point():
     from blistercli.errors import InputError
     with pytest.raises(InputError, match="read.late_stall_fraction"):
-        ensemble.resolve_config({"alpha": [1.0], "read": {"stall_fraction": 1e-3, "late_stall_fraction": 1e-2}})
+        config.resolve({"alpha": [1.0], "read": {"stall_fraction": 1e-3, "late_stall_fraction": 1e-2}})
     with pytest.raises(InputError, match="read.stall_fraction"):                # the layout before 0.4
-        ensemble.resolve_config({"alpha": [1.0], "integrator": {"stall_fraction": 1e-3}})
+        config.resolve({"alpha": [1.0], "integrator": {"stall_fraction": 1e-3}})
 
 
 def test_alpha_cases_inject_the_water_the_gel_holds(curve):
-    cfg = ensemble.resolve_config({"alpha": [0.5], "read": {"water_fraction": 0.5}})
-    (setup,) = ensemble.setups_of(cfg, curve)
-    water = cfg["gel"]["volume_per_site_m3"] * (1 - 1 / setup.J_s) / setup.V_c_m3
+    cfg = config.resolve({"alpha": [0.5], "read": {"water_fraction": 0.5}})
+    (setup,) = ensemble.case_setups(cfg, curve)
+    water = cfg.model.gel_volume_m3 * (1 - 1 / setup.J_s) / setup.V_c_m3
     assert setup.injected_per_site == pytest.approx(0.5 * water, rel=1e-12)
     assert setup.t_end * setup.alpha == pytest.approx(setup.injected_per_site, rel=1e-12)
 
@@ -66,7 +66,7 @@ def test_no_shipped_config_has_overlapping_defects(name):
     path = shipped_configs()[name] if "/" not in name else shipped(f"{name}.yaml")
     raw = load_yaml(path)
     raw.setdefault("alpha", [1.0])
-    assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(raw))
+    assert not ensemble.warn_if_defects_overlap(config.resolve(raw))
 
 
 def test_eq11_is_the_scaling_law_cut_at_zero_and_at_every_site():

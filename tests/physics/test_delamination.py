@@ -53,9 +53,8 @@ def test_dimensional_scaling(curve):
 
 @pytest.mark.parametrize("field, kwargs", [("R0", dict(R0=0.0)), ("H", dict(H=-1.0)),
                                            ("E", dict(E=np.nan)), ("G0", dict(G0=-0.1))])
-def test_bad_skin_inputs_name_the_field(field, kwargs):
-    from blistercli.errors import InputError
+def test_bad_skin_inputs_name_the_quantity(field, kwargs):
+    # the physics speaks in its own terms; only the config layer names config fields
     args = dict(R0=1e-3, H=20e-6, E=1e6, G0=0.05) | kwargs
-    with pytest.raises(InputError) as exc:
+    with pytest.raises(ValueError, match=f" {field} must be"):
         Skin(**args)
-    assert exc.value.field == field

@@ -3,23 +3,22 @@ import numpy as np
 import pytest
 
 from blistercli import lattice
+from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
 from blistercli.errors import ConvergenceError, InputError
 from blistercli.physics import delamination
 
 
 def _replicate(curve, raw, seed=1, setup_too=False):
-    from blistercli.config import sections as parameters
-    cfg = ensemble.resolve_config(dict(raw, replicates=1))
-    (setup,) = ensemble.setups_of(cfg, curve)
-    out = ensemble.run_replicate(setup, parameters.lattice(cfg["lattice"]), cfg["integrator"], curve,
-                                 np.random.SeedSequence(seed), read=cfg["read"])
+    cfg = config.resolve(dict(raw, replicates=1))
+    (setup,) = ensemble.case_setups(cfg, curve)
+    out = ensemble.run_replicate(setup, cfg.lattice, cfg.integrator, cfg.read, curve, np.random.SeedSequence(seed))
     return (out, setup) if setup_too else out
 
 
 def _sane(out):
-    assert np.all(np.isfinite(out["v"])) and np.all(out["v"] >= 0)
-    assert np.all(np.isfinite(out["history"]))
+    assert np.all(np.isfinite(out.v)) and np.all(out.v >= 0)
+    assert np.all(np.isfinite(out.history.as_array()))
 
 
 @pytest.mark.parametrize("rho_rel", [0.3, 3.0])
@@ -27,14 +26,14 @@ def _sane(out):
 def test_extreme_rho_and_T(curve, rho_rel, T):
     out = _replicate(curve, {"lattice": {"sites": 4}, "cases": [{"rho_rel": rho_rel, "T_K": T}]})
     _sane(out)
-    if not out["skipped"]:
-        assert out["v_late"].sum() == pytest.approx(out["given"], rel=1e-9, abs=1e-12)
+    if not out.skipped:
+        assert out.v_late.sum() == pytest.approx(out.given, rel=1e-9, abs=1e-12)
         # the gel cannot give more than its water: V* stays at or below the dry
         # state, up to the step tolerance (with a flat cap on eq. 1 it ran off to 1e7)
-        cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
-        (setup,) = ensemble.setups_of(cfg, curve)
+        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
+        (setup,) = ensemble.case_setups(cfg, curve)
         J_s = setup.J_s
-        assert np.max(out["history"][:, 1]) < 1.0 - 1.0 / J_s + cfg["integrator"]["rtol"]
+        assert np.max(out.history.V_star) < 1.0 - 1.0 / J_s + cfg.integrator.rtol
 
 
 @pytest.mark.parametrize("alpha", [1e-3, 1e3])
@@ -43,7 +42,7 @@ def test_extreme_alpha_and_spread(curve, alpha, spread):
     out, setup = _replicate(curve, {"lattice": {"sites": 4, "defect_spread": spread}, "alpha": [alpha]},
                             setup_too=True)
     _sane(out)
-    assert out["v"].sum() == pytest.approx(16 * setup.injected_per_site, rel=1e-10)   # the gel's water
+    assert out.v.sum() == pytest.approx(16 * setup.injected_per_site, rel=1e-10)   # the gel's water
 
 
 def test_two_by_two_lattice(curve):
@@ -56,7 +55,7 @@ def test_identical_defects_stay_identical_until_the_instability(curve):
     out, setup = _replicate(curve, {"lattice": {"sites": 3, "defect_spread": 0.0}, "alpha": [1.0],
                                     "read": {"water_fraction": 0.003}}, setup_too=True)
     assert setup.injected_per_site < 1.0                    # below the critical volume
-    np.testing.assert_allclose(out["v"], setup.injected_per_site, rtol=1e-9)
+    np.testing.assert_allclose(out.v, setup.injected_per_site, rtol=1e-9)
 
 
 def test_delamination_kink_converges_and_count_is_step_independent(curve):
@@ -82,18 +81,18 @@ def test_controller_recovers_from_rejected_steps(curve):
     r = lattice.draw_radii(np.random.default_rng(2), 36, 0.1)
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
     res = lattice.integrate(model, lattice.neighbour_matrix(6), lattice.Feed(alpha=1.0),
-                            t_end=10.0, dt0=50.0)
+                            t_end=10.0, dt0=50.0, method="tr-bdf2", rtol=1e-3)
     assert res.rejected > 0 and res.t == pytest.approx(10.0)
     assert res.v.sum() == pytest.approx(360.0, rel=1e-10)
 
 
 def test_out_of_range_inputs_are_clear_errors():
     with pytest.raises(InputError, match="lattice.sites"):
-        ensemble.resolve_config({"lattice": {"sites": 401}, "alpha": [1.0]})
+        config.resolve({"lattice": {"sites": 401}, "alpha": [1.0]})
     with pytest.raises(InputError, match="defect_spread"):
-        ensemble.resolve_config({"lattice": {"defect_spread": 0.5}, "alpha": [1.0]})
+        config.resolve({"lattice": {"defect_spread": 0.5}, "alpha": [1.0]})
     with pytest.raises(InputError, match="T_K"):
-        ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 400.0}]})
+        config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 400.0}]})
 
 
 def test_exhausted_step_budget_is_reported_not_hung(curve):
@@ -101,4 +100,4 @@ def test_exhausted_step_budget_is_reported_not_hung(curve):
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
     with pytest.raises(ConvergenceError):
         lattice.integrate(model, lattice.neighbour_matrix(2), lattice.Feed(alpha=1.0), t_end=10.0,
-                          max_steps=3)
+                          max_steps=3, method="tr-bdf2", rtol=1e-3)

@@ -8,6 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from blistercli import lattice
+from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
 from blistercli.errors import InputError
 from blistercli.physics import delamination
@@ -53,14 +54,14 @@ def test_lattice_conserves_water_and_stays_non_negative(curve, n, alpha, spread,
     r = lattice.draw_radii(np.random.default_rng(seed), n * n, spread)
     model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
     res = lattice.integrate(model, lattice.neighbour_matrix(n), lattice.Feed(alpha=alpha),
-                            t_end=5.0 / alpha)
+                            t_end=5.0 / alpha, method="tr-bdf2", rtol=1e-3)
     assert np.all(np.isfinite(res.v)) and np.all(res.v >= 0)
     assert res.v.sum() == pytest.approx(5.0 * n * n, rel=1e-10)
 
 
 # --- config fuzzing -------------------------------------------------------------
 
-KEYS = list(ensemble.SCHEMA) + ["replicate", "sites", "cases ", "alpha_ref", "seeds"]
+KEYS = list(config.SCHEMA) + ["replicate", "sites", "cases ", "alpha_ref", "seeds"]
 scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12),
                     st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=8))
 values = st.recursive(scalars, lambda c: st.one_of(st.lists(c, max_size=3),
@@ -75,7 +76,7 @@ FUZZED = {"count": 0}
 def test_fuzzed_configs_are_accepted_or_rejected_with_a_named_field(doc):
     FUZZED["count"] += 1
     try:
-        cfg = ensemble.resolve_config(doc)
+        cfg = config.resolve(doc)
     except InputError as exc:
         assert exc.field and "\n" not in str(exc)
         return
@@ -92,6 +93,6 @@ def test_fuzzed_bytes_as_yaml(tmp_path_factory, raw):
     path.write_bytes(raw)
     try:
         data = load_yaml(path)
-        ensemble.resolve_config(data)
+        config.resolve(data)
     except InputError as exc:
         assert "\n" not in str(exc)

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli.workflows import calibrate as cal
-from blistercli.config.ensemble import resolve_config
-from blistercli.workflows.ensemble.runner import serial_map
+from blistercli.config import observations
+from blistercli.config.ensemble import resolve_dict
 from blistercli.config.resources import shipped
+from blistercli.workflows import calibrate as cal
+from blistercli.workflows.ensemble.runner import serial_map
 from helpers import assert_one_line_error, invoke
 
 BASE = {"seed": 5, "replicates": 3, "n_jobs": 1, "lattice": {"sites": 8}}
@@ -17,15 +18,15 @@ TRUTH = 0.2
 
 @pytest.fixture(scope="module")
 def synthetic(tmp_path_factory, curve):
-    """Densities the tool itself makes at gel.l_over_lc = TRUTH, written as observations."""
+    """Densities the tool itself makes at site.l_over_lc = TRUTH, written as observations."""
     d = tmp_path_factory.mktemp("cal")
     (d / "base.yaml").write_text(yaml.safe_dump(BASE))
-    cfg = cal.config_at(dict(BASE, cases=[], alpha=[]), ["gel.l_over_lc"], [TRUTH], CONDITIONS)
+    cfg = observations.run_at(dict(BASE, cases=[], alpha=[]), ["site.l_over_lc"], [TRUTH], CONDITIONS)
     values = cal.evaluate(cfg, curve, serial_map)
     obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
             "std_per_mm2": max(0.05 * float(v[0].mean()), 1e-4)} for (r, T), v in zip(CONDITIONS, values)]
     obs.append({"rho_rel": 2.23, "T_K": 310.0, "blisters": False})
-    doc = {"base": "base.yaml", "fit": {"gel.l_over_lc": [0.02, 2.0]}, "observations": obs,
+    doc = {"base": "base.yaml", "fit": {"site.l_over_lc": [0.02, 2.0]}, "observations": obs,
            "trends": [{"density": "falls_with_rho", "T_K": [320.0]}]}
     (d / "obs.yaml").write_text(yaml.safe_dump(doc))
     result = cal.calibrate(d / "obs.yaml", d / "out", mapper=serial_map, curve=curve)
@@ -34,7 +35,7 @@ def synthetic(tmp_path_factory, curve):
 
 def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
     _, result = synthetic
-    assert result["fit"]["gel.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
+    assert result["fit"]["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
     assert all(result["met"])
     assert result["evaluations"] <= 30
 
@@ -42,13 +43,13 @@ def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
 def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_path):
     d, result = synthetic
     calibrated = yaml.safe_load((d / "out/calibrated.yaml").read_text())
-    assert calibrated["gel"]["l_over_lc"] == pytest.approx(result["fit"]["gel.l_over_lc"])
+    assert calibrated["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"])
     # the observed conditions, and those the trend compares (2.23 rho0 at 320 K)
     assert [(c["rho_rel"], c["T_K"]) for c in calibrated["cases"]] == CONDITIONS + [(2.23, 310.0), (2.23, 320.0)]
-    assert resolve_config(calibrated) == calibrated                 # complete and resolved
+    assert resolve_dict(calibrated) == calibrated                   # complete and resolved
     invoke("ensemble", d / "out/calibrated.yaml", "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
     report = (d / "out/report.md").read_text()
-    assert "gel.l_over_lc" in report and report.count("| 1 | 320 |") == 1 and "## Not met" in report
+    assert "site.l_over_lc" in report and report.count("| 1 | 320 |") == 1 and "## Not met" in report
     with h5py.File(d / "out/calibration.h5") as f:
         assert f["x"].shape == (result["evaluations"], 1) and f["terms"].shape[1] == 5   # 4 obs + 1 trend
         assert f["objective"].attrs["units"] and f.attrs["input_hash"]
@@ -71,11 +72,11 @@ def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
 
 
 def test_the_shipped_observation_files_hold_what_they_say():
-    base, fit, obs, trends = cal.load_observations(shipped("observations/paper-experiment.yaml"))
+    base, fit, obs, trends = observations.load_observations(shipped("observations/paper-experiment.yaml"))
     assert len(obs) == 12 and all(o["note"] and "Sec. 2.1" in o["note"] for o in obs)
     assert {(o["rho_rel"], o["T_K"]) for o in obs if o["blisters"] is False} == {(2.23, T) for T in (310., 320., 330.)}
-    assert set(fit) == {"skin.modulus_factor", "gel.l_over_lc"} and len(trends) == 2
-    _, _, model_claims, _ = cal.load_observations(shipped("observations/paper-model-fig5a.yaml"))
+    assert set(fit) == {"skin.modulus_factor", "site.l_over_lc"} and len(trends) == 2
+    _, _, model_claims, _ = observations.load_observations(shipped("observations/paper-model-fig5a.yaml"))
     assert all("Fig. 5a" in o["note"] for o in model_claims)
 
 

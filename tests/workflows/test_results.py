@@ -2,19 +2,19 @@
 import numpy as np
 import pytest
 
+from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
-from blistercli.config import sections as parameters
 from blistercli.constants import RHO0
 from helpers import run_case
 
 
 def _densities(cfg_raw, curve, reps):
-    cfg = ensemble.resolve_config(dict(cfg_raw, replicates=reps))
+    cfg = config.resolve(dict(cfg_raw, replicates=reps))
     out = []
-    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
-        parts = [run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, r))
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
+        parts = [run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, c, r))
                  for r in range(reps)]
-        out.append(ensemble.summarise(parameters.lattice(cfg["lattice"]), setup, parts))
+        out.append(ensemble.summarise(cfg.lattice, setup, parts))
     return out
 
 
@@ -47,7 +47,7 @@ def test_mean_inflated_volume_falls_roughly_as_one_over_alpha(alpha_rows):
 def test_20x20_and_40x40_agree_within_the_seed_spread(curve):
     """At one spacing (and so one gel per site), a lattice four times the area gives the same
     density: 20 x 20 is converged (Sec. 4)."""
-    spacing = ensemble.resolve_config({"alpha": [1.0]})["lattice"]["spacing_m"]
+    spacing = config.resolve({"alpha": [1.0]}).lattice.spacing_m
     small = _densities({"lattice": {"sites": 20}, "alpha": [1.0]}, curve, reps=4)[0]
     large = _densities({"lattice": {"sites": 40, "spacing_m": spacing}, "alpha": [1.0]}, curve, reps=2)[0]
     spread = max(small["density_std_per_mm2"], large["density_std_per_mm2"], 0.01)
@@ -56,7 +56,7 @@ def test_20x20_and_40x40_agree_within_the_seed_spread(curve):
 
 def test_tenfold_tighter_tolerance_changes_nothing_beyond_the_seed_spread(curve):
     base = {"lattice": {"sites": 12}, "alpha": [0.5, 2.0]}
-    rtol = ensemble.resolve_config(base)["integrator"]["rtol"]
+    rtol = config.resolve(base).integrator.rtol
     loose = _densities(base, curve, reps=4)
     tight = _densities(dict(base, integrator={"rtol": rtol / 10}), curve, reps=4)
     for a, b in zip(loose, tight):
@@ -84,35 +84,35 @@ def test_no_blister_at_2p23_rho0_at_310_and_320_K_and_the_miss_at_330_K(curve):
     skip rule proves n = 0 for 20 seeds, and integrating 2 of them anyway agrees; at 320 K
     (next to the boundary) no seed of 20 has a blister when the count is read; at 330 K the
     calibrated defaults grow blisters, the statement they miss (docs/model.md, Sec. 9)."""
-    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+    cfg = config.resolve({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]})
-    cold, warm, hot = ensemble.setups_of(cfg, curve)
-    assert all(run_case(cfg, cold, curve, ensemble.seed_for(cfg["seed"], 0, r))["skipped"] for r in range(20))
+    cold, warm, hot = ensemble.case_setups(cfg, curve)
+    assert all(run_case(cfg, cold, curve, ensemble.seed_for(cfg.seed, 0, r)).skipped for r in range(20))
     for r in range(2):
-        part = run_case(cfg, cold, curve, ensemble.seed_for(cfg["seed"], 0, r), allow_skip=False)
-        assert part["steps"] > 0 and part["inflated_late"].sum() == 0
-    assert all(run_case(cfg, warm, curve, ensemble.seed_for(cfg["seed"], 1, r))["inflated"].sum() == 0
+        part = run_case(cfg, cold, curve, ensemble.seed_for(cfg.seed, 0, r), allow_skip=False)
+        assert part.steps > 0 and part.inflated_late.sum() == 0
+    assert all(run_case(cfg, warm, curve, ensemble.seed_for(cfg.seed, 1, r)).inflated.sum() == 0
                for r in range(20))
-    assert run_case(cfg, hot, curve, ensemble.seed_for(cfg["seed"], 2, 0))["inflated"].sum() > 0
+    assert run_case(cfg, hot, curve, ensemble.seed_for(cfg.seed, 2, 0)).inflated.sum() > 0
 
 
 def test_skip_rule_is_never_wrong_near_the_boundary(curve):
     """Wherever the maximum-principle bound answers n = 0, the integrated lattice agrees;
     and the bound is sharp enough to answer most replicates that do end with n = 0."""
     cases = [(1.05, 310.0), (1.15, 310.0), (1.3, 310.0), (2.15, 320.0), (2.4, 320.0)]
-    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+    cfg = config.resolve({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     skipped = zero = 0
-    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
         for rep in range(3):
-            full = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep), allow_skip=False)
-            quick = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep))
-            zero += full["inflated"].sum() == 0
-            if quick["skipped"]:
+            full = run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, c, rep), allow_skip=False)
+            quick = run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, c, rep))
+            zero += full.inflated.sum() == 0
+            if quick.skipped:
                 skipped += 1
-                assert full["inflated"].sum() == 0, (cases[c], rep)
+                assert full.inflated.sum() == 0, (cases[c], rep)
             else:
-                np.testing.assert_array_equal(quick["v"], full["v"])
+                np.testing.assert_array_equal(quick.v, full.v)
     assert zero >= 9 and skipped >= 0.8 * zero
 
 
@@ -125,17 +125,17 @@ def test_lattice_criterion_predicts_the_integrated_lattice(curve):
     """
     from blistercli.physics import lattice_criterion
     cases = [(0.54, 310.0), (1.0, 310.0), (1.0, 320.0), (1.58, 320.0), (1.58, 330.0), (2.0, 330.0)]
-    cfg = ensemble.resolve_config({"lattice": {"sites": 20},
+    cfg = config.resolve({"lattice": {"sites": 20},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
-    model = parameters.blister_model(cfg)
+    model = cfg.model
     checked = 0
-    for c, setup in enumerate(ensemble.setups_of(cfg, curve)):
+    for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
         for rep in range(2):
-            part = run_case(cfg, setup, curve, ensemble.seed_for(cfg["seed"], c, rep))
+            part = run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, c, rep))
             g = lattice_criterion.lattice_inflation_ratio(model, curve, setup.rho_rel * RHO0, setup.T_K,
-                                              part["radii"])
+                                              part.radii)
             if abs(np.log(g)) > 0.05:
-                assert bool(part["inflated"].any()) is bool(g > 1), (cases[c], rep, g)
+                assert bool(part.inflated.any()) is bool(g > 1), (cases[c], rep, g)
                 checked += 1
     assert checked >= 10
 
@@ -144,9 +144,9 @@ def test_identical_defects_reproduce_the_single_blister_criterion(curve):
     """With no spread in radii every site is the calibrated single blister: all pass their
     peak together at rho0 (320 K) (after which round-off lets some drain the others), and
     none does at 2.23 rho0."""
-    cfg = ensemble.resolve_config({"lattice": {"sites": 6, "defect_spread": 0.0},
+    cfg = config.resolve({"lattice": {"sites": 6, "defect_spread": 0.0},
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]})
-    hot, stiff = (run_case(cfg, s, curve, ensemble.seed_for(cfg["seed"], c, 0))
-                  for c, s in enumerate(ensemble.setups_of(cfg, curve)))
-    assert hot["history"][:, 2].max() == 36 and hot["inflated"].sum() > 0
-    assert stiff["inflated_late"].sum() == 0 and stiff["history"][:, 2].max() == 0
+    hot, stiff = (run_case(cfg, s, curve, ensemble.seed_for(cfg.seed, c, 0))
+                  for c, s in enumerate(ensemble.case_setups(cfg, curve)))
+    assert hot.history.n_inflated.max() == 36 and hot.inflated.sum() > 0
+    assert stiff.inflated_late.sum() == 0 and stiff.history.n_inflated.max() == 0

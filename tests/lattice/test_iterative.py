@@ -80,8 +80,8 @@ def test_both_solvers_integrate_a_lattice_alike(feed, curve):
         f, t_end = lattice.Feed(alpha=1.0), 20.0
     else:
         gel_terms = (10.0, 1e6, 1.4e8, 0.5, 0.0, 1e6)
-        f, t_end = lattice.Feed(k=0.5, vc_over_vs=0.002, gel=gel_terms), 50.0
-    runs = {ls: lattice.integrate(model, K, f, t_end=t_end, rtol=1e-4, method="bdf", linear_solver=ls)
+        f, t_end = lattice.Feed(l_over_lc=0.5, vc_over_vs=0.002, gel=gel_terms), 50.0
+    runs = {ls: lattice.integrate(model, K, f, t_end=t_end, rtol=1e-4, method="bdf", linear_solver=ls, stall_fraction=1e-3)
             for ls in ("direct", "iterative")}
     d, it = runs["direct"], runs["iterative"]
     assert it.linear_iterations > 0 and d.linear_iterations == 0
@@ -92,14 +92,14 @@ def test_both_solvers_integrate_a_lattice_alike(feed, curve):
 
 
 def test_auto_picks_by_size_and_the_config_records_it():
-    from blistercli.workflows import ensemble
+    from blistercli.config import ensemble as config
     assert linear_solver_for(ITERATIVE_MIN_SITES - 1) == "direct"
     assert linear_solver_for(ITERATIVE_MIN_SITES) == "iterative"
     assert linear_solver_for(4, "iterative") == "iterative"
     with pytest.raises(ValueError):
         linear_solver_for(4, "lu")
-    cfg = ensemble.resolve_config({"alpha": [1.0], "lattice": {"sites": 100}})
-    assert cfg["integrator"]["linear_solver"] == "iterative"
-    cfg = ensemble.resolve_config({"alpha": [1.0], "integrator": {"linear_solver": "iterative"}})
-    assert cfg["integrator"]["linear_solver"] == "iterative"
-    assert ensemble.resolve_config({"alpha": [1.0]})["integrator"]["linear_solver"] == "direct"
+    cfg = config.resolve({"alpha": [1.0], "lattice": {"sites": 100}})
+    assert cfg.integrator.linear_solver == "iterative"
+    cfg = config.resolve({"alpha": [1.0], "integrator": {"linear_solver": "iterative"}})
+    assert cfg.integrator.linear_solver == "iterative"
+    assert config.resolve({"alpha": [1.0]}).integrator.linear_solver == "direct"

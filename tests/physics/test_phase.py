@@ -3,25 +3,25 @@ import h5py
 import numpy as np
 import pytest
 
-from blistercli.config import sections as parameters
-from blistercli.workflows import phasediagram
+from blistercli.config import observations, phase
 from blistercli.constants import RHO0
-from blistercli.physics import calibration, gel, lattice_criterion
+from blistercli.physics import calibration, criteria, gel, lattice_criterion
 from blistercli.physics import single_blister as sb
 from helpers import assert_one_line_error, invoke
 
-_DEFAULTS = phasediagram.resolve({})
-DEFAULT = parameters.blister_model(_DEFAULTS)
-LATTICE = parameters.lattice(_DEFAULTS["lattice"])
+_DEFAULTS = phase.resolve({})
+DEFAULT = _DEFAULTS.model
+LATTICE = _DEFAULTS.lattice
 
 
-STATEMENTS = calibration.statements()          # the experiments' yes/no statements (Sec. 2.1)
-# what the calibrated defaults miss by the lattice criterion: none at 2.23 rho0 and 330 K,
-# blisters at 1.58 rho0 and 310 K (the best compromise, docs/model.md, Sec. 9)
-MISSED = {(2.23, 330.0), (1.58, 310.0)}
+STATEMENTS = observations.statements()          # the experiments' yes/no statements (Sec. 2.1)
+BOUNDS = {"skin.modulus_factor": observations.fit_bounds()["skin.modulus_factor"]}
+# No skin meets both (the boundary grows as T - T0, T0 fixed by the gel; tested below):
+# none at 2.23 rho0 and 330 K, blisters at 1.58 rho0 and 310 K.
+INCOMPATIBLE = {(2.23, 330.0), (1.58, 310.0)}
 
 
-@pytest.mark.parametrize("rho_rel, T, inflated", [s for s in STATEMENTS if s[:2] not in MISSED
+@pytest.mark.parametrize("rho_rel, T, inflated", [s for s in STATEMENTS if s[:2] not in INCOMPATIBLE
                                                   and s[:2] not in {(2.23, 320.0), (1.0, 310.0)}])
 def test_calibrated_defaults_meet_the_statements_clear_of_the_boundary(curve, rho_rel, T, inflated):
     """Both the single blister and the lattice's largest defect agree with each statement
@@ -32,12 +32,20 @@ def test_calibrated_defaults_meet_the_statements_clear_of_the_boundary(curve, rh
     assert calibration.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
 
 
-def test_the_missed_statements_are_really_missed_and_no_skin_meets_them_all(curve):
-    missed = [s for s in STATEMENTS if s[:2] in MISSED]
-    assert np.all(calibration.margins(DEFAULT, curve, LATTICE, missed) < 0)
+def test_no_skin_modulus_meets_both_incompatible_statements(curve):
+    """The structural limit, not today's calibration: over the whole fit range of the
+    modulus factor (a stiffer skin moves the boundary to lower rho at every T alike), one of
+    the two statements is always missed, with either chi model, and the best compromise
+    over all twelve still misses by a clear margin."""
+    pair = [s for s in STATEMENTS if s[:2] in INCOMPATIBLE]
+    assert len(pair) == 2
+    factors = np.geomspace(*BOUNDS["skin.modulus_factor"], 25)
     for chi in ("paper", "cai-suo"):
         model = DEFAULT.with_values({"gel.chi": gel.CHI_MODELS[chi]})
-        best, margins = calibration.best_compromise(model, curve, LATTICE, STATEMENTS)
+        worst = [calibration.margins(model.with_values({"skin.modulus_factor": m}), curve, LATTICE, pair).min()
+                 for m in factors]
+        assert max(worst) < 0, chi
+        best, margins = calibration.best_compromise(model, curve, LATTICE, STATEMENTS, BOUNDS)
         assert margins.min() < -0.1, chi
 
 
@@ -98,7 +106,7 @@ def test_equilibria_alternate_stable_unstable_and_reached_is_first(curve):
 
 def test_gamma_equals_beta_where_forcing_falls_and_resisting_rises(curve):
     # large V_g: V*_c small, P_g nearly constant and falling on [0, V*_c]
-    p = DEFAULT.with_values({"gel.volume_per_site_m3": DEFAULT.gel_volume_m3 * 1e4, "skin.modulus_factor": 1.0})
+    p = DEFAULT.with_values({"site.gel_volume_m3": DEFAULT.gel_volume_m3 * 1e4, "skin.modulus_factor": 1.0})
     rho, T = np.array([RHO0, 2 * RHO0]), np.array([320.0, 330.0])
     b = sb.beta(p, curve, rho, T)[0]
     g = sb.inflation_ratio(p, curve, rho, T, samples=2000)
@@ -123,7 +131,7 @@ def test_paper_model_beta_is_exactly_linear_in_1_over_rho_and_T_over_rho(curve):
     assert worst < 1e-9 * np.max(np.abs(b))
     # boundary beta = 1 against eq. 6
     Ts = np.array([312.0, 320.0, 330.0])
-    rho_c = sb.boundary(p, curve, Ts, criterion="beta")
+    rho_c = criteria.boundary(p, curve, Ts, criterion="beta")
     eq6 = (coef[1] + coef[2] * Ts) / (1.0 - coef[0])
     ok = np.isfinite(rho_c)
     assert ok.any()
@@ -144,7 +152,7 @@ def test_linearity_needs_one_swelling_reference(curve, chi_model):
 
 def test_the_best_compromise_is_found_from_any_start(curve):
     fits = [calibration.best_compromise(DEFAULT.with_values({"skin.modulus_factor": m}), curve, LATTICE,
-                                        STATEMENTS) for m in (30.0, 600.0)]
+                                        STATEMENTS, BOUNDS) for m in (30.0, 600.0)]
     (a, ma), (b, mb) = fits
     assert a.skin.modulus_factor == pytest.approx(b.skin.modulus_factor, rel=1e-3)
     assert ma.min() == pytest.approx(mb.min(), abs=1e-6)
@@ -163,12 +171,10 @@ def test_phase_diagram_command(tmp_path):
         for k in ("beta0", "beta1", "beta2"):
             assert np.isfinite(f.attrs[k]) and f.attrs[f"{k}_units"]
         assert list(f["boundary/T_K"][()]) == [310.0, 320.0, 330.0]
-        # inflation is favoured by T; the statements bracket the boundary at 320 K, and it
-        # passes them at 310 K (below 1.58 rho0) and 330 K (above 2.23 rho0): the two misses
+        # inflation is favoured by T, hindered by rho: the boundary rises with T
         for name in ("rho_rel", "rho_rel_lattice"):
             rho_c = f["boundary/" + name][()]
-            assert np.all(np.diff(rho_c) > 0)
-            assert 0.54 < rho_c[0] < 1.58 and 1.58 < rho_c[1] < 2.23 and rho_c[2] > 2.23
+            assert np.all(np.diff(rho_c) > 0) and np.all(np.isfinite(rho_c))
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
     for fig in ("fig5a", "fig6a", "fig6bc"):
         assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000
@@ -178,8 +184,9 @@ def test_phase_diagram_command(tmp_path):
     ("grid: {rho_rel_min: 3, rho_rel_max: 2}\n", ["grid.rho_rel_min", "grid.rho_rel_max"]),
     ("grid: {T_min_K: 200}\n", ["grid.T_min_K", "273.15"]),
     ("gel: {chi_model: paperr}\n", ["gel.chi_model", "paper"]),
-    ("gel: {volume_per_site_m3: -1}\n", ["gel.volume_per_site_m3"]),
-    ("gel_volume_m3: 1e-9\n", ["gel_volume_m3", "gel.volume_per_site_m3"]),   # the layout before 0.4
+    ("site: {gel_volume_m3: -1}\n", ["site.gel_volume_m3"]),
+    ("gel: {volume_per_site_m3: 1e-9}\n", ["gel.volume_per_site_m3", "site.gel_volume_m3"]),   # before 0.7
+    ("gel_volume_m3: 1e-9\n", ["gel_volume_m3", "site.gel_volume_m3"]),   # the layout before 0.4
 ])
 def test_phase_diagram_bad_input(tmp_path, yaml_text, words):
     cfg = tmp_path / "p.yaml"

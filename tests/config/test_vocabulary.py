@@ -5,13 +5,11 @@ import numpy as np
 import pytest
 import yaml
 
-from blistercli.config import sections as parameters
-from blistercli.workflows import phasediagram
-from blistercli.constants import RHO0
 from blistercli.config import ensemble as config
-from blistercli.store import results
+from blistercli.config import phase, resources, sections
+from blistercli.constants import RHO0
 from blistercli.store import cache
-from blistercli.config import resources
+from blistercli.store import ensemble as ensemble_store
 from helpers import invoke, run
 
 
@@ -21,7 +19,7 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
     invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--out", tmp_path / "t.h5", cwd=tmp_path, check=True)
     with h5py.File(tmp_path / "t.h5") as f:
         table = f["cases/case_000"].attrs["P_c_Pa"]
-    model = parameters.blister_model(phasediagram.resolve({}))
+    model = phase.resolve({}).model
     diagram = float(model.skin.critical(curve, RHO0, 320.0)[1])
     cfg = tmp_path / "e.yaml"
     cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
@@ -32,20 +30,21 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
     assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
     # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
     paper_skin = float(model.with_values({"skin.modulus_factor": 1.0}).skin.critical(curve, RHO0, 320.0)[1])
-    assert table / paper_skin == pytest.approx(parameters.CALIBRATED_MODULUS_FACTOR, rel=1e-12)
+    assert table / paper_skin == pytest.approx(sections.CALIBRATED_MODULUS_FACTOR, rel=1e-12)
 
 
 def test_every_command_reads_the_shared_sections_with_the_same_defaults():
     """The same defaults, and the same geometry derived from them (the spacing, V_g)."""
-    ensemble = config.resolve_config({"alpha": [1.0]})
-    diagram = phasediagram.resolve({})
-    derived = {("lattice", "spacing_m"), ("gel", "volume_per_site_m3")}
-    for name in parameters.SECTIONS:
-        assert ensemble[name] == diagram[name], name
-        for key, value in parameters.defaults_of(name).items():
+    ensemble = config.resolve({"alpha": [1.0]})
+    diagram = phase.resolve({})
+    derived = {("lattice", "spacing_m"), ("site", "gel_volume_m3")}
+    for name in sections.SECTIONS:
+        assert ensemble.resolved[name] == diagram.resolved[name], name
+        for key, value in sections.defaults_of(name).items():
             if (name, key) not in derived:
-                assert ensemble[name][key] == value, (name, key)
-    assert ensemble["lattice"]["spacing_m"] > 2 * ensemble["skin"]["R0_m"]      # separate blisters
+                assert ensemble.resolved[name][key] == value, (name, key)
+    assert ensemble.model == diagram.model and ensemble.lattice == diagram.lattice
+    assert ensemble.lattice.spacing_m > 2 * ensemble.model.skin.R0_m      # separate blisters
 
 
 def test_the_geometry_follows_the_specimen():
@@ -53,25 +52,26 @@ def test_the_geometry_follows_the_specimen():
     20 x 20 sites; each site draws on the specimen's volume per surface under it. The paper's
     convention: 20 x 20 on a 5 cm square."""
     import math
-    cfg = config.resolve_config({"alpha": [1.0]})
+    cfg = config.resolve({"alpha": [1.0]})
     V, A = math.pi * 0.005**2 * 0.05, 2 * math.pi * 0.005 * 0.05 + 2 * math.pi * 0.005**2
-    assert cfg["lattice"]["spacing_m"] == pytest.approx(math.sqrt(A) / 20, rel=1e-12)
-    assert cfg["gel"]["volume_per_site_m3"] == pytest.approx(V / A * cfg["lattice"]["spacing_m"] ** 2, rel=1e-12)
-    paper = config.resolve_config({"alpha": [1.0], "lattice": {"domain": "paper"}})
-    assert paper["lattice"]["spacing_m"] == pytest.approx(2.5e-3, rel=1e-12)
-    assert paper["gel"]["volume_per_site_m3"] == pytest.approx(V / A * 2.5e-3**2, rel=1e-12)
-    given = config.resolve_config({"alpha": [1.0], "lattice": {"spacing_m": 3e-3},
-                                   "specimen": {"diameter_m": 0.02}, "gel": {"volume_per_site_m3": 1e-8}})
-    assert given["lattice"]["spacing_m"] == 3e-3 and given["gel"]["volume_per_site_m3"] == 1e-8
-    assert config.resolve_config(given) == given                              # resolving is idempotent
+    assert cfg.lattice.spacing_m == pytest.approx(math.sqrt(A) / 20, rel=1e-12)
+    assert cfg.model.gel_volume_m3 == pytest.approx(V / A * cfg.lattice.spacing_m ** 2, rel=1e-12)
+    paper = config.resolve({"alpha": [1.0], "lattice": {"domain": "paper"}})
+    assert paper.lattice.spacing_m == pytest.approx(2.5e-3, rel=1e-12)
+    assert paper.model.gel_volume_m3 == pytest.approx(V / A * 2.5e-3**2, rel=1e-12)
+    given = config.resolve({"alpha": [1.0], "lattice": {"spacing_m": 3e-3},
+                            "specimen": {"diameter_m": 0.02}, "site": {"gel_volume_m3": 1e-8}})
+    assert given.lattice.spacing_m == 3e-3 and given.model.gel_volume_m3 == 1e-8
+    again = config.resolve(given.resolved)                            # resolving is idempotent
+    assert again.resolved == given.resolved and again == given and again.hash == given.hash
 
 
 def test_resolved_configs_share_no_mutable_defaults():
-    a, b = config.resolve_config({"alpha": [1.0]}), config.resolve_config({"alpha": [1.0]})
+    a, b = config.resolve_dict({"alpha": [1.0]}), config.resolve_dict({"alpha": [1.0]})
     a["cases"].append({"rho_rel": 1.0, "T_K": 320.0})
     a["lattice"]["sites"] = 7
     assert b["cases"] == [] and b["lattice"]["sites"] == 20
-    assert config.resolve_config({"alpha": [1.0]})["cases"] == []
+    assert config.resolve({"alpha": [1.0]}).resolved["cases"] == []
 
 
 def test_the_cache_folder_is_the_users_not_the_working_directorys(monkeypatch, tmp_path):
@@ -110,18 +110,28 @@ def test_the_console_script_runs_a_shipped_config(tmp_path):
     (tmp_path / "small.yaml").write_text(yaml.safe_dump(cfg))
     proc = run("ensemble", "small.yaml", "--n-jobs", "2", "-q", cwd=tmp_path, check=True)
     assert proc.stdout.strip() == "runs/default/summary.csv"
-    rows = results.read_summary(tmp_path / "runs/default")
+    rows = ensemble_store.read_summary(tmp_path / "runs/default")
     assert rows[0]["replicates"] == 2 and np.isfinite(rows[0]["density_mean_per_mm2"])
 
 
 def test_the_glossary_lists_every_shared_key_with_its_unit_and_default():
     from pathlib import Path
-    text = (Path(__file__).parents[1] / "docs" / "glossary.md").read_text()
+    text = (Path(__file__).parents[2] / "docs" / "glossary.md").read_text()
     rows = {line.split("|")[1].strip().strip("`"): [c.strip() for c in line.split("|")[2:5]]
             for line in text.splitlines() if line.startswith("| `")}
-    for section, fields in parameters.SECTIONS.items():
+    for section, fields in sections.SECTIONS.items():
         for key, f in fields.items():
             unit, default, _ = rows[f"{section}.{key}"]
             assert unit == (f.unit or "-"), key
             shown = "null" if f.default is None else f"{f.default:g}" if isinstance(f.default, float) else str(f.default)
             assert default == shown, (key, default, shown)
+
+
+@pytest.mark.parametrize("old, new", [("gel.volume_per_site_m3", "site.gel_volume_m3"),
+                                      ("gel.l_over_lc", "site.l_over_lc")])
+def test_a_key_that_moved_section_is_answered_with_where_it_went(old, new):
+    from blistercli.errors import InputError
+    section, key = old.split(".")
+    with pytest.raises(InputError, match=new.replace(".", r"\.")) as exc:
+        config.resolve({"alpha": [1.0], section: {key: 0.5}})
+    assert exc.value.field == old

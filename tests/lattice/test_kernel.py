@@ -69,7 +69,7 @@ def test_compiled_site_pressures_are_the_master_curve_scaled(curve):
 
 @pytest.mark.parametrize("model_name", ["paper", "cai-suo"])
 def test_compiled_gel_pressure_is_eq1_with_its_exact_slope(model_name):
-    model, c, rho, T, J_s, P_c = gel.chi_model(model_name), 3.0, 1.3 * RHO0, 318.0, 9.0, 2.0e5
+    model, c, rho, T, J_s, P_c = gel.CHI_MODELS[model_name], 3.0, 1.3 * RHO0, 318.0, 9.0, 2.0e5
     terms = (J_s, c * rho * GAS_CONSTANT * T, GAS_CONSTANT * T / WATER_MOLAR_VOLUME,
              model.a0 + model.b0 * T, model.a1 + model.b1 * T, P_c)
     for V_star in (0.0, 0.2, 0.5, 0.8):
@@ -85,7 +85,7 @@ def test_compiled_gel_pressure_is_eq1_with_its_exact_slope(model_name):
 def test_gel_pressure_past_the_dry_state_is_its_tangent():
     """Beyond the cap near J = 1 the pressure continues along its tangent, with that
     slope: a flat cap let Newton accept states past dryness (V* ran off to 1e7)."""
-    model, rho, T, J_s, P_c = gel.chi_model("paper"), 0.3 * RHO0, 340.0, 11.8, 2.0e5
+    model, rho, T, J_s, P_c = gel.CHI_MODELS["paper"], 0.3 * RHO0, 340.0, 11.8, 2.0e5
     terms = (J_s, 3.0 * rho * GAS_CONSTANT * T, GAS_CONSTANT * T / WATER_MOLAR_VOLUME,
              model.a0 + model.b0 * T, model.a1 + model.b1 * T, P_c)
     V_cap = 1.0 - (1.0 + 1e-6) / J_s

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
 from blistercli.errors import InputError
 from helpers import assert_one_line_error, invoke, run_case
@@ -124,12 +125,12 @@ def test_bad_config_is_one_line_exit_2(tmp_path, text, words):
 
 
 def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
-    cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+    cfg = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 4},
                                    "skin": {"E_Pa": 1e11, "G0_J_per_m2": float("inf")}})  # stiff, never peels
-    (setup,) = ensemble.setups_of(cfg, curve)
+    (setup,) = ensemble.case_setups(cfg, curve)
     out = run_case(cfg, setup, curve, np.random.SeedSequence(1))
-    assert out["skipped"] and out["inflated"].sum() == 0 and out["steps"] == 0
+    assert out.skipped and out.inflated.sum() == 0 and out.steps == 0
 
 
 @pytest.mark.parametrize("stall_fraction, tol", [(1e-3, 1e-3), (1e-5, 3e-5)])
@@ -138,30 +139,30 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
     """The equal-pressure resting state of a case that cannot inflate, against the
     integration run anyway: it approaches that state as the stall criterion tightens."""
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
-        cfg = ensemble.resolve_config({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
+        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
                                        "read": {"late_stall_fraction": stall_fraction}})
-        (setup,) = ensemble.setups_of(cfg, curve)
-        seed = ensemble.seed_for(cfg["seed"], 0, 0)
+        (setup,) = ensemble.case_setups(cfg, curve)
+        seed = ensemble.seed_for(cfg.seed, 0, 0)
         rest = run_case(cfg, setup, curve, seed)
         run = run_case(cfg, setup, curve, seed, allow_skip=False)
-        assert rest["skipped"] and not run["skipped"] and run["inflated_late"].sum() == 0
-        assert np.all(rest["v"] > 0)
-        np.testing.assert_allclose(run["v_late"], rest["v"], rtol=tol)
-        assert rest["given"] == pytest.approx(rest["v"].sum())
+        assert rest.skipped and not run.skipped and run.inflated_late.sum() == 0
+        assert np.all(rest.v > 0)
+        np.testing.assert_allclose(run.v_late, rest.v, rtol=tol)
+        assert rest.given == pytest.approx(rest.v.sum())
 
 
 def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
-    cfg = ensemble.resolve_config({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+    cfg = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 5}, "skin": {"modulus_factor": 1.0}})
-    (setup,) = ensemble.setups_of(cfg, curve)
+    (setup,) = ensemble.case_setups(cfg, curve)
     out = run_case(cfg, setup, curve, np.random.SeedSequence(2))
-    assert not out["skipped"]
-    assert out["v_late"].sum() == pytest.approx(out["given"], rel=1e-9)
+    assert not out.skipped
+    assert out.v_late.sum() == pytest.approx(out.given, rel=1e-9)
     # the gel is close to its hot equilibrium when it stops driving flow
     from blistercli.constants import RHO0
     from blistercli.physics import gel
-    J_eq = gel.swelling_equilibrium(320.0, RHO0, gel.chi_model("paper"), 3.0)
-    assert out["history"][-1, 1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)
+    J_eq = gel.swelling_equilibrium(320.0, RHO0, gel.CHI_MODELS["paper"], 3.0)
+    assert out.history.V_star[-1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)
 
 
 def test_dask_local_cluster_gives_the_same_numbers(tmp_path):
@@ -183,8 +184,8 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
 def test_reference_swelling_choice_reaches_the_cases(curve):
     """rho0: one as-prepared J_s for every case (the default); per-rho: each gel's own."""
     cases = [{"rho_rel": 0.54, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]
-    one = ensemble.setups_of(ensemble.resolve_config({"cases": cases}), curve)
-    own = ensemble.setups_of(ensemble.resolve_config({"cases": cases,
+    one = ensemble.case_setups(config.resolve({"cases": cases}), curve)
+    own = ensemble.case_setups(config.resolve({"cases": cases,
                                                         "gel": {"reference_swelling": "per-rho"}}), curve)
     assert one[0].J_s == one[1].J_s
     assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more
@@ -192,8 +193,8 @@ def test_reference_swelling_choice_reaches_the_cases(curve):
 
 def test_overlap_is_flagged_only_when_neighbouring_defects_overlap(tmp_path):
     packed = dict(SMALL, lattice={"sites": 6, "spacing_m": 5e-4})     # the paper's 500 um, R0 = 1 mm
-    assert ensemble.warn_if_defects_overlap(ensemble.resolve_config(packed))
-    assert not ensemble.warn_if_defects_overlap(ensemble.resolve_config(dict(SMALL)))   # the default
+    assert ensemble.warn_if_defects_overlap(config.resolve(packed))
+    assert not ensemble.warn_if_defects_overlap(config.resolve(dict(SMALL)))   # the default
     proc = invoke("ensemble", _write(tmp_path, dict(packed, replicates=1, alpha=[1.0])), "--out",
                   tmp_path / "o", cwd=tmp_path, check=True)
     assert "defects overlap (2 R0 = 4 l)" in proc.stderr
@@ -204,21 +205,21 @@ def test_example_config_lists_every_key_with_its_default():
     from blistercli.config.resources import shipped
     from blistercli.config.schema import validate
     raw = yaml.safe_load(shipped("example.yaml").read_text())
-    for section in ("lattice", "alpha_reference", "skin", "gel", "integrator"):
-        defaults = validate({}, ensemble.SCHEMA[section].items, section)
+    for section in ("lattice", "alpha_reference", "skin", "gel", "site", "specimen", "integrator", "read"):
+        defaults = validate({}, config.SCHEMA[section].items, section)
         assert set(raw[section]) == set(defaults), section
         for key, value in defaults.items():
             shown = raw[section][key]
             assert shown == (pytest.approx(value, rel=1e-9) if isinstance(value, float) else value), \
                 f"{section}.{key}: example {shown!r}, default {value!r}"
     for key in ("seed", "replicates", "n_jobs"):
-        assert raw[key] == ensemble.SCHEMA[key].default, key
-    ensemble.resolve_config(raw)                     # and it is a valid config
+        assert raw[key] == config.SCHEMA[key].default, key
+    config.resolve(raw)                     # and it is a valid config
 
 
 def test_auto_method_resolves_to_bdf_at_tight_and_tr_bdf2_at_loose_tolerances():
     def resolved(integrator):
-        it = ensemble.resolve_config(dict(SMALL, integrator=integrator))["integrator"]
+        it = config.resolve(dict(SMALL, integrator=integrator)).resolved["integrator"]
         return it["method"], it["rtol"]
     assert resolved({}) == ("bdf", 1e-4)                          # the default
     assert resolved({"rtol": 1e-3}) == ("tr-bdf2", 1e-3)          # an rtol-only config keeps its method
@@ -230,8 +231,8 @@ def test_auto_method_resolves_to_bdf_at_tight_and_tr_bdf2_at_loose_tolerances():
 def test_bdf_is_refused_at_loose_tolerances():
     cfg = dict(SMALL, integrator={"method": "bdf", "rtol": 1e-3})
     with pytest.raises(InputError, match="integrator.rtol"):
-        ensemble.resolve_config(cfg)
-    ensemble.resolve_config(dict(SMALL, integrator={"method": "bdf", "rtol": 1e-4}))
+        config.resolve(cfg)
+    config.resolve(dict(SMALL, integrator={"method": "bdf", "rtol": 1e-4}))
 
 
 def test_a_small_run_stays_in_this_process_and_a_large_one_hands_over(monkeypatch):

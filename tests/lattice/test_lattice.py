@@ -46,7 +46,7 @@ def test_unit_critical_point_of_the_mean_defect(site_setup):
 def test_water_is_conserved_to_round_off(site_setup, alpha, method):
     model = _model(site_setup, 8)
     K = lattice.neighbour_matrix(8)
-    res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=10 / alpha, method=method)
+    res = lattice.integrate(model, K, lattice.Feed(alpha=alpha), t_end=10 / alpha, method=method, rtol=1e-3)
     total = 64 * 10.0
     assert res.v.sum() == pytest.approx(total, rel=1e-12)
     assert res.given == pytest.approx(total, rel=1e-12)
@@ -60,7 +60,7 @@ def test_backward_euler_far_beyond_explicit_limit(site_setup, dt):
     K = lattice.neighbour_matrix(6)
     t_end = 2.0
     res = lattice.integrate(model, K, lattice.Feed(alpha=1.0), t_end=t_end, fixed_dt=dt,
-                            method="backward-euler")
+                            method="backward-euler", rtol=1e-3)
     assert np.all(np.isfinite(res.v)) and np.all(res.v >= 0)
     assert res.v.sum() == pytest.approx(36 * t_end, rel=1e-10)
 
@@ -104,7 +104,7 @@ def test_tr_bdf2_converges_at_second_order_and_beats_backward_euler(site_setup):
 def test_more_alpha_more_blisters(site_setup):
     model = _model(site_setup, 10, seed=2)
     K = lattice.neighbour_matrix(10)
-    n = [int(np.sum(lattice.integrate(model, K, lattice.Feed(alpha=a), t_end=20 / a).v
+    n = [int(np.sum(lattice.integrate(model, K, lattice.Feed(alpha=a), t_end=20 / a, method="tr-bdf2", rtol=1e-3).v
                     > model.critical_volume())) for a in (0.2, 1.0, 5.0)]
     assert n[0] < n[1] < n[2] and n[2] >= 95
 
@@ -114,8 +114,8 @@ def test_no_delamination_fast_path_matches_the_general_path(curve):
     K = lattice.neighbour_matrix(6)
     fast = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, r)
     general = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, 1e300, r)   # onset never reached
-    a = lattice.integrate(fast, K, lattice.Feed(alpha=1.0), t_end=10.0)
-    b = lattice.integrate(general, K, lattice.Feed(alpha=1.0), t_end=10.0)
+    a = lattice.integrate(fast, K, lattice.Feed(alpha=1.0), t_end=10.0, method="tr-bdf2", rtol=1e-3)
+    b = lattice.integrate(general, K, lattice.Feed(alpha=1.0), t_end=10.0, method="tr-bdf2", rtol=1e-3)
     np.testing.assert_allclose(a.v, b.v, rtol=1e-9, atol=1e-11)
 
 

@@ -1,0 +1,76 @@
+"""The single-blister phase diagram: Fig. 5a (forcing against resisting pressure),
+Fig. 6a (the map and its boundaries), Figs. 6b-c (the reached volume)."""
+from pathlib import Path
+
+import numpy as np
+
+from blistercli.constants import RHO0
+from blistercli.viz import common
+
+
+def phase_figures(diagram, model, curve, stem):
+    """Fig. 5a (forcing and resisting pressure), Fig. 6a (beta map), Figs. 6b-c (V_eq) of a
+    phase diagram (store.phase.PhaseDiagram) and its ``model`` (a BlisterModel), as
+    ``{stem}-fig5a.png`` etc.; returns the paths."""
+    from blistercli.physics import single_blister as sb
+    plt = common.plt()
+    rho_rel, T_K = diagram.rho_rel, diagram.T_K
+    b, V_eq, gamma = diagram.beta, diagram.V_eq_star, diagram.gamma
+    bT, b_lattice = diagram.boundary_T_K, diagram.rho_rel_lattice
+    paths = []
+
+    def save(fig, name):
+        paths.append(common.save(fig, Path(f"{stem}-{name}.png")))
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    vs = np.linspace(1e-4, 0.999, 2000)
+    J_s = float(sb.swelling_reference(model, RHO0)[0])
+    vs = vs[vs < 1 - 1 / J_s]
+    for T, c in ((310.0, "tab:blue"), (320.0, "tab:red")):
+        ax.plot(vs, sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3, c, label=f"forcing P_g, {T:g} K")
+        ax.plot(vs, sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3,
+                c, ls="--", label=f"resisting P, {T:g} K")
+        for v, stable in sb.equilibria(model, curve, RHO0, T):
+            ax.plot(v, sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c)
+    top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, 320.0)[1])) / 1e3
+    ax.set_ylim(-0.2 * top, top)
+    ax.set_xlabel("reduced volume V* = V/V_g [-]")
+    ax.set_ylabel("pressure [kPa]")
+    ax.set_title("Fig. 5a: forcing and resisting pressure (rho = rho0; o stable, x unstable)")
+    ax.legend(fontsize=7)
+    save(fig, "fig5a")
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    from matplotlib.lines import Line2D
+    m = ax.pcolormesh(T_K, rho_rel, np.clip(b, 0, 3), shading="auto", cmap="RdBu_r", vmin=0, vmax=2)
+    ax.contour(T_K, rho_rel, b, levels=[1.0], colors="k")
+    with np.errstate(invalid="ignore"):
+        ax.contour(T_K, rho_rel, np.where(np.isfinite(gamma), gamma, 0.0), levels=[1.0], colors="k",
+                   linestyles="--")
+    handles = [Line2D([], [], color="k", label="beta = 1 (the paper's criterion)"),
+               Line2D([], [], color="k", ls="--", label="gamma = 1 (one blister inflates)")]
+    handles += ax.plot(bT, b_lattice, "ks", label="lattice: first blister appears")
+    fig.colorbar(m, ax=ax, label="beta = P_gc / P_c (clipped to [0, 2])")
+    ax.set_xlabel("T [K]")
+    ax.set_ylabel("rho / rho0 [-]")
+    ax.set_title("Fig. 6a: phase diagram (blisters below and right of each line)")
+    ax.legend(handles=handles, fontsize=7, loc="upper left")
+    save(fig, "fig6a")
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for T in (310.0, 320.0, 330.0):
+        j = int(np.argmin(np.abs(T_K - T)))
+        a1.plot(rho_rel, V_eq[:, j], label=f"T = {T_K[j]:.0f} K")
+    for r in (0.54, 1.0, 2.23):
+        i = int(np.argmin(np.abs(rho_rel - r)))
+        a2.plot(T_K, V_eq[i, :], label=f"rho = {rho_rel[i]:.2f} rho0")
+    a1.set_xlabel("rho / rho0 [-]")
+    a2.set_xlabel("T [K]")
+    for a in (a1, a2):
+        a.set_ylabel("equilibrium V* [-]")
+        a.legend()
+    a1.set_title("Fig. 6b: blister volume against crosslink density")
+    a2.set_title("Fig. 6c: blister volume against temperature")
+    fig.tight_layout()
+    save(fig, "fig6bc")
+    return paths

@@ -1,0 +1,105 @@
+"""The skin over a defect: Fig. 3d (P-V at fixed necks), Fig. 4 (delamination), the
+dimensional cases of a P-V table, and Fig. 7 (two interacting blisters)."""
+import numpy as np
+
+from blistercli.viz import common
+
+
+def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
+    """Fig. 3d: P-V at several fixed neck radii (dimensionless in R0), critical points marked."""
+    plt = common.plt()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    v0 = np.geomspace(1e-2, 60, 600)
+    for n in neck_ratios:
+        p = curve.pressure(v0 / n**3) / n
+        ax.plot(v0, p, label=f"R = {n:g} R0")
+        ax.plot(curve.v_at_max * n**3, curve.p_max / n, "ko", ms=4)
+    ax.set_xscale("log")
+    ax.set_xlabel("volume V / R0^3 [-]")
+    ax.set_ylabel("pressure P R0 / (mu H) [-]")
+    ax.set_title("Fig. 3d: P-V at fixed neck radius (o: pressure maximum P_c)")
+    ax.legend()
+    n = np.linspace(0.6, 2.0, 50)
+    common.inset(ax, [0.08, 0.55, 0.3, 0.35], n, curve.p_max / n, "R / R0", "P_c")
+    return common.save(fig, path)
+
+
+def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3)):
+    """Fig. 4a-b: neck radius and pressure along inflation for several g0, with profiles."""
+    from blistercli.physics import delamination, fixed_neck
+    plt = common.plt()
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
+    v0 = np.geomspace(1e-2, 200, 800)
+    grid = fixed_neck.Grid.build(40)
+    for g0 in g0_values:
+        p, n = delamination.loading_curve(curve, v0, g0)
+        a1.plot(v0, n, label=f"g0 = {g0:g}")
+        a2.plot(v0, p, label=f"g0 = {g0:g}")
+        v_d = delamination.onset_volume(curve, g0)
+        if np.isfinite(v_d):
+            state = fixed_neck.continuation(np.geomspace(1e-3, v_d, 40), grid)[-1]
+            r, z = state.profile()
+            a3.plot(np.concatenate([-r[::-1], r]), np.concatenate([z[::-1], z]), label=f"g0 = {g0:g}")
+    for a in (a1, a2):
+        a.set_xscale("log")
+        a.set_xlabel("volume V / R0^3 [-]")
+        a.legend(fontsize=7)
+    a1.set_ylabel("neck radius R / R0 [-]")
+    a2.set_ylabel("pressure P R0 / (mu H) [-]")
+    a3.set_aspect("equal")
+    a3.set_xlabel("r / R (frozen shape after onset)")
+    a3.set_ylabel("z / R")
+    a3.legend(fontsize=7)
+    a1.set_title("Fig. 4a: neck radius")
+    a2.set_title("Fig. 4b: pressure with delamination (g0 = G0/(mu H))")
+    a3.set_title("Fig. 4a: blister profiles at onset")
+    fig.tight_layout()
+    return common.save(fig, path)
+
+
+def pv_table_figures(table, out_stem):
+    """Standard figures of a P-V table (store.pvtable.PVTable)."""
+    curve = table.master
+    paths = [pv_neck_figure(f"{out_stem}-fig3d.png", curve), delamination_figure(f"{out_stem}-fig4.png", curve)]
+    if table.cases:
+        plt = common.plt()
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for i, case in enumerate(table.cases):
+            line, = ax.plot(case.V_m3 * 1e9, case.P_Pa, label=f"case_{i:03d}")
+            ax.plot(case.V_c_m3 * 1e9, case.P_c_Pa, "o", color=line.get_color())
+        ax.set_xscale("log")
+        ax.set_xlabel("volume [mm^3]")
+        ax.set_ylabel("pressure [Pa]")
+        ax.set_title("P-V of the dimensional cases (o: critical point)")
+        ax.legend(fontsize=7)
+        paths.append(common.save(fig, f"{out_stem}-cases.png"))
+    return paths
+
+
+# ---------------------------------------------------------------------------- two blisters (Fig. 7)
+
+def two_blister_figure(path, model, panels):
+    """Fig. 7: P-V paths of two neighbouring blisters, strong and weak interaction.
+
+    ``model`` the two sites (lattice.SiteModel); ``panels`` [(alpha, path), ...] with each
+    path the volumes [V_c] along the integration (workflows.paper.two_blister_paths)."""
+    plt = common.plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    r = model.radii
+    v = np.linspace(0, 4.0, 400)
+    for ax, (alpha, path_v), tag, label in zip(axes, panels, "ab", ("strong interaction", "weak interaction")):
+        for i, c in enumerate(("tab:red", "tab:blue")):
+            vec = np.zeros((v.size, 2))
+            vec[:, i] = v
+            ax.plot(v, [model.pressure(x, np.ones(2))[0][i] for x in vec], c, lw=0.8, alpha=0.5)
+        P = np.array([model.pressure(x, np.ones(2))[0] for x in path_v])
+        for i, c in enumerate(("tab:red", "tab:blue")):
+            ax.plot(path_v[:, i], P[:, i], c, lw=2.5, label=f"blister {i + 1} (R = {r[i]:g} R0)")
+            ax.plot(path_v[-1, i], P[-1, i], "o", color=c)
+        ax.legend(fontsize=7)
+        ax.set_title(f"Fig. 7{tag}: {label} (alpha = {alpha:g})")
+        ax.set_xlabel("volume V / V_c [-]")
+        ax.set_ylabel("pressure P / P_c [-]")
+        ax.set_ylim(0, 1.2 / r.min())
+    fig.tight_layout()
+    return common.save(fig, path)
