@@ -109,3 +109,19 @@ def check_n_jobs(n_jobs, field):
 def load(path, field="config"):
     """The :class:`RunSpec` of an ensemble config file."""
     return resolve(load_yaml(path, field))
+
+
+def with_changes(raw, changes):
+    """A copy of the raw config ``raw`` with dotted keys set ({"lattice.sites": 8,
+    "name": "quick"}): variants of a config, made before it is resolved."""
+    import copy
+    out = copy.deepcopy(raw)
+    for key, value in changes.items():
+        *sections, name = key.split(".")
+        where = out
+        for section in sections:
+            if not isinstance(where.get(section), dict):
+                where[section] = {}
+            where = where[section]
+        where[name] = value
+    return out

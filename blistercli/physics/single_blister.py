@@ -36,14 +36,13 @@ class BlisterModel:
     def with_values(self, values):
         """A copy with dotted parameters replaced: {"skin.modulus_factor": 300.0,
         "gel.chi": ChiModel(...), "site.gel_volume_m3": 1e-9}."""
-        parts = {"gel": {}, "skin": {}, "site": {}}
-        for key, value in values.items():
-            section, _, name = key.partition(".")
-            if section not in parts or (section == "site" and name != "gel_volume_m3"):
+        split = [key.partition(".") for key in values]
+        for (section, _, name), key in zip(split, values):
+            if section not in ("gel", "skin", "site") or (section == "site" and name != "gel_volume_m3"):
                 raise ValueError(f"a BlisterModel has no parameter {key!r}")
-            parts[section][name] = value
-        return replace(self, gel=replace(self.gel, **parts["gel"]), skin=replace(self.skin, **parts["skin"]),
-                       **parts["site"])
+        gel, skin, site = ({name: values[f"{s}.{name}"] for s, _, name in split if s == section}
+                           for section in ("gel", "skin", "site"))
+        return replace(self, gel=replace(self.gel, **gel), skin=replace(self.skin, **skin), **site)
 
 
 def swelling_reference(model, rho):

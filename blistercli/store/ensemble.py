@@ -148,10 +148,18 @@ class CaseResults:
 
 @dataclass(frozen=True)
 class EnsembleResults:
-    """results.h5, read: the resolved config it was made from and its cases."""
+    """results.h5, read: its cases, the lattice they ran on (N sites a side at spacing
+    [m]) and the resolved config it was made from."""
 
-    config: dict
     cases: list             # of CaseResults
+    sites: int
+    spacing_m: float
+    config: dict
+
+    @property
+    def area_mm2(self):
+        """The lattice's area [mm^2]: densities are counts over it."""
+        return (self.sites * self.spacing_m * 1e3) ** 2
 
     def case(self, label):
         for c in self.cases:
@@ -381,4 +389,5 @@ def read_results(folder):
                     for r in range(len(vol))]
             cases.append(CaseResults(label, str(g.attrs["kind"]), float(g.attrs["rho_rel"]),
                                      float(g.attrs["T_K"]), float(g.attrs["alpha"]), _row_of(g.attrs), reps))
-    return EnsembleResults(config, cases)
+    lattice = config.get("lattice", {})
+    return EnsembleResults(cases, int(lattice.get("sites", 0)), float(lattice.get("spacing_m", 0.0)), config)

@@ -79,8 +79,8 @@ def read(path):
     """The :class:`PhaseDiagram` at ``path`` (KeyError names what is missing)."""
     import h5py
     with h5py.File(path, "r") as f:
-        grid = {k: f["grid"][k][()] for k in GRID}
-        bnd = {k: f["boundary"][_STORED.get(k, k)][()] for k in BOUNDARY}
+        grid = {k: f[f"grid/{k}"][()] for k in GRID}
+        bnd = {k: f[f"boundary/{_STORED.get(k, k)}"][()] for k in BOUNDARY}
         return PhaseDiagram(**grid, boundary_T_K=bnd.pop("T_K"), **bnd,
                             coef=tuple(float(f.attrs[k]) for k in ("beta0", "beta1", "beta2")),
                             rms=float(f.attrs["eq5_fit_rms"]), worst=float(f.attrs["eq5_fit_max_abs"]),

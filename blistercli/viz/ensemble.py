@@ -13,8 +13,7 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None):
     band to the later read point, and ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11)
     as dashed lines."""
     plt = common.plt()
-    cases, lat = results.cases, results.config["lattice"]
-    area = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
+    cases, area = results.cases, results.area_mm2
     paths = []
     alpha = sorted((c for c in cases if c.kind == "alpha"), key=lambda c: c.alpha)
     if alpha:
@@ -59,7 +58,7 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None):
         ax.legend(fontsize=7)
         paths.append(common.save(fig, f"{out_stem}-fig9a.png"))
         chosen = surface_cases or [c.label for c in rhot][:6]
-        paths.append(surface_figure([c for c in rhot if c.label in chosen], lat, f"{out_stem}-fig9b.png",
+        paths.append(surface_figure([c for c in rhot if c.label in chosen], results.sites, f"{out_stem}-fig9b.png",
                                     order=chosen))
     return paths
 
@@ -83,13 +82,12 @@ def _height_map(volumes, inflated, n_side, scale, upsample=8):
     return h
 
 
-def surface_figure(cases, lat, path, order=None):
+def surface_figure(cases, n_side, path, order=None):
     """Fig. 9b: one replicate's surface per case, wrapped on a cylinder (2 x 3 panels)."""
     plt = common.plt()
     if order:
         by_label = {c.label: c for c in cases}
         cases = [by_label[k] for k in order if k in by_label]
-    n_side = lat["sites"]
     first = [c.replicates[0] for c in cases]
     scale = max([np.cbrt(np.max(np.where(r.inflated > 0, r.volume_m3, 0.0))) for r in first] + [1e-30])
     cols = min(3, max(len(cases), 1))

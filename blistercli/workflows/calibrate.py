@@ -169,7 +169,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         cfg = dict(spec.resolved, name="calibrated")
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
-                  "worst_margin": worst, "values": values, "config": cfg, "trace": trace,
+                  "worst_margin": worst, "values": values, "config": cfg, "spec": spec, "trace": trace,
                   "evaluations": len(trace), "seconds": elapsed, "bounds": fit,
                   "observations": observations, "trends": trends, "conditions": conditions}
         import yaml
@@ -258,14 +258,14 @@ def _trend_checks(result):
 
 
 def report(result, source):
+    spec = result["spec"]
     lines = [f"# Calibration report: {source}", "",
              f"Written by `blister calibrate` (blistercli {__version__}). {result['evaluations']} evaluations "
-             f"of the objective in {result['seconds']:.1f} s; each runs {result['config']['replicates']} "
+             f"of the objective in {result['seconds']:.1f} s; each runs {spec.replicates} "
              f"seeded replicates (the same seeds every time) at each of the {len(result['conditions'])} "
-             f"observed conditions on a {result['config']['lattice']['sites']} x "
-             f"{result['config']['lattice']['sites']} lattice. Densities are per mm^2, read when the "
-             f"gel's influx falls below {result['config']['read']['stall_fraction']:g} of its peak "
-             f"(later: {result['config']['read']['late_stall_fraction']:g}).", "",
+             f"observed conditions on a {spec.lattice.sites} x {spec.lattice.sites} lattice. Densities "
+             f"are per mm^2, read when the gel's influx falls below {spec.read.stall_fraction:g} of its "
+             f"peak (later: {spec.read.late_stall_fraction:g}).", "",
              "## Fitted values", "", "| key | value | bounds | at a bound |", "|---|---:|---|---|"]
     for key, value in result["fit"].items():
         lo, hi = result["bounds"][key]

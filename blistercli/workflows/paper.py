@@ -61,10 +61,9 @@ def _load(name):
     return load_yaml(shipped(f"paper/{name}.yaml"), f"configs/paper/{name}.yaml")
 
 
-def _small(raw):
+def _small(raw, sites=8):
     """The quick variant of an ensemble config: 8 x 8 sites on the same domain, 2 seeds."""
-    lat = dict(raw.get("lattice", {}))
-    return dict(raw, replicates=2, lattice=dict(lat, sites=8))
+    return ensemble_config.with_changes(raw, {"replicates": 2, "lattice.sites": sites})
 
 
 def two_blister_paths(curve, radii, alphas, legs=60):
@@ -104,15 +103,15 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     fig8 = _load("fig8")
     # Fig. 8 under the paper's convention (S against its 0.13 /mm^2), and the same sweep on
     # the default lattice for eq. 11 beside Fig. 9's
-    specimen8 = dict(fig8, name="paper-fig8-specimen", lattice=dict(fig8["lattice"], domain="specimen"))
+    specimen8 = ensemble_config.with_changes(fig8, {"name": "paper-fig8-specimen", "lattice.domain": "specimen"})
     for name, raw in (("fig8", fig8), ("fig8-specimen", specimen8), ("fig9", _load("fig9"))):
         spec = ensemble_config.resolve(_small(raw) if quick else raw)
         # the paper's folders are its own: a changed figure config replaces its run
         run_ensemble(spec, out / spec.name, n_jobs=n_jobs, force=True, curve=curve)
         runs[name] = (spec, out / spec.name)
     # the same rho-T cases with the Cai-Suo chi model, everything else unchanged
-    cs = ensemble_config.resolve(dict(_load("fig9") if not quick else _small(_load("fig9")),
-                                      name="paper-fig9-cai-suo", gel={"chi_model": "cai-suo"}))
+    cs = ensemble_config.resolve(ensemble_config.with_changes(
+        _small(_load("fig9")) if quick else _load("fig9"), {"name": "paper-fig9-cai-suo", "gel.chi_model": "cai-suo"}))
     run_ensemble(cs, out / cs.name, n_jobs=n_jobs, force=True, curve=curve)
     runs["fig9cs"] = (cs, out / cs.name)
 
@@ -120,9 +119,9 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     fits = {}
     base = load_yaml(shipped("calibration.yaml"))
     for chi in CHI:
-        b = dict(base, gel={"chi_model": chi})
+        b = ensemble_config.with_changes(base, {"gel.chi_model": chi})
         if quick:
-            b = dict(_small(b), lattice={"sites": 6})
+            b = _small(b, sites=6)
         base_path = out / f"calibration-base-{chi}.yaml"
         import yaml
         write_text_atomic(base_path, yaml.safe_dump(b))
@@ -192,8 +191,7 @@ def _density_at(folder, x):
     """Mean over replicates and cases of n [1/mm^2] at the first history row with V* >= x
     (alpha cases: x = the fraction of the gel's water injected): {alpha: n}."""
     results = ensemble_store.read_results(folder)
-    lat = results.config["lattice"]
-    area = (lat["sites"] * lat["spacing_m"] * 1e3) ** 2
+    area = results.area_mm2
     out = {}
     for c in results.cases:
         if c.kind != "alpha":
@@ -218,8 +216,8 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         v, inf = single_blister.reached_equilibrium(models[m], curve, np.array([RHO0, RHO0]),
                                                     np.array([310.0, 320.0]))
         single[m] = (v, inf)
-        met[m] = {c: int(np.sum(calibration.margins(models[m], curve, lattice, statements, criterion=c) > 0))
-                  for c in calibration.CRITERIA}
+        for c in calibration.CRITERIA:
+            met[m, c] = int(np.sum(calibration.margins(models[m], curve, lattice, statements, criterion=c) > 0))
         best, margins = calibration.best_compromise(models[m], curve, lattice, statements, bounds)
         failing = [f"{r:g} rho0 {t:g} K" for (r, t, _), mm in zip(statements, margins) if mm < 0]
         Ts = np.array(TEMPS)
@@ -277,8 +275,8 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"{lattice.sites} sites), and by the integrated lattice (Fig. 9a's run below: met where "
         f"every replicate agrees at the read point).", "",
         "| | tool, paper chi | tool, Cai-Suo chi |", "|---|---|---|",
-        f"| met by one blister (gamma), of {len(statements)} | {met[P]['gamma']} | {met[C]['gamma']} |",
-        f"| met by the lattice criterion (gamma_L), of {len(statements)} | {met[P]['lattice']} | {met[C]['lattice']} |",
+        f"| met by one blister (gamma), of {len(statements)} | {met[P, 'gamma']} | {met[C, 'gamma']} |",
+        f"| met by the lattice criterion (gamma_L), of {len(statements)} | {met[P, 'lattice']} | {met[C, 'lattice']} |",
         f"| met by the integrated lattice, of {len(statements)} | {_met_by_runs(runs['fig9'][1], statements)} | {_met_by_runs(runs['fig9cs'][1], statements)} |",
         f"| lattice boundary rho_c at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'lattice'])} | {_fmt(bnd[C, 'lattice'])} |",
         f"| one blister's boundary at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'gamma'])} | {_fmt(bnd[C, 'gamma'])} |",

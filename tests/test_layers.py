@@ -1,0 +1,138 @@
+"""The house rules, checked on the source: no import cycle, each layer imports only what
+is below it, and no config section is read as a dict below the config layer."""
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).parents[1] / "blistercli"
+# what each subpackage may import from the package (besides itself, constants, errors and
+# the top-level __init__); commands may import anything
+ALLOWED = {
+    "physics": set(),
+    "lattice": {"physics", "store.cache", "store.stamps", "store.atomic"},
+    "config": {"physics", "lattice", "store.stamps"},
+    "store": {"physics", "lattice"},
+    "workflows": {"physics", "lattice", "config", "store"},
+    "viz": {"physics", "lattice", "store"},
+}
+# config sections, as a dict read below the config layer would name them
+SECTIONS = {"skin", "gel", "site", "lattice", "specimen", "integrator", "read", "grid", "alpha_reference"}
+
+
+def _modules():
+    out = {}
+    for path in ROOT.rglob("*.py"):
+        rel = path.relative_to(ROOT.parent).with_suffix("")
+        parts = list(rel.parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = path
+    return out
+
+
+MODULES = _modules()
+
+
+def _imports(name, path):
+    """Every blistercli module ``name`` imports, anywhere in the file (function bodies too),
+    with the packages whose __init__ that import runs."""
+    found = set()
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    for node in ast.walk(ast.parse(path.read_text())):
+        targets = []
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1] + ([base] if base else []))
+            targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in MODULES else base for a in node.names]
+        for t in targets:
+            if not t.startswith("blistercli"):
+                continue
+            parts = t.split(".")
+            for k in range(2, len(parts) + 1):          # the packages on the way run their __init__
+                m = ".".join(parts[:k])
+                # a module's own ancestors are being initialised already: no edge
+                if m in MODULES and m != name and not name.startswith(m + "."):
+                    found.add(m)
+    return found
+
+
+GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
+# package __init__s that import nothing: passing through them is no dependency
+EMPTY = {name for name, path in MODULES.items() if path.name == "__init__.py" and not GRAPH[name]}
+
+
+def _layer(module):
+    parts = module.split(".")
+    return parts[1] if len(parts) > 2 or (len(parts) == 2 and (ROOT / parts[1]).is_dir()) else None
+
+
+def test_no_import_cycle():
+    """Tarjan's strongly connected components of the import graph: none larger than one."""
+    index, low, stack, on, cycles, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in GRAPH[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                cycles.append(sorted(comp))
+    for v in GRAPH:
+        if v not in index:
+            visit(v)
+    assert cycles == []
+
+
+@pytest.mark.parametrize("layer", sorted(ALLOWED))
+def test_each_layer_imports_only_what_is_below_it(layer):
+    wrong = []
+    for name, deps in GRAPH.items():
+        if _layer(name) != layer:
+            continue
+        for d in deps:
+            other = _layer(d)
+            sub = ".".join(d.split(".")[1:3])
+            if other in (None, layer) or d in EMPTY:
+                continue
+            if other not in ALLOWED[layer] and sub not in ALLOWED[layer]:
+                wrong.append(f"{name} -> {d}")
+    assert wrong == []
+
+
+@pytest.mark.parametrize("layer", ["physics", "lattice", "store", "workflows", "viz"])
+def test_no_config_section_is_read_as_a_dict_below_the_config_layer(layer):
+    """x["skin"], cfg["lattice"][...]: the physics, the lattice, the store, the workflows
+    and the figures take resolved objects, never the dict."""
+    found = []
+    for name, path in MODULES.items():
+        if _layer(name) != layer:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if (isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Constant)
+                    and node.slice.value in SECTIONS):
+                found.append(f"{name}:{node.lineno} [{node.slice.value!r}]")
+    assert found == []
+
+
+def test_the_rules_see_the_imports_they_judge():
+    """The checker itself: a function-level import is an edge, and a known edge is there."""
+    assert "blistercli.store.curves" in GRAPH["blistercli.workflows.ensemble.runner"]
+    assert "blistercli.physics.master" in GRAPH["blistercli.store.curves"]
