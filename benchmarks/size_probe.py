@@ -35,7 +35,7 @@ def reset_peak():
 
 def main(n_side, solver):
     from blistercli import lattice
-    from blistercli.lattice import kernel
+    from blistercli.lattice import kernels as kernel
     from blistercli.store import curves
     curve = curves.master_curve()
     lattice.warm_up(("bdf",))

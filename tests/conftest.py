@@ -1,6 +1,6 @@
 """Shared fixtures; BLAS threads pinned and the cache folder isolated for the session.
 
-Both variables are set before numpy is imported (pytest imports this file first),
+These variables are set before numpy is imported (pytest imports this file first),
 and reach the console-script subprocesses through the environment. Without the
 pin, BLAS's own threads fight the second test process or joblib worker for the
 two cores (the energy-minimisation tests then took 15-100 s instead of 0.5 s).
@@ -13,6 +13,11 @@ from pathlib import Path
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+# compiled kernels are a pure function of their sources (their folder is keyed by them):
+# the tests share the user's, which `make venv` warms, instead of compiling every session
+if "BLISTERCLI_NUMBA_CACHE_DIR" not in os.environ:
+    from blistercli.store.cache import cache_dir  # noqa: E402  (imports no numpy)
+    os.environ["BLISTERCLI_NUMBA_CACHE_DIR"] = str(cache_dir() / "numba")
 _CACHE = tempfile.mkdtemp(prefix="blistercli-test-cache-")
 os.environ["BLISTERCLI_CACHE_DIR"] = _CACHE
 

@@ -16,7 +16,7 @@ n_I (it never shrinks: a peeled skin does not re-adhere); its pressure is the
 master curve scaled by
 its radius: p_I = p_master(v_I v_c / (r_I n_I)^3) / (r_I n_I p_c).
 
-The time loop, Newton and the linear algebra run compiled (:mod:`.kernel`);
+The time loop, Newton and the linear algebra run compiled (:mod:`.kernels`);
 this module sets them up. Nothing here touches global state: the radii come in,
 the random generator stays with the caller; the one cache,
 :func:`.network.lattice_operator`, holds read-only arrays that depend only on N.
@@ -46,8 +46,8 @@ def draw_radii(rng, n_sites, spread):
 def _kernel():
     """The compiled kernels, imported on first use: numba's import (~0.4 s) is
     then paid only by commands that integrate a lattice."""
-    from blistercli.lattice import kernel
-    return kernel
+    from blistercli.lattice import kernels
+    return kernels
 
 
 @dataclass
@@ -95,7 +95,7 @@ class Feed:
     ``alpha`` set: q_I = alpha. Otherwise Darcy (eq. 9): q_I = (l/l_c) (p_G(V*) - p_I),
     V* = sum(v) * vc_over_vs, with the gel's pressure (eq. 1) from
     ``gel`` = (J_s, c rho R T, R T / v_w, chi0, chi1, P_c) in SI units: chi =
-    chi0 + chi1 phi at the case's T, p_G in units of P_c (kernel.gel_pressure).
+    chi0 + chi1 phi at the case's T, p_G in units of P_c (kernels.site.gel_pressure).
     """
 
     alpha: float = None
@@ -181,7 +181,7 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
         divided difference of f is filtered through that matrix, so stiff
         components are not over-estimated;
       * ``"bdf"`` (variable order 1-5, quasi-constant step: the NDF scheme of
-        scipy's solve_ivp BDF, compiled; kernel.integrate_bdf): fewer steps
+        scipy's solve_ivp BDF, compiled; kernels.bdf): fewer steps
         than TR-BDF2 at tight tolerances (rtol <= 1e-4; docs/benchmarks.md). Not A-stable above order
         2; while the sites are on their rising branches (p' > 0), where the
         stiffness lies, K diag(p') is similar to a symmetric matrix and its
@@ -190,17 +190,17 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
     All solve their stages by chord Newton on the sparse Jacobian
     I - c (K diag(p') + diag(q')) with the Darcy term's dependence on V* as a
     rank-one update (Sherman-Morrison) (``linear_solver`` "direct": factorised,
-    L Delta L^T; "iterative": MINRES, kernel.krylov_solve, for large lattices; an
+    L Delta L^T; "iterative": MINRES, kernels.krylov, for large lattices; an
     ``analysis`` brings its own), and keep the error below
     rtol |v| + atol per step, with a PI step controller (bdf: scipy's order
     and step rule; ``fixed_dt`` turns adaptivity off, for the stability
     tests). A step whose Newton iteration fails, or that makes a volume
     negative, is cut by 4 and retried, never accepted. Newton stops when its
     estimated error is below ``newton_tol`` (1 + max |v|) at every site, and
-    below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernel.NEWTON_SITE_CAP;
+    below 30 ``newton_tol`` (|v_i| + atol/rtol) at site i (kernels.newton.NEWTON_SITE_CAP;
     with the default ``NEWTON_TOL`` rtol, 0.3 of the error test's tolerance; bdf at
     rtol <= 1e-4: ``BDF_NEWTON_TOL`` rtol, 0.9 of it). The loops run compiled
-    (kernel.integrate_loop, kernel.integrate_bdf).
+    (kernels.trbdf2, kernels.bdf).
 
     Stops at ``t_end``, or (Darcy feed) when the gel's total influx has been below
     ``stall_fraction`` of its peak for two steps running: the gel no longer drives
@@ -263,15 +263,25 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
 
 
 def warm_up(methods=METHODS):
-    """Compile, or load from numba's on-disk cache, the kernels of ``methods`` on a 2 x 2
-    lattice with both feeds. The ensemble runner calls it once before its workers start,
-    so that they load the compiled code instead of each compiling it."""
+    """Compile, or load from numba's on-disk cache, the time loops of ``methods`` on a 2 x 2
+    lattice with both feeds, and record each as compiled (kernels.mark_compiled). The
+    ensemble runner calls it once before its workers start, so that they load the compiled
+    code instead of each compiling it. Returns {method: seconds it took}."""
+    import time
+
     from blistercli.physics.master import build_master_curve
     from blistercli.lattice.network import neighbour_matrix
+    kernels = _kernel()
     curve = build_master_curve(np.geomspace(1e-3, 8.0, 40))
     model = SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array([0.9, 1.0, 1.1, 1.2]))
     K = neighbour_matrix(2)
     gel_terms = (10.0, 1e6, 1.4e8, 0.5, 0.0, 1e6)
-    for feed in (Feed(alpha=1.0), Feed(l_over_lc=0.5, vc_over_vs=0.01, gel=gel_terms)):
-        for method in methods:
+    took = {}
+    for method in methods:
+        started = time.perf_counter()
+        for feed in (Feed(alpha=1.0), Feed(l_over_lc=0.5, vc_over_vs=0.01, gel=gel_terms)):
             integrate(model, K, feed, t_end=1.0, method=method, rtol=1e-4, stall_fraction=1e-4)
+        took[method] = time.perf_counter() - started
+        if not kernels.is_compiled(method):
+            kernels.mark_compiled(method, took[method])
+    return took

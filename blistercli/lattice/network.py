@@ -103,7 +103,7 @@ def lattice_operator(n_side, diagonal_weight=1.0):
 
 
 def factor_workspace(K, analysis=None):
-    """Everything kernel.factor and kernel.solve need for I - c (K diag(dp) + diag(dq)):
+    """Everything kernels.linear.factor and .solve need for I - c (K diag(dp) + diag(dq)):
     (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
     """
     net, sym = analysis or symbolic_analysis(K)
@@ -112,10 +112,10 @@ def factor_workspace(K, analysis=None):
     if Lp.size:
         values = np.zeros(Li.size)       # L's
     else:                                # iterative (iterative_analysis): MINRES's vectors
-        from blistercli.lattice.kernel import KRYLOV_VECTORS
+        from blistercli.lattice.kernels.krylov import KRYLOV_VECTORS
         values = np.zeros(KRYLOV_VECTORS * n)
     lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, np.zeros(n), np.zeros(n), perm,
-          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernel.solve); the solves' work vector
+          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernels.linear.solve); the solves' work vector
                                          # (iterative: the preconditioner)
           supernodes + (np.zeros(n),),   # + the block updates' accumulator
           np.array([0.0, 1.0, 0.0, 0.0]))  # [factorised c (0: none), Newton's last eta, w solved,
@@ -123,8 +123,8 @@ def factor_workspace(K, analysis=None):
 
 
 def iterative_analysis(K, side=0):
-    """What kernel.factor and kernel.solve need to solve by MINRES instead of L Delta L^T
-    (kernel.krylov_solve): K as kernel arrays, and no L (an empty pattern marks the
+    """What kernels.linear.factor and .solve need to solve by MINRES instead of L Delta L^T
+    (kernels.krylov.krylov_solve): K as kernel arrays, and no L (an empty pattern marks the
     mode). No SuperLU, and memory O(n): for large lattices (linear_solver_for).
     ``side`` (>= 3): K is neighbour_matrix(side, ...), whose products the solve takes as
     a stencil."""
@@ -167,7 +167,7 @@ def symbolic_analysis(K):
     The pattern never changes, so SuperLU runs once, on a diagonally dominant
     matrix of that pattern, for the ordering (MMD on A + A^T) and the pattern
     of L; every factorisation after that is a compiled numeric L Delta L^T of
-    the symmetrised Jacobian on that pattern (kernel.factor), with the diagonal
+    the symmetrised Jacobian on that pattern (kernels.linear.factor), with the diagonal
     pivots that SuperLU's ``diag_pivot_thresh=0`` takes. K must be symmetric.
     """
     import scipy.sparse as sp

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from blistercli import lattice
-from blistercli.lattice import kernel
+from blistercli.lattice import kernels as kernel
 from blistercli.lattice.network import ITERATIVE_MIN_SITES, linear_solver_for
 
 

@@ -4,7 +4,7 @@ import pytest
 import scipy.sparse as sp
 
 from blistercli import lattice
-from blistercli.lattice import kernel
+from blistercli.lattice import kernels as kernel
 from blistercli.physics import gel
 from blistercli.constants import GAS_CONSTANT, RHO0, WATER_MOLAR_VOLUME
 

@@ -11,7 +11,6 @@ callable ``mapper(fn, arg_tuples)`` that yields ``fn(*args)`` in any order.
 import contextlib
 import logging
 import os
-from pathlib import Path
 
 from blistercli.config.ensemble import check_n_jobs
 from blistercli.errors import InputError
@@ -132,16 +131,22 @@ def _check_reachable(scheduler):
                          "check the address, or omit it for a local cluster") from None
 
 
-def _kernels_compiled(method):
-    """Whether numba's on-disk cache already holds this method's time loop for the
-    current kernel source (then workers load it; else one process compiles first)."""
-    from blistercli.lattice import kernel
-    loop = kernel.integrate_bdf if method == "bdf" else kernel.integrate_loop
-    try:
-        index = Path(loop._cache._cache_file._index_path)
-        return index.exists() and index.stat().st_mtime >= Path(kernel.__file__).stat().st_mtime
-    except (AttributeError, OSError):
-        return False
+# A fresh install's first compile of a time loop took about this long here (make bench,
+# "Start-up"); the message says so until this machine has measured its own
+COMPILE_ESTIMATE_S = 25.0
+
+
+def _compile_first(method):
+    """Compile the time loop of ``method`` once in this process, saying so, if this machine
+    has not compiled it for these sources yet (then replicates and workers load it)."""
+    from blistercli.lattice import kernels
+    if kernels.is_compiled(method):
+        return
+    from blistercli.lattice.integrate import warm_up
+    log.info("compiling the lattice kernels (%s) once for this installation: about %.0f s; "
+             "later runs load them", method, COMPILE_ESTIMATE_S)
+    seconds = warm_up((method,))[method]
+    log.info("compiled in %.1f s", seconds)
 
 
 def warn_if_defects_overlap(spec):
@@ -197,10 +202,7 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
         parallel = backend == "dask" or (n_jobs != 1 and len(todo) > 1)
         mapper = (dask_map(scheduler, n_jobs) if backend == "dask" else
                   adaptive_map(n_jobs) if parallel else serial_map)
-        if parallel and not _kernels_compiled(spec.integrator.method):
-            from blistercli.lattice.integrate import warm_up
-            log.info("compiling the lattice kernels once, before the workers start")
-            warm_up((spec.integrator.method,))
+        _compile_first(spec.integrator.method)      # in one process, before any worker starts
     if todo:
         warn_if_defects_overlap(spec)
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
