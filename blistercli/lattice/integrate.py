@@ -70,7 +70,8 @@ class SiteModel:
     def kernel_args(self):
         """(v_c / r^3, 1 / (r p_c), v_d, s0, h, coef, k_hi): the site model as the kernels
         take it."""
-        return self._scales + (float(self.v_d),) + self.curve.lookup_table
+        from blistercli.lattice.kernels.records import Site
+        return Site(*self._scales, float(self.v_d), *self.curve.lookup_table)
 
     def pressure(self, v, neck):
         """(p, dp/dv, grown neck) at volumes v [V_c] with previous necks ``neck``.
@@ -110,9 +111,10 @@ class Feed:
     @property
     def kernel_args(self):
         """(alpha, l/l_c, vc_over_vs, J_s, elastic, osmotic, chi0, chi1, P_c); alpha < 0: Darcy."""
+        from blistercli.lattice.kernels.records import FeedTerms
         if self.alpha is not None:
-            return (float(self.alpha), 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0)
-        return (-1.0, float(self.l_over_lc), float(self.vc_over_vs)) + tuple(float(x) for x in self.gel)
+            return FeedTerms(float(self.alpha), 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+        return FeedTerms(-1.0, float(self.l_over_lc), float(self.vc_over_vs), *(float(x) for x in self.gel))
 
 
 @dataclass(frozen=True)
@@ -229,9 +231,10 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
         analysis = iterative_analysis(K)
     net, work = factor_workspace(K, analysis)
     records = max_steps // max(record_every, 1) + 2
-    hist = (np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records),
-            np.empty(records))
-    read = (float(read_fraction or 0.0), np.zeros(n), np.ones(n), np.zeros(7))
+    from blistercli.lattice.kernels.records import HistoryBuffer, ReadState
+    hist = HistoryBuffer(np.empty(records), np.empty(records), np.empty(records, np.int64), np.empty(records),
+                         np.empty(records))
+    read = ReadState(float(read_fraction or 0.0), np.zeros(n), np.ones(n), np.zeros(7))
     counters = np.zeros(5, np.int64)
     crit = np.ascontiguousarray(model.critical_volume(), float)
     if method == "bdf":
@@ -253,13 +256,13 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
     if outcome == kernel.TOO_MANY_STEPS:
         raise ConvergenceError(f"lattice integration did not finish in {max_steps} steps "
                                f"(t={t:.4g} of {t_end:.4g})")
-    history = {k: x[:kept].copy() for k, x in zip(("t", "V_star", "n_inflated", "injected", "influx"), hist)}
+    history = {k: x[:kept].copy() for k, x in hist._asdict().items()}
     why = {"newton": int(counters[2]), "negative": int(counters[3]), "error": int(counters[4])}
-    info = read[3]
+    info = read.info
     taken = None if info[0] == 0.0 else {"t": float(info[1]), "steps": int(info[2]), "V_star": float(info[3]),
-                                          "n_inflated": int(info[4]), "v": read[1], "neck": read[2]}
+                                          "n_inflated": int(info[4]), "v": read.v, "neck": read.neck}
     return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why,
-                  taken, int(work[-1][3]))
+                  taken, int(work.memory[3]))
 
 
 def warm_up(methods=METHODS):

@@ -114,12 +114,11 @@ def factor_workspace(K, analysis=None):
     else:                                # iterative (iterative_analysis): MINRES's vectors
         from blistercli.lattice.kernels.krylov import KRYLOV_VECTORS
         values = np.zeros(KRYLOV_VECTORS * n)
-    lu = (Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, np.zeros(n), np.zeros(n), perm,
-          np.zeros(n), np.zeros(n),      # w = A^-1 1 (kernels.linear.solve); the solves' work vector
-                                         # (iterative: the preconditioner)
-          supernodes + (np.zeros(n),),   # + the block updates' accumulator
-          np.array([0.0, 1.0, 0.0, 0.0]))  # [factorised c (0: none), Newton's last eta, w solved,
-    return net, lu                       #  iterative solves' iterations]
+    from blistercli.lattice.kernels.records import Net, Supernodes, Workspace
+    lu = Workspace(Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, pivots=np.zeros(n), scale=np.zeros(n),
+                   perm=perm, w=np.zeros(n), work=np.zeros(n), sn=Supernodes(*supernodes, acc=np.zeros(n)),
+                   memory=np.array([0.0, 1.0, 0.0, 0.0]))
+    return Net(*net), lu
 
 
 def iterative_analysis(K, side=0):

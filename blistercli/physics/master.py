@@ -142,7 +142,7 @@ class MasterCurve:
     @property
     def lookup_table(self):
         """(s0, h, coef, k_hi): the uniform table of :meth:`pressure_and_slope` for the
-        compiled lookup (kernel.master_log_eval, the same formulas, tested to agree).
+        compiled lookup (kernels.site.master_log_eval, the same formulas, tested to agree).
         ``coef`` row i = (y_i, h m_i, b_i, a_i), the cubic on interval i in Horner form,
         computed as :meth:`pressure_and_slope` computes it (so the two round alike); the
         last row is (y_last, 0, 0, 0)."""

@@ -46,7 +46,7 @@ def test_the_stencil_is_the_neighbour_matrix():
         out = np.empty(n)
         assert kernel.solve(lu, 0.0, b, out, net)
         outs.append(out)
-        iterations.append(lu[-1][3])
+        iterations.append(lu.memory[3])
     assert iterations[0] == iterations[1]
     np.testing.assert_allclose(outs[0], outs[1], rtol=1e-3 * kernel.KRYLOV_RTOL * iterations[0])
 
@@ -59,9 +59,9 @@ def test_a_solve_that_does_not_converge_says_so():
     net, lu = lattice.factor_workspace(K, lattice.iterative_analysis(K, 40))
     dp = np.random.default_rng(0).uniform(-1.0, 1.0, n)
     assert kernel.factor(1.0, dp, np.zeros(n), net, lu)
-    before = lu[-1][3]
+    before = lu.memory[3]
     assert not kernel.solve(lu, 0.0, np.random.default_rng(1).standard_normal(n), np.empty(n), net)
-    assert lu[-1][3] - before == kernel.KRYLOV_MAX_ITER
+    assert lu.memory[3] - before == kernel.KRYLOV_MAX_ITER
 
 
 def test_a_stencil_must_fit_the_lattice():

@@ -202,7 +202,7 @@ def test_a_vanishing_pivot_is_reported_not_divided_by():
     net, lu = lattice.factor_workspace(K)
     # I - c K diag(dp) with c dp = -1/2 on both sites: [[1/2, 1/2], [1/2, 1/2]], singular
     assert not kernel.factor(1.0, np.array([-0.5, -0.5]), np.zeros(2), net, lu)
-    assert lu[-1][0] == 0.0            # no factorisation is kept
+    assert lu.memory[0] == 0.0            # no factorisation is kept
 
 
 def test_lu_patterns_hold_every_jacobian_of_a_large_lattice():
@@ -214,7 +214,7 @@ def test_lu_patterns_hold_every_jacobian_of_a_large_lattice():
     K = lattice.neighbour_matrix(N)
     n = K.shape[0]
     net, lu = lattice.factor_workspace(K)
-    Lp, Li = lu[5], lu[6]
+    Lp, Li = lu.Lp, lu.Li
     rng = np.random.default_rng(5)
     A = (sp.identity(n) - 0.7 * (K @ sp.diags(rng.uniform(0.05, 1.0, n)))).tocsc()
     L = splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}).L.tocsc()
@@ -246,7 +246,7 @@ def test_newton_leaves_no_site_above_a_third_of_its_error_tolerance(curve):
         v = v0.copy()
         kernel.rhs(v, np.ones(n), site, net, feed, *state[:5])
         kernel.factor(0.35 * c, state[2], state[3], net, lu)   # factorised at another step
-        lu[-1][1] = 1e-3                                     # and the last call converged fast
+        lu.memory[1] = 1e-3                                     # and the last call converged fast
         ok, _ = kernel.newton(v, c, v0, np.ones(n), tol, atol / rtol, 30, 2.0, site, net, feed,
                               lu, state, np.zeros(5, np.int64))
         assert ok
