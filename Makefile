@@ -6,12 +6,14 @@ STAMP  := $(VENV)/.installed-stamp
 # one BLAS thread per process: tests and benchmarks run two processes on two cores
 PIN    := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: venv run test bench sensitivity paper check-install clean distclean
+.PHONY: venv run test test-quick bench sensitivity paper check-install clean distclean
 
 $(STAMP): pyproject.toml
+	@echo "making $(VENV): blistercli with its test, plot and dask extras (about a minute)"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test,plot,dask]"
+	$(BIN)/python -m pip install --quiet --progress-bar off -e ".[test,plot,dask]"
+	@echo "compiling the lattice kernels once (about half a minute; later runs load them)"
 	$(BIN)/python -c "from blistercli.lattice import warm_up; warm_up()"
 	touch $(STAMP)
 
@@ -24,6 +26,10 @@ run: $(STAMP)
 ## test: the whole test suite (what CI runs), on two processes
 test: $(STAMP)
 	$(PIN) $(BIN)/python -m pytest -q -n 2
+
+## test-quick: the suite without the tests that start processes or run the paper (-m "not slow")
+test-quick: $(STAMP)
+	$(PIN) $(BIN)/python -m pytest -q -n 2 -m "not slow"
 
 BENCH_STAMP := $(VENV)/.bench-stamp
 $(BENCH_STAMP): $(STAMP)
@@ -51,8 +57,9 @@ clean:
 	rm -rf runs/* .pytest_cache
 	touch runs/.gitkeep
 
-# also numba's on-disk cache, which keeps one file per kernel per source line it was
-# compiled at (it grows as kernel.py is edited); the next make venv warms it again
+# also the compiled kernels of every earlier source (numba's cache folder is keyed by the
+# kernels' sources, so edits leave old folders behind); the next make venv warms it again
 distclean: clean
+	-[ -x $(BIN)/python ] && $(BIN)/python -c "import shutil; from blistercli.lattice.kernels import cache_folder; \
+	  [shutil.rmtree(p) for p in cache_folder().parent.glob('kernels-*')]"
 	rm -rf $(VENV) *.egg-info
-	find blistercli -name '*.nbi' -delete -o -name '*.nbc' -delete

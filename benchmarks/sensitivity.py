@@ -20,44 +20,43 @@ L_OVER_LC = (0.05, 0.15, 0.5, 1.5)
 REPLICATES = 10
 
 
-def densities(cfg, curve):
-    """(mean, std, later mean) blister density [1/mm^2] per case of ``cfg``."""
+def densities(spec, curve):
+    """(mean, std, later mean) blister density [1/mm^2] per case of ``spec``."""
     from blistercli.workflows import ensemble
-    from blistercli.config import sections as parameters
-    lat = parameters.lattice(cfg["lattice"])
+    lat = spec.lattice
     out = []
-    for ci, setup in enumerate(ensemble.setups_of(cfg, curve)):
-        parts = [ensemble.run_replicate(setup, lat, cfg["integrator"], curve,
-                                        ensemble.seed_for(cfg["seed"], ci, r), read=cfg["read"])
-                 for r in range(cfg["replicates"])]
-        n = np.array([p["inflated"].sum() for p in parts]) / lat.area_mm2
-        late = np.array([p["inflated_late"].sum() for p in parts]) / lat.area_mm2
+    for ci, setup in enumerate(ensemble.case_setups(spec, curve)):
+        parts = [ensemble.run_replicate(setup, lat, spec.integrator, spec.read, curve,
+                                        ensemble.seed_for(spec.seed, ci, r))
+                 for r in range(spec.replicates)]
+        n = np.array([p.inflated.sum() for p in parts]) / lat.area_mm2
+        late = np.array([p.inflated_late.sum() for p in parts]) / lat.area_mm2
         out.append((n.mean(), n.std(ddof=1), late.mean()))
     return out
 
 
 def main():
-    from blistercli.workflows import ensemble
-    from blistercli.config import sections as parameters
+    from blistercli.config import ensemble as config
+    from blistercli.config import sections
     from blistercli.store import curves
     curve = curves.master_curve()
     t0 = time.perf_counter()
-    base = ensemble.resolve_config({"alpha": [1.0]})
-    full = 1.0 / (base["lattice"]["spacing_m"] * 1e3) ** 2
+    base = config.resolve({"alpha": [1.0]})
+    full = base.full_density_per_mm2
     lines = ["# Sensitivity of n(rho) to the defect spread and to l/l_c", "",
              f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, the default "
-             f"lattice ({base['lattice']['sites']} x {base['lattice']['sites']} sites over the "
+             f"lattice ({base.lattice.sites} x {base.lattice.sites} sites over the "
              f"specimen's surface), {REPLICATES} seeded replicates per cell, every other setting the "
              "calibrated default. Blister density n [1/mm^2] at the read point (mean, with the seed "
              f"standard deviation) and, in brackets, at the later read point; every site inflated is "
-             f"{full:.3f} /mm^2. The default is l/l_c = {parameters.CALIBRATED_L_OVER_LC:g}, spread 0.1.", "",
+             f"{full:.3f} /mm^2. The default is l/l_c = {sections.CALIBRATED_L_OVER_LC:g}, spread 0.1.", "",
              "| defect spread | l/l_c | " + " | ".join(f"rho = {r:g} rho0" for r in RHOS) + " |",
              "|---:|---:|" + "---:|" * len(RHOS)]
     for lc in L_OVER_LC:
         for spread in SPREADS:
-            cfg = ensemble.resolve_config({
+            cfg = config.resolve({
                 "seed": 7, "replicates": REPLICATES, "lattice": {"defect_spread": spread},
-                "gel": {"l_over_lc": lc}, "cases": [{"rho_rel": r, "T_K": T_K} for r in RHOS]})
+                "site": {"l_over_lc": lc}, "cases": [{"rho_rel": r, "T_K": T_K} for r in RHOS]})
             row = densities(cfg, curve)
             lines.append(f"| {spread:g} | {lc:g} | "
                          + " | ".join(f"{m:.3f} ± {s:.3f} ({late:.3f})" for m, s, late in row) + " |")

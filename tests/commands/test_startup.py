@@ -66,6 +66,7 @@ def test_the_cached_lattice_analysis_is_the_analysis(tmp_path, curve):
     np.testing.assert_array_equal(a.v, b.v)
 
 
+@pytest.mark.slow
 def test_a_warm_run_imports_no_heavy_scipy_module(tmp_path):
     """The second run of a config: scipy.sparse, scipy.optimize and scipy.interpolate stay
     unimported (they cost ~0.6 s of start-up together). (scipy.linalg is numba's: its

@@ -103,6 +103,7 @@ def test_quiet_is_one_option_before_or_after_the_command(tmp_path):
     assert "wrote" in invoke("pv-table", "--out", tmp_path / "t.h5", "--force", cwd=tmp_path).stderr
 
 
+@pytest.mark.slow
 def test_the_console_script_runs_a_shipped_config(tmp_path):
     """The installed entry point itself, from an empty folder, on a shipped config made small."""
     cfg = yaml.safe_load(resources.resolve_config_path("default").read_text())

@@ -26,6 +26,7 @@ def _summary(folder):
         return list(csv.DictReader(fh))
 
 
+@pytest.mark.slow
 def test_same_numbers_with_one_or_two_workers(tmp_path, monkeypatch):
     from blistercli.workflows.ensemble import runner
     monkeypatch.setattr(runner, "POOL_START_S", 0.0)    # the workers take all but the first
@@ -165,6 +166,7 @@ def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
     assert out.history.V_star[-1] == pytest.approx(1 - J_eq / setup.J_s, abs=0.01)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_numbers(tmp_path):
     pytest.importorskip("dask.distributed")
     cfg = _write(tmp_path, SMALL)

@@ -59,6 +59,7 @@ def test_sigkill_at_random_points_then_resume(tmp_path, reference):
     assert kills >= 1
 
 
+@pytest.mark.slow
 def test_sigint_keeps_finished_work_and_says_how_to_resume(tmp_path, reference):
     cfg, ref = reference
     out = tmp_path / "out"
@@ -77,6 +78,7 @@ def test_sigint_keeps_finished_work_and_says_how_to_resume(tmp_path, reference):
     assert _summary(out) == ref
 
 
+@pytest.mark.slow
 def test_second_run_into_the_same_folder_is_refused_or_agrees(tmp_path, reference):
     cfg, ref = reference
     out = tmp_path / "out"

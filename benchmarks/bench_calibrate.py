@@ -1,0 +1,48 @@
+"""Section calibrate: the cost of one evaluation and of a fit."""
+import statistics
+import time
+from pathlib import Path
+
+from blistercli.store import curves
+from harness import _busy
+
+
+def bench_calibrate(lines):
+    """`blister calibrate` on the shipped experiment statements: one evaluation of the
+    objective (12 conditions x 6 replicates, 20 x 20, 2 workers) and a one-parameter fit."""
+    import tempfile
+
+    import yaml
+
+    from blistercli.config import observations as obs
+    from blistercli.config.resources import shipped
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import joblib_map
+    curve = curves.master_curve()
+    obs_path = shipped("observations/paper-experiment.yaml")
+    base, fit, observations, trends = obs.load_observations(obs_path)
+    conditions = obs.conditions_of(observations, trends)
+    spec = obs.run_at(base, [], [], conditions)
+    mapper = joblib_map(2)
+    list(mapper(_busy, [(10,), (10,)]))                     # start the workers first
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        cal.evaluate(spec, curve, mapper)
+        times.append(time.perf_counter() - t)
+    with tempfile.TemporaryDirectory() as d:
+        one = dict(yaml.safe_load(obs_path.read_text()), base=str(obs_path.parent / "../calibration.yaml"),
+                   fit={"skin.modulus_factor": [10, 2000]})
+        path = Path(d) / "one.yaml"
+        path.write_text(yaml.safe_dump(one))
+        t = time.perf_counter()
+        result = cal.calibrate(path, Path(d) / "out", curve=curve, mapper=mapper)
+        fit_time = time.perf_counter() - t
+    lines += ["## Calibration", "",
+              f"`blister calibrate` on the shipped experiment statements: {len(conditions)} conditions x "
+              f"{spec.replicates} seeded replicates on a {spec.lattice.sites} x "
+              f"{spec.lattice.sites} lattice per evaluation of the objective, 2 joblib workers.", "",
+              "| what | time [s] |", "|---|---:|",
+              f"| one evaluation of the objective (median of 3) | {statistics.median(times):.2f} |",
+              f"| a one-parameter fit (skin.modulus_factor, {result['evaluations']} evaluations) | {fit_time:.1f} |",
+              ""]
