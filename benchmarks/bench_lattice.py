@@ -38,7 +38,7 @@ def bench_lattice(lines):
     alpha, t_end = 1.0, 20.0
     model, K = _lattice_setup(20)
     # the ordering and the pattern of L: computed once per lattice and process, shared
-    # by every replicate (lattice.lattice_operator); timed on their own
+    # by every replicate (Lattice.analysis); timed on their own
     t_an, analysis = timed(lambda: lattice.symbolic_analysis(K), repeats=5)
     crit = model.critical_volume()
     errors, ref = _errors_against_reference(model, K, analysis, alpha, t_end)

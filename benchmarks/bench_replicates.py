@@ -27,7 +27,7 @@ def bench_replicates(lines):
         spec = config.load(shipped(Path(path).name))
         setups = ensemble.case_setups(spec, curve)
         lat = spec.lattice
-        lat.operator()
+        lat.analysis(spec.integrator.linear_solver)
         run, skip = [], []
         for rep in range(spec.replicates):
             for ci, setup in enumerate(setups):

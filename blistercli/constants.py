@@ -4,7 +4,6 @@ GAS_CONSTANT = 8.314462618          # R [J/(mol K)]; k_B T -> R T when rho is in
 WATER_MOLAR_VOLUME = 1.8e-5         # v [m^3/mol], the molar volume of water (eq. 1)
 RHO0 = 103.02                       # reference crosslink density rho0 [mol/m^3] (Sec. 2.1)
 SKIN_THICKNESS = 20e-6              # h [m] (Sec. 3.1)
-G0_PAPER = 0.05                     # critical energy release rate [J/m^2 = Pa m] (Sec. 3.1)
 DEFECT_RADIUS = 1e-3                # R0 [m], "around a millimeter" (Sec. 3.1)
 T_PREPARATION = 293.0               # swollen reference temperature [K] (Sec. 2.1; the text also says 298)
 

@@ -95,12 +95,6 @@ def case_fields(**defaults):
     return {k: replace(f, default=defaults[k]) if k in defaults else f for k, f in CASE.items()}
 
 
-def defaults_of(name):
-    """The shared section ``name`` with every default filled in."""
-    from blistercli.config.schema import defaults
-    return defaults(SECTIONS[name])
-
-
 def section_fields(name):
     """``name: Field(dict, ...)`` for a config schema that holds a shared section."""
     return Field(dict, items=SECTIONS[name], help=f"the shared {name} parameters (docs/glossary.md)")

@@ -19,7 +19,7 @@ its radius: p_I = p_master(v_I v_c / (r_I n_I)^3) / (r_I n_I p_c).
 The time loop, Newton and the linear algebra run compiled (:mod:`.kernels`);
 this module sets them up. Nothing here touches global state: the radii come in,
 the random generator stays with the caller; the one cache,
-:func:`.network.lattice_operator`, holds read-only arrays that depend only on N.
+:func:`.network.cached_analysis`, holds read-only arrays that depend only on N.
 """
 from dataclasses import dataclass, field
 
@@ -172,7 +172,7 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
     ``method`` and ``rtol`` have no defaults here: the ``integrator`` config section
     holds the only ones (an :class:`Integrator` carries them). ``stall_fraction`` is
     required with a Darcy feed. ``analysis``: :func:`symbolic_analysis` of K, if
-    already at hand (:func:`.network.lattice_operator` keeps one per lattice).
+    already at hand (:meth:`.network.Lattice.analysis` keeps one per lattice).
 
     ``method``:
       * ``"backward-euler"`` (the paper's scheme, first order): local error

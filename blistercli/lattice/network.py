@@ -53,10 +53,6 @@ class Lattice:
     def area_per_site_m2(self):
         return self.spacing_m**2
 
-    def operator(self):
-        """(K, symbolic_analysis(K)), computed once per process."""
-        return lattice_operator(self.sites, self.diagonal_weight)
-
     def analysis(self, linear_solver="direct"):
         """What the kernels need to solve with K: symbolic_analysis(K) from memory, the
         cache folder, or SuperLU (cached_analysis); iterative_analysis(K) for
@@ -92,14 +88,6 @@ def pair_matrix(weight=1.0):
     """Two neighbouring blisters (Fig. 7): the same network, two sites, one segment."""
     import scipy.sparse as sp
     return sp.csc_matrix(np.array([[-weight, weight], [weight, -weight]]))
-
-
-@functools.lru_cache(maxsize=8)
-def lattice_operator(n_side, diagonal_weight=1.0):
-    """(K, symbolic_analysis(K)) of one lattice, computed once per process: every
-    replicate of a case shares them (both are read-only)."""
-    K = neighbour_matrix(n_side, diagonal_weight)
-    return K, symbolic_analysis(K)
 
 
 def factor_workspace(K, analysis=None):

@@ -5,7 +5,6 @@ commands resolve their configs into the objects these functions take.
 - :mod:`.gel`                Flory-Rehner pressure and swelling (eq. 1, Fig. 2); :class:`Gel`
 - :mod:`.membrane`           neo-Hookean constitutive law and peel energy release rate (eqs. 3-4)
 - :mod:`.fixed_neck`         the skin's equilibrium shape at fixed neck, by collocation (eq. 2)
-- :mod:`.energymin`          the same by energy minimisation at fixed volume (a check)
 - :mod:`.master`             the dimensionless master P-V curve and its cache
 - :mod:`.delamination`       neck growth once G reaches G0 (eq. 4, Fig. 4)
 - :mod:`.skin`               the dimensional skin of a case: modulus, critical point; :class:`SkinParams`

@@ -120,7 +120,7 @@ class MasterCurve:
         v = np.asarray(v, float)
         vv = np.maximum(v, 1e-300)
         s = np.log(vv)
-        inv_h = 1.0 / h                          # as kernel.master_eval: the same roundings
+        inv_h = 1.0 / h                          # as kernels.site.master_log_eval: the same roundings
         u = np.clip((s - s0) * inv_h, 0.0, n - 1 - 1e-9)
         i = u.astype(np.intp)
         t = u - i

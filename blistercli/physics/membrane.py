@@ -48,12 +48,3 @@ def energy_release_rate(l_s_neck, neck_angle):
     """
     t_s, _ = nominal_tensions(l_s_neck, 1.0)
     return t_s * (l_s_neck - np.cos(neck_angle)) - strain_energy(l_s_neck, 1.0)
-
-
-def sphere_pressure(stretch):
-    """Pressure p = P R/(mu H) of a uniformly stretched spherical balloon.
-
-    Reference radius R, thickness H: p = 2 (l^-1 - l^-7); maximum at
-    l = 7^(1/6). The analytic check of the constitutive law.
-    """
-    return 2.0 * (stretch**-1 - stretch**-7)

@@ -7,6 +7,7 @@ import yaml
 
 from blistercli.config import ensemble as config
 from blistercli.config import phase, resources, sections
+from blistercli.config.schema import validate
 from blistercli.constants import RHO0
 from blistercli.store import cache
 from blistercli.store import ensemble as ensemble_store
@@ -40,7 +41,7 @@ def test_every_command_reads_the_shared_sections_with_the_same_defaults():
     derived = {("lattice", "spacing_m"), ("site", "gel_volume_m3")}
     for name in sections.SECTIONS:
         assert ensemble.resolved[name] == diagram.resolved[name], name
-        for key, value in sections.defaults_of(name).items():
+        for key, value in validate({}, sections.SECTIONS[name]).items():
             if (name, key) not in derived:
                 assert ensemble.resolved[name][key] == value, (name, key)
     assert ensemble.model == diagram.model and ensemble.lattice == diagram.lattice

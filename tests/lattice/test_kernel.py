@@ -14,7 +14,11 @@ def test_compiled_master_lookup_is_the_numpy_lookup(curve):
     rng = np.random.default_rng(0)
     x = np.concatenate([np.exp(rng.uniform(np.log(1e-5), np.log(5e3), 2000)), [curve.v[0], curve.v[-1]]])
     p, dp = np.empty_like(x), np.empty_like(x)
-    kernel.master_eval_array(x, *curve.lookup_table, p, dp)
+    s0, h, coef, k_hi = curve.lookup_table
+    for i, xi in enumerate(x):                      # the compiled lookup site_pressures uses
+        logp, dlog = kernel.master_log_eval(np.log(xi), s0, h, 1.0 / h, coef, k_hi)
+        p[i] = np.exp(logp)
+        dp[i] = p[i] / xi * dlog
     p_ref, dp_ref = curve.pressure_and_slope(x)
     np.testing.assert_allclose(p, p_ref, rtol=1e-13)
     np.testing.assert_allclose(dp, dp_ref, rtol=1e-12)

@@ -3,6 +3,8 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
+from balloon import sphere_pressure
+
 from blistercli.physics import membrane
 
 
@@ -22,11 +24,11 @@ def test_spherical_balloon_pressure_is_dE_dV():
     h = 1e-6
     dE = 4 * np.pi * (membrane.strain_energy(lam + h, lam + h) - membrane.strain_energy(lam - h, lam - h))
     dV = 4 / 3 * np.pi * ((lam + h) ** 3 - (lam - h) ** 3)
-    np.testing.assert_allclose(dE / dV, membrane.sphere_pressure(lam), rtol=1e-7)
+    np.testing.assert_allclose(dE / dV, sphere_pressure(lam), rtol=1e-7)
 
 
 def test_spherical_balloon_maximum_at_seventh_root():
-    res = minimize_scalar(lambda l: -membrane.sphere_pressure(l), bounds=(1.0, 3.0),
+    res = minimize_scalar(lambda l: -sphere_pressure(l), bounds=(1.0, 3.0),
                           method="bounded", options={"xatol": 1e-12})
     assert res.x == pytest.approx(7 ** (1 / 6), rel=1e-6)
 

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from blistercli.physics import energymin
 from blistercli.physics import fixed_neck
 from blistercli.errors import ConvergenceError
+import energymin                      # the second method: energy minimisation at fixed volume
 from foppl import hencky_constant
 
 

@@ -20,8 +20,7 @@ kernels in several files, an edit to one would leave stale callers. So the cache
 folder is keyed by a hash of every kernel source (and numba's version): any edit
 starts a fresh folder. It is ``$BLISTERCLI_NUMBA_CACHE_DIR``, else
 ``$NUMBA_CACHE_DIR``, else the user cache folder's ``numba/``. :func:`is_compiled`
-and :func:`mark_compiled` record, per time loop, that it is in there and how long it
-took to compile.
+and :func:`mark_compiled` record, per time loop, that it is in there (and how long it took to compile).
 """
 import hashlib
 import json
@@ -76,8 +75,8 @@ from blistercli.lattice.kernels.krylov import (KRYLOV_MAX_ITER, KRYLOV_RTOL, KRY
 from blistercli.lattice.kernels.ldl import ldl_refactor, ldl_solve  # noqa: E402,F401
 from blistercli.lattice.kernels.linear import SLOPE_FLOOR, factor, solve  # noqa: E402,F401
 from blistercli.lattice.kernels.newton import NEWTON_SITE_CAP, after_step, newton  # noqa: E402,F401
-from blistercli.lattice.kernels.site import (gel_pressure, grow_necks, master_eval,  # noqa: E402,F401
-                                             master_eval_array, master_log_eval, rhs, site_pressures)
+from blistercli.lattice.kernels.site import (gel_pressure, grow_necks, master_log_eval, rhs,  # noqa: E402,F401
+                                             site_pressures)
 from blistercli.lattice.kernels.trbdf2 import (BE_REUSE, FINISHED, FIXED_STEP_FAILED, STEP_UNDERFLOW,  # noqa: E402,F401
                                                TOO_MANY_STEPS, TRBDF2_GAMMA, TRBDF2_REUSE, integrate_loop)
 from blistercli.lattice.kernels.vecmath import EXP_CEILING, EXP_FLOOR, vector_exp, vector_log  # noqa: E402,F401
@@ -90,14 +89,6 @@ def _marker(method):
 def is_compiled(method):
     """Whether the time loop of ``method`` is compiled for these sources on this machine."""
     return _marker(method).exists()
-
-
-def compile_seconds(method):
-    """How long compiling ``method``'s loop took when it was compiled here (None: unknown)."""
-    try:
-        return float(json.loads(_marker(method).read_text())["seconds"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
 
 
 def mark_compiled(method, seconds):

@@ -35,21 +35,6 @@ def master_log_eval(s, s0, h, inv_h, coef, k_hi):
     return logp, dlog
 
 
-@njit(cache=True)
-def master_eval(x, s0, h, coef, k_hi):
-    """(p, dp/dv) of the master curve at v = x."""
-    vv = max(x, 1e-300)
-    logp, dlog = master_log_eval(np.log(vv), s0, h, 1.0 / h, coef, k_hi)
-    p = np.exp(logp)
-    return p, p / vv * dlog
-
-
-@njit(cache=True)
-def master_eval_array(x, s0, h, coef, k_hi, p, dp):
-    for i in range(x.size):
-        p[i], dp[i] = master_eval(x[i], s0, h, coef, k_hi)
-
-
 @njit(cache=True, error_model="numpy")
 def site_pressures(v, neck, v_scale, p_scale, v_d, s0, h, coef, k_hi, p, dp, grown, scratch):
     """Pressure, slope and grown neck of every site (integrate.SiteModel documents the scaling).
