@@ -5,7 +5,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 from harness import ROOT
 
 
@@ -17,11 +16,8 @@ def _timed_command(blister, config, out, env):
     subprocess.run([blister, "-q", "ensemble", config, "--out", str(out)], check=True, env=env,
                    cwd=out.parent)
     total = time.time() - t0
-    starts = []
-    for part in (out / "parts").glob("*.npz"):
-        with np.load(part) as z:
-            starts.append(float(z["started_at"]))
-    return min(starts) - t0, total
+    from blistercli.store.ensemble import part_start_times
+    return min(part_start_times(out)) - t0, total
 
 
 def bench_startup(lines):

@@ -134,6 +134,8 @@ class CaseResults:
     rho_rel: float
     T_K: float
     alpha: float
+    V_c_m3: float           # the mean defect's critical volume [m^3] and pressure [Pa]
+    P_c_Pa: float
     summary: dict           # the summary.csv row (SUMMARY_COLUMNS)
     replicates: list        # of StoredReplicate
 
@@ -387,7 +389,17 @@ def read_results(folder):
             hist, at = g["history"][()], g["history_offsets"][()]
             reps = [StoredReplicate(vol[r], inflated[r], radius[r], History.from_array(hist[at[r]:at[r + 1]]))
                     for r in range(len(vol))]
-            cases.append(CaseResults(label, str(g.attrs["kind"]), float(g.attrs["rho_rel"]),
-                                     float(g.attrs["T_K"]), float(g.attrs["alpha"]), _row_of(g.attrs), reps))
+            cases.append(CaseResults(label, str(g.attrs["kind"]), *(float(g.attrs[k]) for k in
+                                     ("rho_rel", "T_K", "alpha", "V_c_m3", "P_c_Pa")), _row_of(g.attrs), reps))
     lattice = config.get("lattice", {})
     return EnsembleResults(cases, int(lattice.get("sites", 0)), float(lattice.get("spacing_m", 0.0)), config)
+
+
+def part_start_times(folder):
+    """When each stored replicate of the run in ``folder`` started (unix time), as the
+    parts record it (for the start-up benchmark)."""
+    out = []
+    for path in sorted(EnsembleFolder(folder).parts.glob("*.npz")):
+        with np.load(path, allow_pickle=False) as z:
+            out.append(float(z["started_at"]))
+    return out

@@ -1,6 +1,7 @@
 """The paper's figures (``blister paper``) from what workflows.paper computed; each is
 redrawn only when its inputs changed (store.figures)."""
 from blistercli.constants import RHO0
+from blistercli.physics.gel import CHI_MODELS
 from blistercli.store import ensemble as ensemble_store
 from blistercli.store import phase as phase_file
 from blistercli.store.figures import FigureStamps, file_key
@@ -22,7 +23,7 @@ def paper_figures(paper):
 
     curve, cfgs = paper.curve, paper.figure_configs
     c2 = cfgs["fig2b"]
-    for chi in ("paper", "cai-suo"):
+    for chi in CHI_MODELS:
         draw([f"fig2b-{chi}.png"], dict(c2, chi=chi), lambda chi=chi: gel.gel_figure(
             figs.folder / f"fig2b-{chi}.png", chi_model=chi, prefactor="paper", T_ref=c2["T_ref_K"],
             rho=c2["rho_rel"] * RHO0, temperatures=c2["temperatures_K"]))

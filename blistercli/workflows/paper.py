@@ -32,7 +32,7 @@ from blistercli.workflows.ensemble.summary import alpha_fit
 
 log = logging.getLogger("blistercli")
 
-CHI = ("paper", "cai-suo")
+CHI = tuple(gel.CHI_MODELS)            # every chi model, side by side
 RHOS, TEMPS = (0.54, 1.0, 1.58, 2.23), (310.0, 320.0, 330.0)
 # Cases A-F of Fig. 9b: rho rising at 330 K (A-C), then T falling at 1.58 rho0 (C-E), F: 2.23 at 320 K
 SURFACE_CASES = ((0.54, 330), (1.0, 330), (1.58, 330), (1.58, 320), (1.58, 310), (2.23, 320))

@@ -54,11 +54,12 @@ def test_yaml_config(tmp_path):
     cfg.write_text("cases:\n  - {skin: {R0_m: 2.0e-3, H_m: 2.0e-5, E_Pa: 1.0e6, G0_J_per_m2: .inf}}\n")
     out = tmp_path / "t.h5"
     invoke("pv-table", "--config", cfg, "--out", out, cwd=tmp_path, check=True)
-    with h5py.File(out) as f:
-        c = f["cases/case_000"]
-        assert np.isinf(c.attrs["V_d_m3"])             # never delaminates
-        # without delamination the peak is the fixed-neck maximum, P_c = p_max mu H / R0
-        assert c.attrs["P_c_Pa"] == pytest.approx(f["master"].attrs["p_max"] * 1e6 / 3 * 2e-5 / 2e-3)
+    from blistercli.store import pvtable
+    table = pvtable.read(out)
+    (c,) = table.cases
+    assert np.isinf(c.V_d_m3)                           # never delaminates
+    # without delamination the peak is the fixed-neck maximum, P_c = p_max mu H / R0
+    assert c.P_c_Pa == pytest.approx(table.master.p_max * 1e6 / 3 * 2e-5 / 2e-3)
 
 
 @pytest.mark.parametrize("args, words", [

@@ -1,6 +1,5 @@
 """One model, one vocabulary: every command describes the same skin with the same words;
 the package works from any folder."""
-import h5py
 import numpy as np
 import pytest
 import yaml
@@ -11,6 +10,7 @@ from blistercli.config.schema import validate
 from blistercli.constants import RHO0
 from blistercli.store import cache
 from blistercli.store import ensemble as ensemble_store
+from blistercli.store import pvtable
 from helpers import invoke, run
 
 
@@ -18,16 +18,14 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
     """(rho0, 320 K) with the default skin: pv-table's P_c, the phase diagram's and the
     ensemble's are one number, to round-off."""
     invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--out", tmp_path / "t.h5", cwd=tmp_path, check=True)
-    with h5py.File(tmp_path / "t.h5") as f:
-        table = f["cases/case_000"].attrs["P_c_Pa"]
+    table = pvtable.read(tmp_path / "t.h5").cases[0].P_c_Pa
     model = phase.resolve({}).model
     diagram = float(model.skin.critical(curve, RHO0, 320.0)[1])
     cfg = tmp_path / "e.yaml"
     cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
     invoke("ensemble", cfg, "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
-    with h5py.File(tmp_path / "e/results.h5") as f:
-        ensemble = f["cases/rhoT_000"].attrs["P_c_Pa"]
+    ensemble = ensemble_store.read_results(tmp_path / "e").case("rhoT_000").P_c_Pa
     assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
     # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
     paper_skin = float(model.with_values({"skin.modulus_factor": 1.0}).skin.critical(curve, RHO0, 320.0)[1])

@@ -164,17 +164,17 @@ def test_phase_diagram_command(tmp_path):
     out = tmp_path / "pd.h5"
     invoke("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
            cwd=tmp_path, check=True)
-    with h5py.File(out) as f:
-        assert f["grid/beta"].shape == (20, 16)
-        assert f["grid/V_eq_star"].shape == (20, 16)
-        assert f["grid/rho_rel"][0] == pytest.approx(0.5) and f["grid/T_K"][-1] == pytest.approx(335.0)
-        for k in ("beta0", "beta1", "beta2"):
-            assert np.isfinite(f.attrs[k]) and f.attrs[f"{k}_units"]
-        assert list(f["boundary/T_K"][()]) == [310.0, 320.0, 330.0]
-        # inflation is favoured by T, hindered by rho: the boundary rises with T
-        for name in ("rho_rel", "rho_rel_lattice"):
-            rho_c = f["boundary/" + name][()]
-            assert np.all(np.diff(rho_c) > 0) and np.all(np.isfinite(rho_c))
+    from blistercli.store import phase as phase_file
+    d = phase_file.read(out)
+    assert d.beta.shape == (20, 16) and d.V_eq_star.shape == (20, 16)
+    assert d.rho_rel[0] == pytest.approx(0.5) and d.T_K[-1] == pytest.approx(335.0)
+    assert np.all(np.isfinite(d.coef))
+    assert list(d.boundary_T_K) == [310.0, 320.0, 330.0]
+    # inflation is favoured by T, hindered by rho: the boundary rises with T
+    for rho_c in (d.rho_rel_gamma, d.rho_rel_lattice):
+        assert np.all(np.diff(rho_c) > 0) and np.all(np.isfinite(rho_c))
+    with h5py.File(out) as f:                           # the layout: units beside the coefficients
+        assert all(f.attrs[f"beta{k}_units"] for k in range(3))
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
     for fig in ("fig5a", "fig6a", "fig6bc"):
         assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000
