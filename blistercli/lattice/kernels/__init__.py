@@ -54,17 +54,19 @@ KEY = _source_key()
 def _import_kernels():
     """Import the kernel modules with numba's cache folder pointed at :func:`cache_folder`
     (numba picks a function's cache folder when it is decorated)."""
+    import importlib
+
     from numba.core import config
     before = config.CACHE_DIR
     config.CACHE_DIR = str(cache_folder())
     try:
-        from blistercli.lattice.kernels import bdf, krylov, ldl, linear, newton, site, trbdf2, vecmath
+        for name in ("vecmath", "site", "ldl", "krylov", "linear", "newton", "trbdf2", "bdf"):
+            importlib.import_module(f"blistercli.lattice.kernels.{name}")
     finally:
         config.CACHE_DIR = before
-    return bdf, krylov, ldl, linear, newton, site, trbdf2, vecmath
 
 
-bdf, krylov, ldl, linear, newton, site, trbdf2, vecmath = _import_kernels()
+_import_kernels()
 
 # the names the lattice code and the tests use, in one place
 from blistercli.lattice.kernels.bdf import (BDF_ALPHA, BDF_ERROR_CONST, BDF_GAMMA, BDF_GROWTH_BAND,  # noqa: E402,F401

@@ -99,11 +99,12 @@ def integrate_bdf(v, neck, crit, t_end, rtol, atol, newton_tol, dt, stall_fracti
     D[0, :] = v
     for i in range(n):
         D[1, i] = f[i] * dt
-    order, n_equal = 1, 0
+    # np.int64, not a literal 1: a literal argument compiles a second copy of each callee
+    order, n_equal = np.int64(1), 0
     t, steps, rejected, given = 0.0, 0, 0, 0.0
     peak_flow = 0.0
     hist[0][0], hist[1][0], hist[2][0], hist[3][0], hist[4][0] = 0.0, 0.0, 0, 0.0, np.sum(f)
-    records = 1
+    records = np.int64(1)
     stalled = False
     while t < t_end * (1 - 1e-12) and steps < max_steps:
         if t + dt > t_end:

@@ -50,7 +50,7 @@ def integrate_loop(v, neck, crit, t_end, rtol, atol, newton_tol, dt, fixed, stal
     t, steps, rejected, given = 0.0, 0, 0, 0.0
     err_prev, just_rejected, peak_flow, factor_ = 1.0, False, 0.0, 1.0
     hist[0][0], hist[1][0], hist[2][0], hist[3][0], hist[4][0] = 0.0, 0.0, 0, 0.0, np.sum(f)
-    records = 1
+    records = np.int64(1)             # not a literal: see bdf.py
     stalled = False
     while t < t_end * (1 - 1e-12) and steps < max_steps:
         dt = min(dt, t_end - t)
