@@ -13,7 +13,7 @@ The layers, from the physics up (docs/model.md maps each to the paper):
 """
 import logging
 
-__version__ = "0.6.0"
+__version__ = "0.7.0"
 
 logger = logging.getLogger("blistercli")
 logger.addHandler(logging.NullHandler())

@@ -15,7 +15,7 @@ from blistercli import __version__
 
 PACKAGE = "blistercli"
 # One format version per kind of file: bump a kind's when its layout changes.
-FORMATS = {"ensemble": 3, "pv-table": 3, "phase-diagram": 3, "calibration": 3, "part": 1,
+FORMATS = {"ensemble": 4, "pv-table": 3, "phase-diagram": 3, "calibration": 3, "part": 1,
            "master-curve": 1, "lattice-analysis": 1, "evaluation": 1, "figure": 1}
 KEYS = ("package", "package_version", "format_version", "kind", "input_hash")
 
