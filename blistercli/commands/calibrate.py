@@ -14,9 +14,10 @@ log = logging.getLogger("blistercli")
 @click.option("--config", "config_path", type=click.Path(), help="Base ensemble config (overrides base:).")
 @click.option("--out", type=click.Path(), help="Output folder (default runs/calibrate-<file name>/).")
 @click.option("--n-jobs", type=int, help="Parallel workers (overrides n_jobs of the base config).")
+@click.option("--force", is_flag=True, help="Replace another calibration (or files blistercli did not write) in --out.")
 @verbosity
 @click.pass_context
-def command(ctx, observations_path, config_path, out, n_jobs):
+def command(ctx, observations_path, config_path, out, n_jobs, force):
     """Fit the keys under fit: to the observations; write calibrated.yaml, report.md and
     calibration.h5.
 
@@ -36,7 +37,8 @@ def command(ctx, observations_path, config_path, out, n_jobs):
                              "give a file, or observations/paper-experiment.yaml") from None
     folder = Path(out) if out else Path("runs") / f"calibrate-{path.stem}"
     try:
-        result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx))
+        result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
+                           force=force)
     except KeyboardInterrupt:
         click.echo(f"interrupted: the evaluations made are kept in {folder}/evaluations; "
                    "run the same command again to resume", err=True)

@@ -17,7 +17,7 @@ log = logging.getLogger("blistercli")
 @click.option("--rho-points", type=int, help="grid.rho_points.")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
 @click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
-@click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs.")
+@click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
 def command(out, config_path, chi_model, rho_points, T_points, plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""

@@ -6,6 +6,30 @@ import click
 from blistercli.commands.options import verbosity
 
 
+def _what_folder(path):
+    """Why a folder that holds no results.h5 cannot be plotted, in words."""
+    if (path / "calibration.h5").exists() or (path / "evaluations").is_dir():
+        return (f"{path} is a calibration folder (its fit is report.md)",
+                "plot the ensemble of its calibrated.yaml: blister ensemble .../calibrated.yaml, then plot that")
+    if (path / "parts").is_dir() or (path / "config.yaml").exists():
+        return (f"{path} is an unfinished ensemble run (no results.h5)",
+                "run the same blister ensemble command again to finish it")
+    return f"{path} is not an ensemble folder (no results.h5)", "give an ensemble folder or an .h5 output"
+
+
+def _read(path, reader, what):
+    """``reader(path)``; a damaged or incomplete file as a one-line InputError naming it."""
+    from blistercli.errors import InputError
+    try:
+        return reader(path)
+    except KeyError as exc:
+        raise InputError("RUN", f"{path} is a damaged {what}: {exc.args[0]!s} is missing",
+                         "make it again with the command that wrote it") from None
+    except (ValueError, OSError) as exc:
+        raise InputError("RUN", f"{path} is a damaged {what}: {exc}",
+                         "make it again with the command that wrote it") from None
+
+
 def plot_output(path, out_stem=None):
     """Read the output at ``path`` (an ensemble folder or an .h5 file of any command)
     through its store and draw its standard figures; returns the paths written."""
@@ -14,21 +38,33 @@ def plot_output(path, out_stem=None):
     from blistercli.store import curves
     from blistercli.store import ensemble as ensemble_store
     from blistercli.store import phase, pvtable
+    from blistercli.store.atomic import check_writable
     from blistercli.store.hdf5 import kind_of
-    from blistercli.viz import ensemble, phase as phase_viz, skin
+    from blistercli.viz import common, ensemble, phase as phase_viz, skin
     path = Path(path)
-    folder = path if path.is_dir() else path.parent
-    kind = "ensemble" if path.is_dir() else kind_of(path)
+    if path.is_dir():
+        if not (path / "results.h5").exists():
+            raise InputError("RUN", *_what_folder(path))
+        folder, kind = path, "ensemble"
+    else:
+        folder, kind = path.parent, kind_of(path)
     stem = Path(out_stem) if out_stem else None
+    common.plt()                             # a missing matplotlib is said before any reading
     if kind == "ensemble":
-        return ensemble.ensemble_figures(ensemble_store.read_results(folder),
-                                         stem or folder / "figures" / "ensemble")
+        stem = stem or folder / "figures" / "ensemble"
+        check_writable(stem, "--out")
+        results = _read(folder, ensemble_store.read_results, "ensemble results.h5")
+        return ensemble.ensemble_figures(results, stem)
+    stem = stem or path.with_suffix("")
+    check_writable(stem, "--out")
     if kind == "pv-table":
-        return skin.pv_table_figures(pvtable.read(path), stem or path.with_suffix(""))
+        return skin.pv_table_figures(_read(path, pvtable.read, "P-V table"), stem)
     if kind == "phase-diagram":
-        d = phase.read(path)
-        return phase_viz.phase_figures(d, blister_model(d.config), curves.master_curve(),
-                                       stem or path.with_suffix(""))
+        d = _read(path, phase.read, "phase diagram")
+        return phase_viz.phase_figures(d, blister_model(d.config), curves.master_curve(), stem)
+    if kind == "calibration":
+        raise InputError("RUN", f"{path} is a calibration trace (its fit is report.md beside it)",
+                         "plot the ensemble of calibrated.yaml beside it once it has run")
     raise InputError("RUN", f"{path} is a {kind} file, which has no standard figures",
                      "give an ensemble folder, a pv-table or a phase-diagram file")
 

@@ -22,7 +22,7 @@ def _many(name, help, *aliases):
 @_many("--E-Pa", "skin.E_Pa: a fixed Young's modulus [Pa]", "E_Pa")
 @click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
 @click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
-@click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs.")
+@click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
 def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, nodes,
             v_max, force):

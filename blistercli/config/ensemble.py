@@ -77,6 +77,7 @@ def resolve(raw):
 def resolve_dict(raw):
     """The resolved config dict of a raw config (what :func:`resolve` wraps)."""
     cfg = sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
+    check_run_name(cfg["name"])
     rd = cfg["read"]
     if rd["late_stall_fraction"] > rd["stall_fraction"]:
         raise InputError("read.late_stall_fraction", f"{rd['late_stall_fraction']:g} is above "
@@ -97,6 +98,17 @@ def resolve_dict(raw):
     if not cfg["cases"] and not cfg["alpha"]:
         raise InputError("cases", "no cases and no alpha values", "add cases: [...] or alpha: [...]")
     return cfg
+
+
+def check_run_name(name, field="name"):
+    """A run's name names a folder under runs/; it may not be a path (a shared config
+    could otherwise write anywhere the user can)."""
+    if not name or name in (".", "..") or any(c in name for c in "/\\\0") or name.startswith("."):
+        raise InputError(field, f"{name!r} is not a plain name", "give a name without / or a leading "
+                         "dot, or choose the folder with --out DIR")
+    if len(name.encode()) > 200:
+        raise InputError(field, f"is {len(name.encode())} bytes long", "give a name under 200 bytes")
+    return name
 
 
 def check_n_jobs(n_jobs, field):

@@ -32,10 +32,11 @@ class Field:
         if self.choices:
             return "one of " + ", ".join(map(str, self.choices))
         unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
+        show = (lambda x: str(x)) if self.kind is int else (lambda x: f"{x:g}")
         if self.low is not None and self.high is not None:
-            return f"a number in [{self.low:g}, {self.high:g}]{unit}"
+            return f"a number in [{show(self.low)}, {show(self.high)}]{unit}"
         if self.low is not None:
-            return f"a number >= {self.low:g}{unit}"
+            return f"a number >= {show(self.low)}{unit}"
         return f"a {self.kind.__name__}"
 
 
@@ -126,7 +127,10 @@ def check_value(value, f, name, moved=None):
             raise InputError(name, f"must be a whole number, got {value!r}",
                              f"give {f.describe_range().replace('a number', 'an integer')}")
         v = int(value)
-        _number(v, f, name)
+        # compared as integers: through a float, 2**63 - 1 rounds up past its own limit
+        if (f.low is not None and v < f.low) or (f.high is not None and v > f.high):
+            raise InputError(name, f"{v} is out of range",
+                             f"give {f.describe_range().replace('a number', 'an integer')}")
         return v
     if f.kind is bool:
         if not isinstance(value, bool):

@@ -218,10 +218,14 @@ def master_inputs(nodes=fixed_neck.DEFAULT_NODES, v_min=V_MIN, v_max=V_MAX,
             "points_per_decade": int(points_per_decade)}
 
 
-def build_from_inputs(inputs):
+def volumes_of(inputs):
+    """The table's volumes V/R^3 that :func:`master_inputs` fix."""
     per_decade = (inputs["points_per_decade"], max(5, inputs["points_per_decade"] // 3))
-    volumes = default_volumes(inputs["v_min"], V_KNEE, inputs["v_max"], per_decade)
-    return build_master_curve(volumes, nodes=inputs["nodes"])
+    return default_volumes(inputs["v_min"], V_KNEE, inputs["v_max"], per_decade)
+
+
+def build_from_inputs(inputs):
+    return build_master_curve(volumes_of(inputs), nodes=inputs["nodes"])
 
 
 # the arrays that make a curve (what a stored curve must hold)

@@ -13,8 +13,15 @@ from blistercli.errors import InputError
 def check_writable(path, field="--out"):
     """Fail early, before any computation, if ``path`` cannot be written."""
     path = Path(path)
-    if path.exists() and path.is_dir():
-        raise InputError(field, f"{path} is a directory", "give a file path")
+    too_long = [part for part in path.parts if len(part.encode()) > 255]
+    if too_long:
+        raise InputError(field, f"a name in {str(path)[:60]}... is {len(too_long[0].encode())} bytes long",
+                         "give names of at most 255 bytes (the file system's limit)")
+    try:
+        if path.exists() and path.is_dir():
+            raise InputError(field, f"{path} is a directory", "give a file path")
+    except OSError as exc:
+        raise InputError(field, f"cannot use {path}: {exc.strerror}", "choose another location") from None
     parent = path.parent if str(path.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)

@@ -2,6 +2,7 @@
 trace ``calibration.h5``; the one owner of both formats."""
 import hashlib
 import json
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +10,43 @@ import numpy as np
 from blistercli.store import hdf5
 from blistercli.store.atomic import atomic_path
 from blistercli.store.stamps import KEYS, mismatch, stamp
+
+log = logging.getLogger("blistercli")
+
+
+# what a calibration folder of this tool holds
+OWN = {"calibration.json", "calibrated.yaml", "report.md", "calibration.h5", "evaluations", ".lock"}
+
+
+def prepare(folder, inputs_hash, force=False):
+    """Make ``folder`` this calibration's: refuse one that holds another calibration or
+    files the tool did not write, unless ``force`` (then the other calibration's
+    evaluations are removed). The folder's ``calibration.json`` records whose it is."""
+    import shutil
+
+    from blistercli.errors import InputError
+    from blistercli.store.atomic import write_text_atomic
+    folder = Path(folder)
+    stamp_path = folder / "calibration.json"
+    try:
+        recorded = json.loads(stamp_path.read_text())
+    except (OSError, ValueError):
+        recorded = None
+    if isinstance(recorded, dict) and mismatch(recorded, "calibration") is None:
+        if recorded.get("input_hash") != inputs_hash:
+            if not force:
+                raise InputError("--out", f"{folder} holds another calibration (of other observations, "
+                                 "base or bounds)", "choose another --out, or pass --force to replace it")
+            shutil.rmtree(folder / "evaluations", ignore_errors=True)
+    elif folder.is_dir() and not force:
+        foreign = sorted(p.name for p in folder.iterdir()
+                         if p.name not in OWN and not (p.name.startswith(".") and p.name.endswith(".tmp")))
+        if foreign or (recorded is not None) or any((folder / n).exists() for n in OWN - {".lock"}):
+            what = foreign[0] if foreign else "calibration.json" if recorded is not None else "an older calibration"
+            raise InputError("--out", f"{folder} holds files this version did not write (e.g. {what})",
+                             "choose another --out, or pass --force to replace them")
+    folder.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(stamp_path, json.dumps(stamp("calibration", input_hash=inputs_hash), sort_keys=True))
 
 
 class Evaluations:
@@ -25,15 +63,27 @@ class Evaluations:
         return self.folder / f"{key}.npz"
 
     def get(self, x):
+        """The stored values at ``x``, or None: missing, of another fit or version, holding
+        another x than its name says, or damaged (the last two are reported)."""
         path = self._path(x)
+        if not path.exists():
+            return None
         try:
-            with np.load(path) as z:
-                if mismatch({k: z[k] for k in KEYS if k in z.files}, "evaluation", input_hash=self.hash) is None:
-                    n = int(z["conditions"])
-                    return [tuple(z[f"{k}_{c}"] for k in ("dens", "late", "margin")) for c in range(n)]
-        except Exception:                 # missing, damaged or another version's: evaluate again
-            pass
-        return None
+            with np.load(path, allow_pickle=False) as z:
+                if mismatch({k: z[k] for k in KEYS if k in z.files}, "evaluation", input_hash=self.hash):
+                    return None
+                if not np.allclose(z["x"], np.asarray(x, float), rtol=1e-11, atol=0.0):
+                    log.warning("evaluation %s holds x = %s, not %s; it is recomputed", path.name,
+                                np.array2string(z["x"]), np.array2string(np.asarray(x, float)))
+                    return None
+                n = int(z["conditions"])
+                values = [tuple(z[f"{k}_{c}"] for k in ("dens", "late", "margin")) for c in range(n)]
+                if not all(np.all(np.isfinite(v[0])) for v in values):
+                    raise ValueError("non-finite densities")
+                return values
+        except Exception as exc:          # any failure to read an untrusted file: evaluate again
+            log.warning("evaluation %s is damaged (%s); it is recomputed", path.name, type(exc).__name__)
+            return None
 
     def put(self, x, values):
         arrays = {f"{k}_{c}": v for c, vals in enumerate(values) for k, v in zip(("dens", "late", "margin"), vals)}

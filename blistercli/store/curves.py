@@ -23,11 +23,17 @@ KIND = "master-curve"
 _MEMORY = {}
 
 
-def _check(arrays):
+def _check(arrays, inputs=None):
+    """Raise ValueError/KeyError unless ``arrays`` are a whole curve (of ``inputs``' volumes,
+    when given): every array, one length, finite, v increasing."""
     cache.require(arrays, master.ARRAYS, length=len(arrays.get("v", ())), finite=master.ARRAYS)
     cache.require(arrays, ("p_max", "v_at_max", "nodes"), finite=("p_max", "v_at_max"))
     if len(arrays["v"]) < 8 or not np.all(np.diff(arrays["v"]) > 0):
         raise ValueError("v is not a strictly increasing table")
+    if inputs is not None:
+        want = master.volumes_of(inputs)
+        if len(arrays["v"]) != len(want) or not np.allclose(arrays["v"], want, rtol=1e-12, atol=0.0):
+            raise ValueError(f"v is not the {len(want)} volumes its inputs fix")
 
 
 def _curve(arrays):
@@ -43,7 +49,7 @@ def master_curve(inputs=None, cache_dir=None):
     if key in _MEMORY:
         return _MEMORY[key]
     path = Path(cache_dir or cache.cache_dir()) / f"master-{key}.npz"
-    arrays = cache.read_arrays(path, KIND, inputs, _check)
+    arrays = cache.read_arrays(path, KIND, inputs, lambda a: _check(a, inputs))
     if arrays is not None:
         curve = _curve(arrays)
     else:

@@ -39,6 +39,16 @@ SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mea
                    "read_V_star", "late_V_star", "mean_volume_mm3", "inflated_fraction",
                    "skipped_replicates"]
 _INTEGER_COLUMNS = ("replicates", "skipped_replicates")
+# what an ensemble folder of this tool holds (a folder with anything else is not its own)
+OWN = {"config.yaml", "results.h5", "summary.csv", "parts", "figures", ".lock"}
+CONFIG_HEADER = "# written by blister ensemble: the resolved config of the run in this folder\n"
+RESOLVED_KEYS = {"name", "seed", "replicates", "n_jobs", "lattice", "cases", "alpha", "skin", "gel",
+                 "integrator", "read"}
+
+
+def _own_name(name):
+    """A name this tool's ensemble folder holds (its outputs, or an atomic write's leftover)."""
+    return name in OWN or (name.startswith(".") and name.endswith(".tmp"))
 # why a stored part is not reused, as the run reports it
 REASONS = {"damaged": "are damaged (unreadable)",
            "stale": "were made by another version or config",
@@ -196,18 +206,35 @@ class EnsembleFolder:
 
         import yaml
         self.check_writable()
-        if self.config_path.exists():
-            try:
-                old = yaml.safe_load(self.config_path.read_text())
-            except (yaml.YAMLError, OSError, UnicodeDecodeError):
-                old = None
+        old = self._own_config()
+        if old is None and not force:
+            foreign = sorted(p.name for p in self.path.iterdir() if not _own_name(p.name)) if self.path.is_dir() else []
+            if self.config_path.exists():
+                foreign = ["config.yaml"]
+            if foreign:
+                raise InputError("--out", f"{self.path} holds files blistercli did not write (e.g. {foreign[0]})",
+                                 "choose another name/--out, or pass --force to write over them")
+        if old is not None:
             if old != resolved:
                 if not force:
                     raise InputError("--out", f"{self.path} holds results of a different config",
                                      "choose another name/--out, or pass --force to replace them")
                 shutil.rmtree(self.parts, ignore_errors=True)
         self.parts.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(self.config_path, yaml.safe_dump(resolved, sort_keys=True))
+        write_text_atomic(self.config_path, CONFIG_HEADER + yaml.safe_dump(resolved, sort_keys=True))
+
+    def _own_config(self):
+        """The resolved config in config.yaml if this tool wrote it (its header, or, from
+        before the header, a complete resolved config); None otherwise."""
+        import yaml
+        try:
+            text = self.config_path.read_text()
+            data = yaml.safe_load(text)
+        except (OSError, UnicodeDecodeError, yaml.YAMLError):
+            return None
+        if not isinstance(data, dict):
+            return None
+        return data if text.startswith(CONFIG_HEADER) or RESOLVED_KEYS <= set(data) else None
 
     # ------------------------------------------------------------------ parts
 
@@ -222,9 +249,34 @@ class EnsembleFolder:
 
     # ------------------------------------------------------------------ outputs
 
-    def up_to_date(self, resolved):
-        """Whether results.h5 is this config's and summary.csv exists."""
-        return stamp_matches(self.results_path, resolved, KIND) and self.summary_path.exists()
+    def up_to_date(self, resolved, labels, replicates):
+        """None if results.h5 is this config's and whole (every case ``labels``, every
+        dataset one row per replicate) and summary.csv holds the rows it records; else what
+        is wrong, in words."""
+        if not self.results_path.exists():
+            return "results.h5 is missing"
+        if not stamp_matches(self.results_path, resolved, KIND):
+            return "results.h5 is of another config or version"
+        import h5py
+        try:
+            with h5py.File(self.results_path, "r") as f:
+                for label in labels:
+                    g = f[f"cases/{label}"]
+                    for name in _PER_REPLICATE:
+                        if g[name].shape[0] != replicates:
+                            return f"results.h5's {label}/{name} has {g[name].shape[0]} rows, not {replicates}"
+                    offsets = g["history_offsets"][()]
+                    if offsets.shape != (replicates + 1,) or offsets[-1] != g["history"].shape[0]:
+                        return f"results.h5's {label}/history does not match its offsets"
+            rows = self.stored_rows(labels)
+        except (KeyError, OSError, ValueError) as exc:
+            return f"results.h5 is damaged ({exc})"
+        try:
+            if self.summary_path.read_text() != summary_text(rows):
+                return "summary.csv differs from results.h5"
+        except (OSError, UnicodeDecodeError):
+            return "summary.csv is missing or unreadable"
+        return None
 
     def write_results(self, resolved, seed, cases, R0_m, attrs=None):
         """results.h5 and summary.csv. ``cases`` yields (setup, row, replicates) per case:
@@ -257,6 +309,11 @@ class EnsembleFolder:
 
     def read_results(self):
         return read_results(self.path)
+
+
+# results.h5's datasets with one row per replicate
+_PER_REPLICATE = ("volume", "volume_late", "defect_radius", "neck_radius", "inflated", "inflated_late",
+                  "read_V_star", "late_V_star", "read_t", "late_t", "skipped", "steps", "seed_spawn_key")
 
 
 def _row_of(attrs):
@@ -356,12 +413,17 @@ def report_unusable(found):
 
 # ---------------------------------------------------------------------------- readers
 
-def write_summary_csv(path, rows, columns=SUMMARY_COLUMNS):
+def summary_text(rows, columns=SUMMARY_COLUMNS):
+    """summary.csv's text for ``rows`` (numbers to 10 significant digits)."""
     lines = [",".join(columns)]
     for row in rows:
         lines.append(",".join("" if row[k] is None else (f"{row[k]:.10g}" if isinstance(row[k], float)
                                                           else str(row[k])) for k in columns))
-    write_text_atomic(path, "\n".join(lines) + "\n")
+    return "\n".join(lines) + "\n"
+
+
+def write_summary_csv(path, rows, columns=SUMMARY_COLUMNS):
+    write_text_atomic(path, summary_text(rows, columns))
 
 
 def read_summary(folder):

@@ -2,6 +2,7 @@
 the stamp of :mod:`.stamps` (package, version, format, kind, input hash) and the
 inputs it was made from; every dataset its units and a description."""
 import contextlib
+from pathlib import Path
 
 import numpy as np
 
@@ -60,3 +61,26 @@ def kind_of(path):
         raise InputError("RUN", f"{path} was not written by blistercli",
                          "give an ensemble folder or an .h5 output of blister")
     return str(kind)
+
+
+def check_replaceable(path, kind, force=False, field="--out"):
+    """Refuse to replace ``path`` unless it is blistercli's own ``kind`` file (whatever its
+    version or inputs) or ``force``: the tool never overwrites a file it did not write."""
+    import h5py
+
+    from blistercli.errors import InputError
+    path = Path(path)
+    if force or not path.exists():
+        return
+    try:
+        with h5py.File(path, "r") as f:
+            package, got, hdf5 = f.attrs.get("package"), f.attrs.get("kind"), True
+    except OSError:
+        package = got = None
+        hdf5 = False
+    if package == "blistercli" and got == kind:
+        return
+    what = (f"blistercli's {got} file, not a {kind} file" if package == "blistercli" else
+            "an HDF5 file blistercli did not write" if hdf5 else "not a file blistercli wrote")
+    raise InputError(field, f"{path} exists and is {what}",
+                     "choose another path, or pass --force to replace it")

@@ -65,14 +65,32 @@ def write(path, resolved, d):
         f.attrs["beta0"], f.attrs["beta1"], f.attrs["beta2"] = d.coef
         f.attrs["beta0_units"], f.attrs["beta1_units"], f.attrs["beta2_units"] = "1", "mol/m^3", "mol/(m^3 K)"
         f.attrs["eq5_fit_rms"], f.attrs["eq5_fit_max_abs"] = d.rms, d.worst
-    lines = ["T_K,rho_rel_boundary,rho_rel_beta_1,rho_rel_eq6,rho_rel_lattice"] + [
+    lines = [CSV_HEADER] + [
         f"{t:g},{a:.8g},{b:.8g},{e:.8g},{c:.8g}" for t, a, b, e, c in zip(
             d.boundary_T_K, d.rho_rel_gamma, d.rho_rel_beta, d.rho_rel_eq6, d.rho_rel_lattice)]
     write_text_atomic(boundary_csv(path), "\n".join(lines) + "\n")
 
 
+CSV_HEADER = "T_K,rho_rel_boundary,rho_rel_beta_1,rho_rel_eq6,rho_rel_lattice"
+
+
 def boundary_csv(path):
     return Path(path).with_suffix(".boundary.csv")
+
+
+def check_csv_replaceable(path, force=False):
+    """Refuse to replace a boundary CSV that is not one this tool wrote (its header)."""
+    from blistercli.errors import InputError
+    path = Path(path)
+    if force or not path.exists():
+        return
+    try:
+        ours = path.read_text(errors="replace").startswith(CSV_HEADER)
+    except OSError:
+        ours = False
+    if not ours:
+        raise InputError("--out", f"{path} exists and is not a boundary table blistercli wrote",
+                         "choose another --out, or pass --force to replace it")
 
 
 def read(path):

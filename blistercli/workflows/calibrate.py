@@ -114,7 +114,7 @@ def objective(values, observations, conditions, trends=(), full=1.0):
 # ---------------------------------------------------------------------------- the search
 
 def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, curve=None, mapper=None,
-              max_evaluations=None):
+              max_evaluations=None, force=False):
     """Fit, write DIR/calibrated.yaml, DIR/report.md and DIR/calibration.h5; returns a dict
     with the fitted values, the objective and the trace."""
     from blistercli.store import curves
@@ -132,10 +132,18 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     lo = np.log([fit[k][0] for k in keys])
     hi = np.log([fit[k][1] for k in keys])
     u0 = np.log(_start(base, keys, conditions, curve, lo, hi))
+    bounds_x = np.array([fit[k] for k in keys], float)
+
+    def to_x(u):
+        """Search coordinates to values, inside the bounds as given: exp(log(b)) can round
+        past b, and a bound at a key's own limit would then be refused."""
+        return np.clip(np.exp(np.clip(u, lo, hi)), bounds_x[:, 0], bounds_x[:, 1])
+
     budget = max_evaluations or (30 if len(keys) == 1 else 25 * len(keys) + 5 ** min(len(keys), 3))
     trace = []
     bar = None
     with folder_lock(out, "blister calibrate"):
+        calibration_store.prepare(out, inputs_hash, force)
         cache = calibration_store.Evaluations(out, inputs_hash)
         if progress:
             from tqdm import tqdm
@@ -143,7 +151,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         started = time.perf_counter()
 
         def f(u):
-            x = np.exp(np.clip(u, lo, hi))
+            x = to_x(u)
             spec = run_at(base, keys, x, conditions)
             values = cache.get(x)
             if values is None:
@@ -160,7 +168,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         finally:
             if bar:
                 bar.close()
-        x_best = np.exp(np.clip(best_u, lo, hi))
+        x_best = to_x(best_u)
         spec = run_at(base, keys, x_best, conditions)
         values = cache.get(x_best) or evaluate(spec, curve, mapper)
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)

@@ -37,6 +37,8 @@ def run(spec, out, force=False, curve=None):
     """Compute and write the phase diagram; returns (path, diagram or None if up to date)."""
     out = Path(out)
     check_writable(out)
+    hdf5.check_replaceable(out, phase_file.KIND, force)
+    phase_file.check_csv_replaceable(phase_file.boundary_csv(out), force)
     if not force and hdf5.stamp_matches(out, spec.resolved, phase_file.KIND):
         log.info("%s is up to date; use --force to recompute", out)
         return out, None

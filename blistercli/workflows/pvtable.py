@@ -32,6 +32,7 @@ def write_table(path, spec, force=False):
     """
     path = Path(path)
     check_writable(path)
+    hdf5.check_replaceable(path, table.KIND, force)
     why = hdf5.describe_stamp(path, spec.resolved, table.KIND)
     if not force and why is None:
         log.info("%s is up to date (input hash %s); use --force to rebuild", path, spec.hash)

@@ -117,18 +117,48 @@ def dask_map(scheduler, n_jobs):
     return mapper
 
 
-def _check_reachable(scheduler):
-    """Refuse at once an address nothing listens on (the client would retry until its
-    timeout); a reachable one is then left to the client."""
+# how long a scheduler has to answer the handshake before the address is refused
+SCHEDULER_TIMEOUT_S = 5.0
+
+
+def _check_reachable(scheduler, seconds=SCHEDULER_TIMEOUT_S):
+    """Refuse, within ``seconds``, an address nothing listens on, one that accepts but
+    never answers, or one that answers in another protocol (a dashboard's HTTP port):
+    Dask's client can wait on such a handshake with no end, whatever its timeout."""
+    import asyncio
     import socket
     from urllib.parse import urlparse
-    where = urlparse(scheduler if "://" in scheduler else f"tcp://{scheduler}")
+
+    from distributed.core import rpc
+    address = scheduler if "://" in scheduler else f"tcp://{scheduler}"
+    where = urlparse(address)
+    if where.scheme in ("tcp", "tls"):   # nothing listening: refused at once
+        try:
+            with socket.create_connection((where.hostname, where.port or 8786), timeout=seconds):
+                pass
+        except (OSError, ValueError) as exc:
+            raise InputError("--scheduler", f"cannot reach {scheduler}: {getattr(exc, 'strerror', None) or exc}",
+                             "check the address, or omit it for a local cluster") from None
+
+    async def identity():
+        r = rpc(address, timeout=seconds)
+        try:
+            return await r.identity()
+        finally:
+            await r.close_rpc()
     try:
-        with socket.create_connection((where.hostname, where.port or 8786), timeout=5):
-            pass
-    except (OSError, ValueError) as exc:
-        raise InputError("--scheduler", f"cannot reach {scheduler}: {getattr(exc, 'strerror', None) or exc}",
+        info = asyncio.run(asyncio.wait_for(identity(), seconds))
+    except (asyncio.TimeoutError, TimeoutError):
+        raise InputError("--scheduler", f"{scheduler} did not answer as a Dask scheduler within {seconds:g} s",
+                         "check the address (the scheduler's port, not its dashboard's), or omit it "
+                         "for a local cluster") from None
+    except Exception as exc:            # refused, reset, garbled: whatever it is, not a scheduler
+        why = getattr(exc, "strerror", None) or str(exc).splitlines()[0][:120] or type(exc).__name__
+        raise InputError("--scheduler", f"cannot reach a Dask scheduler at {scheduler}: {why}",
                          "check the address, or omit it for a local cluster") from None
+    if not isinstance(info, dict) or info.get("type") != "Scheduler":
+        raise InputError("--scheduler", f"{scheduler} answers, but not as a Dask scheduler",
+                         "give the scheduler's address (tcp://host:8786)")
 
 
 # A fresh install's first compile of a time loop took about this long here (make bench,
@@ -225,9 +255,14 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
     finally:
         if bar:
             bar.close()
-    if not todo and folder.up_to_date(spec.resolved):
-        log.info("%s is up to date", folder.path)          # nothing new: leave the outputs as they are
-        return folder.stored_rows([s.label for s in setups])
+    labels = [s.label for s in setups]
+    if not todo:
+        why = folder.up_to_date(spec.resolved, labels, reps)
+        if why is None:
+            log.info("%s is up to date", folder.path)      # checked: leave the outputs as they are
+            return folder.stored_rows(labels)
+        if folder.results_path.exists():
+            log.warning("%s; the outputs are written again from the parts", why)
 
     def case_records():
         for c, s in enumerate(setups):
