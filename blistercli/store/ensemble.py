@@ -39,16 +39,15 @@ SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mea
                    "read_V_star", "late_V_star", "mean_volume_mm3", "inflated_fraction",
                    "skipped_replicates"]
 _INTEGER_COLUMNS = ("replicates", "skipped_replicates")
-# what an ensemble folder of this tool holds (a folder with anything else is not its own)
-OWN = {"config.yaml", "results.h5", "summary.csv", "parts", "figures", ".lock"}
 CONFIG_HEADER = "# written by blister ensemble: the resolved config of the run in this folder\n"
 RESOLVED_KEYS = {"name", "seed", "replicates", "n_jobs", "lattice", "cases", "alpha", "skin", "gel",
                  "integrator", "read"}
 
 
 def _own_name(name):
-    """A name this tool's ensemble folder holds (its outputs, or an atomic write's leftover)."""
-    return name in OWN or (name.startswith(".") and name.endswith(".tmp"))
+    """What this tool leaves in a folder before its config.yaml is there: the lock, and an
+    interrupted atomic write. Anything else there (whatever its name) is not its own."""
+    return name == ".lock" or (name.startswith(".") and name.endswith(".tmp"))
 # why a stored part is not reused, as the run reports it
 REASONS = {"damaged": "are damaged (unreadable)",
            "stale": "were made by another version or config",

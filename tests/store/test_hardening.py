@@ -10,6 +10,7 @@ import pytest
 from blistercli import __version__
 from blistercli.config import pvtable as pvtable_config
 from blistercli.store import ensemble as ensemble_store
+from blistercli.errors import InputError
 from blistercli.store import hdf5
 from blistercli.workflows import pvtable
 from helpers import assert_one_line_error, ensemble_run, invoke
@@ -107,3 +108,367 @@ def test_disk_full_while_writing_leaves_the_previous_table_intact(tmp_path, monk
         pvtable.write_table(out, other)
     assert out.read_bytes() == before
     assert not list(tmp_path.glob(".t.h5.*"))          # the temporary file is gone too
+
+
+# ---------------------------------------------------------------------------- caches
+
+@pytest.fixture
+def own_cache(tmp_path, monkeypatch):
+    """A cache folder of this test's own, with the in-memory copies forgotten."""
+    from blistercli.lattice import network
+    from blistercli.store import curves
+    monkeypatch.setenv("BLISTERCLI_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(curves, "_MEMORY", {})
+    monkeypatch.setattr(network, "_ANALYSES", {})
+    return tmp_path / "cache"
+
+
+def _forget_memory(monkeypatch):
+    from blistercli.lattice import network
+    from blistercli.store import curves
+    monkeypatch.setattr(curves, "_MEMORY", {})
+    monkeypatch.setattr(network, "_ANALYSES", {})
+
+
+def _damage_npz(path, how):
+    with np.load(path) as z:
+        data = {k: z[k] for k in z.files}
+    if how == "truncated":
+        raw = path.read_bytes()
+        path.write_bytes(raw[: len(raw) // 3])
+        return
+    if how == "other arrays":                  # the right stamp, arrays under other names
+        data = {(f"x_{k}" if k not in ("package", "package_version", "format_version", "kind", "input_hash")
+                 else k): v for k, v in data.items()}
+    elif how == "quarter length":              # the right stamp, a consistent but shorter table
+        data = {k: (v[::4] if v.ndim == 1 and v.size > 100 else v) for k, v in data.items()}
+    with open(path, "wb") as fh:
+        np.savez(fh, **data)
+
+
+@pytest.mark.parametrize("how", ["truncated", "other arrays", "quarter length"])
+def test_a_damaged_master_curve_cache_is_reported_rebuilt_and_changes_nothing(tmp_path, own_cache, monkeypatch,
+                                                                              clean_run, how):
+    cfg, _, summary = clean_run
+    out = tmp_path / "o"
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)       # fills this cache
+    (cache,) = own_cache.glob("master-*.npz")
+    _damage_npz(cache, how)
+    _forget_memory(monkeypatch)
+    proc = invoke("ensemble", cfg, "--out", tmp_path / "again", cwd=tmp_path)
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr
+    line, = [l for l in proc.stderr.splitlines() if cache.name in l]
+    assert "rebuilt" in line
+    assert ensemble_store.read_summary(tmp_path / "again") == summary
+    for command in (["pv-table", "--out", tmp_path / "t.h5"], ["phase-diagram", "--out", tmp_path / "p.h5",
+                                                               "--rho-points", "5", "--T-points", "4"]):
+        _damage_npz(cache, how)
+        _forget_memory(monkeypatch)
+        assert invoke(*command, cwd=tmp_path).returncode == 0
+
+
+@pytest.mark.parametrize("how", ["truncated", "another size"])
+def test_a_damaged_lattice_analysis_cache_never_hangs_or_crashes(tmp_path, own_cache, monkeypatch, how):
+    """A 10 x 10 analysis copied over the 6 x 6 one's name hung the kernels; now its stamp
+    (the lattice it analyses) gives it away."""
+    import yaml
+    base = {"replicates": 2, "alpha": [1.0], "read": {"water_fraction": 0.05}}
+    for n in (6, 10):
+        (tmp_path / f"n{n}.yaml").write_text(yaml.safe_dump(dict(base, lattice={"sites": n, "spacing_m": 2e-3})))
+        invoke("ensemble", tmp_path / f"n{n}.yaml", "--out", tmp_path / f"clean{n}", "-q", cwd=tmp_path, check=True)
+    small = own_cache / "lattice-6-1.npz"
+    if how == "truncated":
+        _damage_npz(small, "truncated")
+    else:
+        shutil.copyfile(own_cache / "lattice-10-1.npz", small)
+    _forget_memory(monkeypatch)
+    proc = invoke("ensemble", tmp_path / "n6.yaml", "--out", tmp_path / "again", cwd=tmp_path, check=True)
+    line, = [l for l in proc.stderr.splitlines() if small.name in l]
+    assert ("damaged" if how == "truncated" else "other inputs") in line and "rebuilt" in line
+    assert ensemble_store.read_summary(tmp_path / "again") == ensemble_store.read_summary(tmp_path / "clean6")
+
+
+# ---------------------------------------------------------------------------- the user's files
+
+@pytest.mark.parametrize("command, name", [(["pv-table"], "notes.txt"), (["pv-table"], "other.h5"),
+                                           (["phase-diagram", "--rho-points", "5", "--T-points", "4"], "my.yaml"),
+                                           (["phase-diagram", "--rho-points", "5", "--T-points", "4"], "t.h5")])
+def test_an_output_path_holding_a_file_the_tool_did_not_write_is_refused(tmp_path, command, name):
+    """A text file, a foreign HDF5 file, or the tool's file of another kind: refused in one
+    line, left as it was; --force replaces it."""
+    target = tmp_path / name
+    if name == "other.h5":
+        with h5py.File(target, "w") as f:
+            f["x"] = [1.0]
+    elif name == "t.h5":
+        invoke("pv-table", "--out", target, "-q", cwd=tmp_path, check=True)      # a pv-table, not a diagram
+    else:
+        target.write_text("my notes\n")
+    before = target.read_bytes()
+    proc = invoke(*command, "--out", target, cwd=tmp_path)
+    assert_one_line_error(proc, "--out", str(target), "--force")
+    assert target.read_bytes() == before
+    invoke(*command, "--out", target, "--force", "-q", cwd=tmp_path, check=True)
+    assert target.read_bytes() != before
+
+
+def test_an_ensemble_folder_with_the_users_files_is_refused(tmp_path):
+    import yaml
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(SMALL))
+    for mine in ("summary.csv", "config.yaml"):            # a config of the user's own, too
+        out = tmp_path / mine.replace(".", "-")
+        out.mkdir()
+        (out / mine).write_text("my own file\n")
+        proc = invoke("ensemble", tmp_path / "c.yaml", "--out", out, cwd=tmp_path)
+        assert_one_line_error(proc, "--out", "did not write", "--force")
+        assert (out / mine).read_text() == "my own file\n" and not (out / "results.h5").exists()
+    invoke("ensemble", tmp_path / "c.yaml", "--out", out, "--force", "-q", cwd=tmp_path, check=True)
+    assert (out / "results.h5").exists()
+
+
+@pytest.mark.parametrize("name", ["../../escaped", "/abs/path", "..", ".hidden", "a\\\\b"])
+def test_a_run_name_that_is_a_path_is_refused(tmp_path, name):
+    import yaml
+    (tmp_path / "work").mkdir()
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(dict(SMALL, name=name)))
+    proc = invoke("ensemble", tmp_path / "c.yaml", cwd=tmp_path / "work")
+    assert_one_line_error(proc, "name", "--out")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml", "work"]
+    assert list((tmp_path / "work").iterdir()) == []
+
+
+@pytest.mark.parametrize("damage", ["summary truncated", "dataset deleted", "summary deleted"])
+def test_up_to_date_means_checked(clean_run, tmp_path, damage):
+    """A re-run with nothing to compute verifies the outputs; damaged ones are written again
+    from the parts, equal to a clean run's."""
+    cfg, folder, summary = clean_run
+    out = tmp_path / "o"
+    shutil.copytree(folder, out)
+    if damage == "summary truncated":
+        text = (out / "summary.csv").read_text()
+        (out / "summary.csv").write_text(text[: len(text) // 2])
+    elif damage == "summary deleted":
+        (out / "summary.csv").unlink()
+    else:
+        with h5py.File(out / "results.h5", "r+") as f:
+            del f["cases/alpha_001/history"]
+    proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    assert "0 of 6 replicates to run" in proc.stderr and "up to date" not in proc.stderr
+    assert ensemble_store.read_summary(out) == summary
+    assert ensemble_store.EnsembleFolder(out).up_to_date(
+        yaml_load(out / "config.yaml"), ["alpha_000", "alpha_001"], 3) is None
+    again = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    assert "up to date" in again.stderr
+
+
+def yaml_load(path):
+    import yaml
+    return yaml.safe_load(path.read_text())
+
+
+def test_the_documented_integer_limits_are_integers():
+    from blistercli.config import ensemble as config
+    assert config.resolve(dict(SMALL, seed=2**63 - 1)).seed == 2**63 - 1
+    with pytest.raises(InputError, match=r"9223372036854775808 is out of range.*9223372036854775807"):
+        config.resolve(dict(SMALL, seed=2**63))
+
+
+def test_a_name_longer_than_the_file_system_takes_is_a_clear_error(tmp_path):
+    import yaml
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(SMALL))
+    proc = invoke("ensemble", tmp_path / "c.yaml", "--out", tmp_path / ("x" * 300), cwd=tmp_path)
+    assert_one_line_error(proc, "--out", "255 bytes")
+    proc = invoke("pv-table", "--out", tmp_path / ("y" * 300 + ".h5"), cwd=tmp_path)
+    assert_one_line_error(proc, "--out", "255 bytes")
+
+
+# ---------------------------------------------------------------------------- readers
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory):
+    """A P-V table and a phase diagram to damage."""
+    d = tmp_path_factory.mktemp("outputs")
+    invoke("pv-table", "--out", d / "t.h5", "--R0-m", "1e-3", "-q", cwd=d, check=True)
+    invoke("phase-diagram", "--out", d / "p.h5", "--rho-points", "5", "--T-points", "4", "-q", cwd=d, check=True)
+    return d
+
+
+@pytest.mark.parametrize("source, damage, words", [
+    ("t.h5", lambda f: f["master"].__delitem__("p"), ["P-V table", "p"]),
+    ("t.h5", lambda f: f["master"].attrs.__delitem__("p_max"), ["P-V table", "p_max"]),
+    ("p.h5", lambda f: f["grid"].__delitem__("beta"), ["phase diagram", "beta"]),
+    ("run", lambda f: f["cases/alpha_000"].__delitem__("history"), ["ensemble", "history"]),
+])
+def test_plot_of_a_damaged_output_names_the_file_and_what_is_missing(outputs, clean_run, tmp_path, source,
+                                                                     damage, words):
+    if source == "run":
+        target = tmp_path / "run"
+        shutil.copytree(clean_run[1], target)
+        h5 = target / "results.h5"
+    else:
+        target = h5 = tmp_path / source
+        shutil.copyfile(outputs / source, target)
+    with h5py.File(h5, "r+") as f:
+        damage(f)
+    assert_one_line_error(invoke("plot", target, cwd=tmp_path), "RUN", str(h5 if source != "run" else target),
+                          "damaged", *words)
+
+
+@pytest.mark.parametrize("what, words", [
+    ("empty folder", ["not an ensemble folder"]), ("half-written run", ["unfinished", "again"]),
+    ("text file", ["not a readable HDF5 file"]), ("calibration folder", ["calibration folder"]),
+    ("foreign hdf5", ["not written by blistercli"])])
+def test_plot_of_what_is_not_a_finished_output_says_what_it_is(clean_run, tmp_path, what, words):
+    target = tmp_path / "x"
+    if what == "empty folder":
+        target.mkdir()
+    elif what == "half-written run":
+        shutil.copytree(clean_run[1], target)
+        (target / "results.h5").unlink()
+    elif what == "text file":
+        target.write_text("not hdf5\n")
+    elif what == "calibration folder":
+        target.mkdir()
+        (target / "evaluations").mkdir()
+        (target / "calibration.json").write_text("{}")
+    else:
+        with h5py.File(target, "w") as f:
+            f["x"] = [1.0]
+    proc = invoke("plot", target, cwd=tmp_path)
+    assert_one_line_error(proc, "RUN", *words)
+    assert "could not write" not in proc.stderr
+
+
+def _silent_server():
+    """A loopback port that accepts connections and never answers (closed with the test)."""
+    import socket
+    import threading
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    held = []
+
+    def accept():
+        for _ in range(4):
+            try:
+                held.append(srv.accept()[0])
+            except OSError:
+                return
+    threading.Thread(target=accept, daemon=True).start()
+    return srv, held
+
+
+def _http_server():
+    import threading
+    from http.server import BaseHTTPRequestHandler, HTTPServer
+
+    class Quiet(BaseHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+    srv = HTTPServer(("127.0.0.1", 0), Quiet)
+    threading.Thread(target=srv.serve_forever, daemon=True).start()
+    return srv
+
+
+@pytest.mark.parametrize("kind", ["silent", "http"])
+def test_a_scheduler_that_does_not_answer_as_dask_is_refused_in_bounded_time(tmp_path, monkeypatch, kind):
+    """It hung (killed at 60 s) with Client(timeout="5s") set: the hang was in the handshake."""
+    import time
+
+    import yaml
+    pytest.importorskip("dask.distributed")
+    from blistercli.workflows.ensemble import runner
+    monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT_S", 1.0)
+    if kind == "silent":
+        srv, held = _silent_server()
+        port, close = srv.getsockname()[1], lambda: [c.close() for c in held] + [srv.close()]
+    else:
+        srv = _http_server()
+        port, close = srv.server_address[1], lambda: (srv.shutdown(), srv.server_close())
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(SMALL))
+    try:
+        started = time.perf_counter()
+        proc = invoke("ensemble", tmp_path / "c.yaml", "--out", tmp_path / "o", "--backend", "dask",
+                      "--scheduler", f"tcp://127.0.0.1:{port}", cwd=tmp_path)
+        took = time.perf_counter() - started
+    finally:
+        close()
+    assert_one_line_error(proc, "--scheduler", "Dask scheduler")
+    assert took < 10.0
+
+
+# ---------------------------------------------------------------------------- calibrations
+
+def _observations(d, fit, density=0.01):
+    import yaml
+    (d / "base.yaml").write_text(yaml.safe_dump({"seed": 3, "replicates": 1, "n_jobs": 1,
+                                                 "lattice": {"sites": 4, "spacing_m": 2e-3}}))
+    (d / "obs.yaml").write_text(yaml.safe_dump({
+        "base": "base.yaml", "fit": fit,
+        "observations": [{"rho_rel": 0.54, "T_K": 330.0, "density_per_mm2": density, "std_per_mm2": 0.01}]}))
+    return d / "obs.yaml"
+
+
+@pytest.fixture(scope="module")
+def small_fit(tmp_path_factory, curve):
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import serial_map
+    d = tmp_path_factory.mktemp("fit")
+    obs = _observations(d, {"site.l_over_lc": [0.001, 1000.0]})          # the key's documented range
+    result = cal.calibrate(obs, d / "out", mapper=serial_map, curve=curve, max_evaluations=4)
+    return d, obs, result
+
+
+def test_bounds_at_a_keys_documented_range_are_accepted_and_kept(small_fit):
+    _, _, result = small_fit
+    x = np.array([t[0][0] for t in result["trace"]])
+    assert result["evaluations"] >= 4 and np.all((x >= 0.001) & (x <= 1000.0))
+
+
+@pytest.mark.parametrize("damage", ["another x", "truncated"])
+def test_a_stored_evaluation_is_checked_against_its_x_and_reported(small_fit, tmp_path, curve, damage):
+    """An evaluation holding another parameter value than its name says moved a fit before
+    (the stored x was never compared); now it is reported and recomputed."""
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import serial_map
+    d, obs, result = small_fit
+    out = tmp_path / "out"
+    shutil.copytree(d / "out", out)
+    files = sorted((out / "evaluations").glob("*.npz"))
+    if damage == "another x":
+        shutil.copyfile(files[0], files[1])
+    else:
+        files[1].write_bytes(files[1].read_bytes()[:100])
+    import logging
+    records = []
+    handler = logging.Handler()
+    handler.emit = records.append
+    logging.getLogger("blistercli").addHandler(handler)
+    try:
+        again = cal.calibrate(obs, out, mapper=serial_map, curve=curve, max_evaluations=4)
+    finally:
+        logging.getLogger("blistercli").removeHandler(handler)
+    said = [r.getMessage() for r in records if files[1].name in r.getMessage()]
+    assert len(said) == 1 and ("holds x" if damage == "another x" else "damaged") in said[0]
+    assert again["fit"] == result["fit"] and again["objective"] == pytest.approx(result["objective"])
+
+
+def test_a_folder_holding_another_calibration_is_refused(small_fit, tmp_path):
+    d, _, _ = small_fit
+    out = tmp_path / "out"
+    shutil.copytree(d / "out", out)
+    report = (out / "report.md").read_text()
+    (tmp_path / "other").mkdir()
+    other = _observations(tmp_path / "other", {"site.l_over_lc": [0.01, 10.0]}, density=0.02)
+    proc = invoke("calibrate", other, "--out", out, cwd=tmp_path)
+    assert_one_line_error(proc, "--out", "another calibration", "--force")
+    assert (out / "report.md").read_text() == report
+
+
+def test_a_calibration_folder_with_the_users_files_is_refused(tmp_path):
+    obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "report.md").write_text("my report\n")
+    assert_one_line_error(invoke("calibrate", obs, "--out", out, cwd=tmp_path), "--out", "--force")
+    assert (out / "report.md").read_text() == "my report\n"
