@@ -363,10 +363,11 @@ def _write_case(g, c, s, row, parts, R0):
 
 # ---------------------------------------------------------------------------- parts on disk
 
-def identity(cfg_hash, label, rep, spawn_key):
-    """What a part must record to be reused as replicate ``rep`` of case ``label``."""
+def identity(cfg_hash, label, rep, spawn_key, n_sites):
+    """What a part must record to be reused as replicate ``rep`` of case ``label`` on a
+    lattice of ``n_sites`` (its arrays are checked against that size)."""
     return {"config_hash": cfg_hash, "case_label": label, "replicate": int(rep),
-            "spawn_key": tuple(int(k) for k in spawn_key)}
+            "spawn_key": tuple(int(k) for k in spawn_key), "n_sites": int(n_sites)}
 
 
 def save_part(path, result, ident):
@@ -374,7 +375,7 @@ def save_part(path, result, ident):
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             np.savez(fh, **stamp("part", input_hash=ident["config_hash"]),
-                     **{k: np.asarray(v) for k, v in ident.items() if k != "config_hash"},
+                     **{k: np.asarray(v) for k, v in ident.items() if k not in ("config_hash", "n_sites")},
                      **result.arrays())
 
 
@@ -390,6 +391,10 @@ def check_part(path, ident, read=None):
             if (str(z["case_label"]) != ident["case_label"] or int(z["replicate"]) != ident["replicate"]
                     or tuple(int(k) for k in z["spawn_key"]) != ident["spawn_key"]):
                 return "misplaced", None
+            for name in ("radii", "v", "v_late"):            # whole, for this lattice
+                a = z[name]
+                if a.shape != (ident["n_sites"],) or not np.all(np.isfinite(a)):
+                    return "damaged", None
             return "ok", (read(z) if read else None)
     except Exception:                 # any failure to read an untrusted file: recompute it
         return "damaged", None

@@ -103,3 +103,19 @@ def read(path):
                             coef=tuple(float(f.attrs[k]) for k in ("beta0", "beta1", "beta2")),
                             rms=float(f.attrs["eq5_fit_rms"]), worst=float(f.attrs["eq5_fit_max_abs"]),
                             config=json.loads(f.attrs["inputs"]))
+
+
+def describe_damage(path, grid):
+    """None if the diagram at ``path`` reads whole on ``grid`` (a config.phase.Grid) and its
+    boundary CSV is there; else what is wrong."""
+    try:
+        d = read(path)
+    except (KeyError, ValueError, OSError) as exc:
+        return f"is damaged ({exc})"
+    shape = (grid.rho_points, grid.T_points)
+    for name in ("beta", "V_eq_star", "gamma", "inflated"):
+        if getattr(d, name).shape != shape:
+            return f"has grid/{name} of shape {getattr(d, name).shape}, not {shape}"
+    if not boundary_csv(path).exists():
+        return "has no boundary CSV beside it"
+    return None

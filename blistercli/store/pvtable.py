@@ -76,3 +76,14 @@ def read(path):
             cases.append(PVCurve(json.loads(g.attrs["inputs"]), g["V_m3"][()], g["P_Pa"][()],
                                  g["neck_radius_m"][()], *(float(g.attrs[k]) for k in CASE_ATTRS)))
         return PVTable(json.loads(f.attrs["inputs"]), curves.read_group(f["master"]), cases)
+
+
+def describe_damage(path, n_cases):
+    """None if the table at ``path`` reads whole with ``n_cases`` cases; else what is wrong."""
+    try:
+        t = read(path)
+    except (KeyError, ValueError, OSError) as exc:
+        return f"is damaged ({exc})"
+    if len(t.cases) != n_cases:
+        return f"holds {len(t.cases)} cases, not {n_cases}"
+    return None

@@ -39,9 +39,12 @@ def run(spec, out, force=False, curve=None):
     check_writable(out)
     hdf5.check_replaceable(out, phase_file.KIND, force)
     phase_file.check_csv_replaceable(phase_file.boundary_csv(out), force)
-    if not force and hdf5.stamp_matches(out, spec.resolved, phase_file.KIND):
+    why = hdf5.describe_stamp(out, spec.resolved, phase_file.KIND) or phase_file.describe_damage(out, spec.grid)
+    if not force and why is None:
         log.info("%s is up to date; use --force to recompute", out)
         return out, None
+    if out.exists() and not force:
+        log.warning("%s exists but %s; it is recomputed", out, why)
     d = compute(spec, curve or curves.master_curve())
     phase_file.write(out, spec.resolved, d)
     return out, d

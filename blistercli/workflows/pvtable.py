@@ -33,7 +33,7 @@ def write_table(path, spec, force=False):
     path = Path(path)
     check_writable(path)
     hdf5.check_replaceable(path, table.KIND, force)
-    why = hdf5.describe_stamp(path, spec.resolved, table.KIND)
+    why = hdf5.describe_stamp(path, spec.resolved, table.KIND) or table.describe_damage(path, len(spec.cases))
     if not force and why is None:
         log.info("%s is up to date (input hash %s); use --force to rebuild", path, spec.hash)
         return path, True

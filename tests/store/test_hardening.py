@@ -472,3 +472,30 @@ def test_a_calibration_folder_with_the_users_files_is_refused(tmp_path):
     (out / "report.md").write_text("my report\n")
     assert_one_line_error(invoke("calibrate", obs, "--out", out, cwd=tmp_path), "--out", "--force")
     assert (out / "report.md").read_text() == "my report\n"
+
+
+@pytest.mark.parametrize("command, dataset", [(["pv-table"], "cases/case_000/P_Pa"),
+                                              (["phase-diagram", "--rho-points", "5", "--T-points", "4"],
+                                               "grid/gamma")])
+def test_a_table_with_the_right_stamp_but_a_dataset_gone_is_rebuilt(tmp_path, command, dataset):
+    args = ["--rho-rel", "1"] if command == ["pv-table"] else []
+    out = tmp_path / "x.h5"
+    invoke(*command, *args, "--out", out, "-q", cwd=tmp_path, check=True)
+    with h5py.File(out, "r+") as f:
+        del f[dataset]
+    proc = invoke(*command, *args, "--out", out, cwd=tmp_path, check=True)
+    assert "up to date" not in proc.stderr and "damaged" in proc.stderr
+    with h5py.File(out) as f:
+        assert dataset in f
+
+
+def test_a_part_with_the_right_stamp_but_short_arrays_is_recomputed(clean_run, tmp_path):
+    cfg, out, summary, parts = _copy(clean_run, tmp_path)
+    with np.load(parts[1]) as z:
+        data = {k: z[k] for k in z.files}
+    data["v"] = data["v"][:5]                          # a cut-short array under a good stamp
+    with open(parts[1], "wb") as fh:
+        np.savez(fh, **data)
+    proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
+    assert "damaged" in proc.stderr and "1 of 6 replicates to run" in proc.stderr
+    assert ensemble_store.read_summary(out) == summary

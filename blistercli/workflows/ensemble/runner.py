@@ -216,7 +216,7 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
     reps = spec.replicates
 
     def ident(c, r):
-        return store.identity(spec.hash, setups[c].label, r, (c, r))
+        return store.identity(spec.hash, setups[c].label, r, (c, r), spec.lattice.n_sites)
 
     todo, unusable = [], {reason: [] for reason in store.REASONS}
     for c, s in enumerate(setups):
