@@ -167,7 +167,7 @@ def test_a_damaged_master_curve_cache_is_reported_rebuilt_and_changes_nothing(tm
         assert invoke(*command, cwd=tmp_path).returncode == 0
 
 
-@pytest.mark.parametrize("how", ["truncated", "another size"])
+@pytest.mark.parametrize("how", ["truncated", "another size", "other arrays"])
 def test_a_damaged_lattice_analysis_cache_never_hangs_or_crashes(tmp_path, own_cache, monkeypatch, how):
     """A 10 x 10 analysis copied over the 6 x 6 one's name hung the kernels; now its stamp
     (the lattice it analyses) gives it away."""
@@ -177,14 +177,15 @@ def test_a_damaged_lattice_analysis_cache_never_hangs_or_crashes(tmp_path, own_c
         (tmp_path / f"n{n}.yaml").write_text(yaml.safe_dump(dict(base, lattice={"sites": n, "spacing_m": 2e-3})))
         invoke("ensemble", tmp_path / f"n{n}.yaml", "--out", tmp_path / f"clean{n}", "-q", cwd=tmp_path, check=True)
     small = own_cache / "lattice-6-1.npz"
-    if how == "truncated":
-        _damage_npz(small, "truncated")
-    else:
+    if how == "another size":
         shutil.copyfile(own_cache / "lattice-10-1.npz", small)
+    else:
+        _damage_npz(small, how)
     _forget_memory(monkeypatch)
     proc = invoke("ensemble", tmp_path / "n6.yaml", "--out", tmp_path / "again", cwd=tmp_path, check=True)
     line, = [l for l in proc.stderr.splitlines() if small.name in l]
-    assert ("damaged" if how == "truncated" else "other inputs") in line and "rebuilt" in line
+    assert {"truncated": "damaged", "another size": "other inputs", "other arrays": "unexpected arrays"}[how] in line
+    assert "rebuilt" in line
     assert ensemble_store.read_summary(tmp_path / "again") == ensemble_store.read_summary(tmp_path / "clean6")
 
 
@@ -499,3 +500,18 @@ def test_a_part_with_the_right_stamp_but_short_arrays_is_recomputed(clean_run, t
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert "damaged" in proc.stderr and "1 of 6 replicates to run" in proc.stderr
     assert ensemble_store.read_summary(out) == summary
+
+
+def test_plot_into_a_place_that_cannot_be_written_is_a_clear_error(clean_run, tmp_path):
+    """Where the figures would go is taken (a file named figures): exit 2 before drawing,
+    however privileged the user (a read-only folder is not, for root)."""
+    target = tmp_path / "run"
+    shutil.copytree(clean_run[1], target)
+    (target / "figures").write_text("in the way\n")
+    assert_one_line_error(invoke("plot", target, cwd=tmp_path), "--out")
+
+
+def test_plot_of_a_calibration_trace_says_what_it_is(small_fit, tmp_path):
+    d, _, _ = small_fit
+    proc = invoke("plot", d / "out" / "calibration.h5", cwd=tmp_path)
+    assert_one_line_error(proc, "RUN", "calibration trace", "report.md")
