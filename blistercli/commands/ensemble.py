@@ -17,18 +17,29 @@ log = logging.getLogger("blistercli")
 @click.option("--backend", type=click.Choice(["joblib", "dask"]), default="joblib", show_default=True,
               help="Local processes (joblib) or a Dask cluster.")
 @click.option("--scheduler", help="Dask scheduler address (default: start a local cluster).")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE",
+              help="Set a config key (dotted, e.g. skin.modulus_factor=150); repeatable.")
+@click.option("--calibration", "calibration_dir", type=click.Path(),
+              help="A blister calibrate folder: run with its fitted values.")
 @verbosity
 @click.pass_context
-def command(ctx, config_path, out, n_jobs, force, backend, scheduler):
+def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, calibration_dir):
     """Run seeded lattice ensembles; write summary.csv and results.h5.
 
     CONFIG.yaml is a path, or the name of a shipped config (default, alpha-sweep,
-    rho-T). Every key, with its default and unit: the shipped example.yaml.
+    rho-T). Every key, with its default and unit: the shipped example.yaml. A config
+    may name another as its base: (its keys replace the base's); --calibration DIR runs
+    with a calibration's fitted values, --set KEY=VALUE with any key changed.
     """
     from blistercli.config import ensemble as config
     from blistercli.config.resources import resolve_config_path
     from blistercli.workflows.ensemble.runner import run_ensemble
-    spec = config.load(resolve_config_path(config_path, "CONFIG.yaml"))
+    changes = {}
+    if calibration_dir:
+        from blistercli.store.calibration import read_fit
+        changes.update(read_fit(calibration_dir))
+    changes.update(config.parse_set(settings))             # --set wins over the calibration
+    spec = config.load(resolve_config_path(config_path, "CONFIG.yaml"), changes=changes)
     if n_jobs is not None:
         config.check_n_jobs(n_jobs, "--n-jobs")
     folder = Path(out) if out else Path("runs") / spec.name

@@ -118,9 +118,54 @@ def check_n_jobs(n_jobs, field):
     return n_jobs
 
 
-def load(path, field="config"):
-    """The :class:`RunSpec` of an ensemble config file."""
-    return resolve(load_yaml(path, field))
+def load(path, changes=None, field="config"):
+    """The :class:`RunSpec` of an ensemble config file (its ``base:`` chain merged in,
+    then ``changes``, dotted keys, applied: --set and --calibration)."""
+    return resolve(with_changes(load_raw(path, field), changes or {}))
+
+
+def load_raw(path, field="config", _seen=()):
+    """An ensemble config as written, with the config its ``base:`` names (a path relative
+    to it) merged underneath: what the file says replaces what the base says, section by
+    section and key by key."""
+    from pathlib import Path
+    path = Path(path).resolve()
+    if path in _seen:
+        raise InputError("base", f"{path.name} is its own base (through {' -> '.join(p.name for p in _seen)})",
+                         "remove the loop of base: keys")
+    raw = load_yaml(path, field)
+    base = raw.pop("base", None)
+    if base is None:
+        return raw
+    if not isinstance(base, str):
+        raise InputError("base", f"must be the path of an ensemble config, got {base!r}",
+                         "write base: other.yaml (relative to this file)")
+    below = path.parent / base
+    if not below.is_file():
+        raise InputError("base", f"{below} does not exist", "give the path of an ensemble config, "
+                         "relative to the file that names it")
+    return _merge(load_raw(below, "base", _seen + (path,)), raw)
+
+
+def _merge(under, over):
+    out = dict(under)
+    for key, value in over.items():
+        out[key] = _merge(under[key], value) if isinstance(value, dict) and isinstance(under.get(key), dict) else value
+    return out
+
+
+def parse_set(items, field="--set"):
+    """{dotted key: value} of ``--set key=value`` items (the value read as YAML: 1e-3, true,
+    [1, 2] and text all work)."""
+    from blistercli.config.schema import parse_yaml
+    out = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key or any(not part for part in key.split(".")):
+            raise InputError(field, f"{item!r} is not key=value", "write e.g. --set skin.modulus_factor=150")
+        out[key] = parse_yaml(text, field) if text.strip() else None
+    return out
 
 
 def with_changes(raw, changes):

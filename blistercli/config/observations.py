@@ -104,7 +104,7 @@ def load_observations(path, base_override=None):
         field = "base"
     else:
         base_path, field = None, "base"
-    base = load_yaml(base_path, field) if base_path else {}
+    base = ensemble_config.load_raw(base_path, field) if base_path else {}
     base = dict(base, cases=[], alpha=[])
     try:
         run_at(base, [], [], conditions_of(data["observations"], data["trends"]))

@@ -112,3 +112,23 @@ def write_trace(path, inputs, result):
         f.attrs["fitted"] = json.dumps(result["fit"])
         f.attrs["best_objective"] = result["objective"]
         f.attrs["seconds"] = result["seconds"]
+
+
+def read_fit(folder):
+    """{dotted key: fitted value} of the calibration in ``folder`` (its calibration.h5)."""
+    import h5py
+
+    from blistercli.errors import InputError
+    path = Path(folder) / "calibration.h5"
+    try:
+        with h5py.File(path, "r") as f:
+            why = mismatch(f.attrs, "calibration")
+            fitted = json.loads(f.attrs["fitted"])
+    except FileNotFoundError:
+        raise InputError("--calibration", f"{folder} holds no calibration.h5",
+                         "give the --out folder of a finished blister calibrate") from None
+    except (OSError, KeyError, ValueError) as exc:
+        raise InputError("--calibration", f"{path} is damaged ({exc})", "run blister calibrate again") from None
+    if why:
+        raise InputError("--calibration", f"{path} {why}", "run blister calibrate again with this version")
+    return {str(k): float(v) for k, v in fitted.items()}

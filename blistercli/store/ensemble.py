@@ -35,9 +35,10 @@ log = logging.getLogger("blistercli")
 KIND = "ensemble"
 HISTORY_COLUMNS = ("t", "V_star", "n_inflated", "influx")
 SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
-                   "density_std_per_mm2", "density_late_mean_per_mm2", "density_late_std_per_mm2",
-                   "read_V_star", "late_V_star", "mean_volume_mm3", "inflated_fraction",
-                   "skipped_replicates"]
+                   "density_std_per_mm2", "density_q16_per_mm2", "density_q50_per_mm2",
+                   "density_q84_per_mm2", "blistering_fraction", "density_late_mean_per_mm2",
+                   "density_late_std_per_mm2", "read_V_star", "late_V_star", "mean_volume_mm3",
+                   "inflated_fraction", "skipped_replicates"]
 _INTEGER_COLUMNS = ("replicates", "skipped_replicates")
 CONFIG_HEADER = "# written by blister ensemble: the resolved config of the run in this folder\n"
 RESOLVED_KEYS = {"name", "seed", "replicates", "n_jobs", "lattice", "cases", "alpha", "skin", "gel",

@@ -103,3 +103,14 @@ def test_bad_observation_files_are_one_line_exit_2(tmp_path, doc, words):
     proc = invoke("calibrate", path, "--out", tmp_path / "out", cwd=tmp_path)
     assert_one_line_error(proc, *words)
     assert not (tmp_path / "out" / "calibrated.yaml").exists()
+
+
+def test_a_calibration_is_applied_to_other_conditions_in_one_command(synthetic, tmp_path):
+    """blister ensemble CONFIG --calibration DIR: any conditions with the fitted values."""
+    d, result = synthetic
+    cfg = tmp_path / "predict.yaml"
+    cfg.write_text(yaml.safe_dump(dict(BASE, name="predict", cases=[{"rho_rel": 0.8, "T_K": 325.0}])))
+    invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", "-q", cwd=tmp_path, check=True)
+    used = yaml.safe_load((tmp_path / "p" / "config.yaml").read_text())
+    assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
+    assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")

@@ -255,3 +255,35 @@ def test_a_small_run_stays_in_this_process_and_a_large_one_hands_over(monkeypatc
     monkeypatch.setattr(runner, "POOL_START_S", 1e-9)
     assert sorted(runner.adaptive_map(2)(quick, [(k,) for k in range(50)])) == list(range(50))
     assert len(handed) == 49                 # the first replicate's time alone decided
+
+
+def test_a_config_can_name_a_base_and_the_command_line_can_set_keys(tmp_path):
+    """base: merges section by section (the file wins); --set wins over both; a loop of
+    bases and a malformed --set are one-line errors."""
+    base = dict(SMALL, skin={"modulus_factor": 50.0, "R0_m": 1e-3}, lattice={"sites": 6, "defect_spread": 0.05})
+    _write(tmp_path, base, "base.yaml")
+    _write(tmp_path, {"base": "base.yaml", "name": "child", "skin": {"modulus_factor": 80.0}}, "child.yaml")
+    from blistercli.config import ensemble as config
+    spec = config.load(tmp_path / "child.yaml")
+    assert spec.name == "child" and spec.model.skin.modulus_factor == 80.0 and spec.model.skin.R0_m == 1e-3
+    assert spec.lattice.defect_spread == 0.05
+    spec = config.load(tmp_path / "child.yaml", config.parse_set(["skin.modulus_factor=120", "replicates=2"]))
+    assert spec.model.skin.modulus_factor == 120.0 and spec.replicates == 2
+    proc = invoke("ensemble", tmp_path / "child.yaml", "--set", "skin.modulus_factor=1e-9", cwd=tmp_path)
+    assert_one_line_error(proc, "skin.modulus_factor", "out of range")
+    assert_one_line_error(invoke("ensemble", tmp_path / "child.yaml", "--set", "nokey", cwd=tmp_path), "--set")
+    _write(tmp_path, {"base": "loop.yaml", "alpha": [1.0]}, "loop.yaml")
+    assert_one_line_error(invoke("ensemble", tmp_path / "loop.yaml", cwd=tmp_path), "base", "own base")
+
+
+def test_summary_rows_show_how_many_replicates_blister_and_the_seed_quantiles(tmp_path):
+    cfg = _write(tmp_path, dict(SMALL, replicates=5))
+    invoke("ensemble", cfg, "--out", tmp_path / "o", "-q", cwd=tmp_path, check=True)
+    from blistercli.store.ensemble import read_results
+    for case in read_results(tmp_path / "o").cases:
+        counts = np.array([r.inflated.sum() for r in case.replicates])
+        dens = counts / read_results(tmp_path / "o").area_mm2
+        row = case.summary
+        assert row["blistering_fraction"] == pytest.approx(np.mean(counts > 0))
+        assert row["density_q16_per_mm2"] <= row["density_q50_per_mm2"] <= row["density_q84_per_mm2"]
+        assert row["density_q50_per_mm2"] == pytest.approx(np.median(dens))

@@ -28,6 +28,13 @@ def summarise(lattice, setup, parts):
         "replicates": len(parts),
         "density_mean_per_mm2": float(dens.mean()),
         "density_std_per_mm2": spread(dens),
+        # the seeds' spread as quantiles, and how many replicates blister at all: near the
+        # boundary a case is bimodal (some replicates all-blistered, some bare), which a
+        # mean and a standard deviation hide
+        "density_q16_per_mm2": float(np.quantile(dens, 0.16)),
+        "density_q50_per_mm2": float(np.quantile(dens, 0.50)),
+        "density_q84_per_mm2": float(np.quantile(dens, 0.84)),
+        "blistering_fraction": float(np.mean(counts > 0)),
         "density_late_mean_per_mm2": float(late.mean()) if rho_T else None,
         "density_late_std_per_mm2": spread(late) if rho_T else None,
         "read_V_star": float(np.mean([p.read_V_star for p in parts])),
