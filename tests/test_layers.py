@@ -13,7 +13,8 @@ ALLOWED = {
     "lattice": {"physics", "store.cache", "store.stamps", "store.atomic"},
     "config": {"physics", "lattice", "store.stamps"},
     "store": {"physics", "lattice"},
-    "workflows": {"physics", "lattice", "config", "store"},
+    "calibration": set(),
+    "workflows": {"physics", "lattice", "config", "store", "calibration"},
     "viz": {"physics", "lattice", "store"},
 }
 # config sections, as a dict read below the config layer would name them

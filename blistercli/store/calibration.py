@@ -107,6 +107,22 @@ def write_trace(path, inputs, result):
         dens = np.array([[v[0].mean() for v in t[4]] for t in trace])
         hdf5.add_dataset(f, "density_mean_per_mm2", dens, "1/mm^2",
                          "model density at each condition (attribute conditions) at each evaluation")
+        for key, prof in result.get("profiles", {}).items():
+            g = f.create_group(f"profiles/{key}")
+            hdf5.add_dataset(g, "log_value", prof.grid, "log(config units)", f"the profile's grid of log {key}")
+            hdf5.add_dataset(g, "chi2", prof.values, "1", "the objective minimised over the other keys")
+            for level, (a, b, open_lo, open_hi) in result["intervals"][key].items():
+                g.attrs[f"interval_{level}"] = [a, b]
+                g.attrs[f"interval_{level}_open"] = [bool(open_lo), bool(open_hi)]
+            g.attrs["constrained"] = result["constrained"][key]
+        if result.get("correlation") is not None:
+            hdf5.add_dataset(f, "correlation", result["correlation"], "1",
+                             "correlation of the fitted keys' log values (likelihood-weighted evaluations)")
+        if result.get("samples") is not None:
+            hdf5.add_dataset(f, "samples", result["samples"], "config units",
+                             "parameter sets drawn with weights exp(-Delta chi^2 / 2): what predictions run")
+        f.attrs["converged"] = bool(result.get("converged", False))
+        f.attrs["search"] = result.get("search", "")
         f.attrs["fit_keys"] = json.dumps(keys)
         f.attrs["conditions"] = json.dumps(result["conditions"])
         f.attrs["fitted"] = json.dumps(result["fit"])

@@ -13,14 +13,21 @@ fraction of replicates that disagree), with m the median over the replicates of
 log gamma_L (the quasi-static criterion with each replicate's own radii: smooth in
 the parameters), s = +1 for "blisters", -1 for none, and delta = 0.05, the margin
 beyond which gamma_L and the integrated lattice agree (tests); a trend by a penalty
-on each step that is not at least 2 % of the density with every site inflated. A
-weak pull (1e-3 per squared e-fold) towards each parameter's value in the base
-config picks, where the data leave a range equally good, the value nearest to it
-(for l/l_c: its geometric value, spacing / V_c^(1/3): the fit moves it only as far
-as the trends need). The search is on a
-log scale within the bounds: a grid, then Brent's method (one parameter) or
-Nelder-Mead (more). Evaluations are kept in ``DIR/evaluations/`` as they finish,
-so an interrupted fit resumes where it stopped.
+on each step that is not at least 2 % of the density with every site inflated. The
+total is read as a chi^2: exactly so for densities (Gaussian, the observation's and the
+seeds' spread together), by convention for a statement (a term of 1 at the criterion's
+boundary) and a trend.
+
+The search is on a log scale within the bounds (calibration.search: a seeded Sobol
+design with the start point, then local refinement, saying whether it converged); the
+uncertainty is each key's profile likelihood (calibration.uncertainty: 68 % and 95 %
+intervals at Delta chi^2 = 1 and 3.84, a key whose profile stays flat to a bound
+reported as not constrained, correlations from the likelihood-weighted evaluations).
+The intervals are conditional on the fit's seeds: with common random numbers a step of
+the objective (a condition's replicates starting to blister) sits where these seeds put
+it, and where another seed set would put it is not in the interval (docs/model.md).
+Evaluations are kept in ``DIR/evaluations/`` as they finish, so an interrupted fit
+resumes where it stopped.
 """
 
 import logging
@@ -31,6 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from blistercli import __version__
+from blistercli.calibration.search import minimise
+from blistercli.calibration.uncertainty import profile, resample, weighted_correlation
 from blistercli.config.ensemble import check_n_jobs
 from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
                                             value_at)
@@ -44,9 +53,8 @@ from blistercli.workflows.ensemble.cases import case_setups
 log = logging.getLogger("blistercli")
 
 MARGIN = 0.05             # log gamma_L beyond which the criterion and the lattice agree
-# A weak pull towards the base config's values (log scale): where the data leave a range
-# of values equally good, the fit moves a parameter only as far from its base as they need.
-PRIOR = 1e-3
+# a point this much better (chi^2) than the search's, met on a profile, restarts the profiles
+REPROFILE_GAIN = 0.5
 
 
 # ---------------------------------------------------------------------------- one evaluation
@@ -114,7 +122,7 @@ def objective(values, observations, conditions, trends=(), full=1.0):
 # ---------------------------------------------------------------------------- the search
 
 def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, curve=None, mapper=None,
-              max_evaluations=None, force=False):
+              max_evaluations=None, force=False, intervals=True, start=None):
     """Fit, write DIR/calibrated.yaml, DIR/report.md and DIR/calibration.h5; returns a dict
     with the fitted values, the objective and the trace."""
     from blistercli.store import curves
@@ -131,7 +139,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     mapper = mapper or (serial_map if n_jobs == 1 else joblib_map(n_jobs))
     lo = np.log([fit[k][0] for k in keys])
     hi = np.log([fit[k][1] for k in keys])
-    u0 = np.log(_start(base, keys, conditions, curve, lo, hi))
+    u0 = np.log(start if start is not None else _start(base, keys, conditions, curve, lo, hi))
     bounds_x = np.array([fit[k] for k in keys], float)
 
     def to_x(u):
@@ -139,7 +147,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         past b, and a bound at a key's own limit would then be refused."""
         return np.clip(np.exp(np.clip(u, lo, hi)), bounds_x[:, 0], bounds_x[:, 1])
 
-    budget = max_evaluations or (30 if len(keys) == 1 else 25 * len(keys) + 5 ** min(len(keys), 3))
+    budget = max_evaluations or (30 if len(keys) == 1 else 40 * len(keys))
     trace = []
     bar = None
     with folder_lock(out, "blister calibrate"):
@@ -158,13 +166,22 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                 values = evaluate(spec, curve, mapper)
                 cache.put(x, values)
             total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
-            total += PRIOR * float(np.sum((np.clip(u, lo, hi) - u0) ** 2))
             trace.append((x, total, terms, worst, values))
             if bar:
                 bar.update()
             return total
         try:
-            best_u = _search(f, lo, hi, budget)
+            found = minimise(f, lo, hi, start=np.clip(u0, lo, hi), budget=budget)
+            best_u, best_value, profiles = found.u, found.value, []
+            # a profile walks the ridge and may find a clearly better point than the search:
+            # then the profiles start again from it (twice at most), so that the intervals
+            # are those of the best point
+            for _ in range(3 if intervals else 0):
+                profiles = [profile(f, best_u, lo, hi, j) for j in range(len(keys))]
+                seen_u, seen = min(((np.log(t[0]), t[1]) for t in trace), key=lambda t: t[1])
+                if seen >= best_value - REPROFILE_GAIN:
+                    break
+                best_u, best_value = seen_u, seen
         finally:
             if bar:
                 bar.close()
@@ -172,14 +189,16 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         spec = run_at(base, keys, x_best, conditions)
         values = cache.get(x_best) or evaluate(spec, curve, mapper)
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
-        total += PRIOR * float(np.sum((np.log(x_best) - u0) ** 2))
         elapsed = time.perf_counter() - started
+        points = [(np.log(t[0]), t[1]) for t in trace]
+        uncertainty = _uncertainty(keys, profiles, points, to_x)
         cfg = dict(spec.resolved, name="calibrated")
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
                   "worst_margin": worst, "values": values, "config": cfg, "spec": spec, "trace": trace,
                   "evaluations": len(trace), "seconds": elapsed, "bounds": fit,
-                  "observations": observations, "trends": trends, "conditions": conditions}
+                  "observations": observations, "trends": trends, "conditions": conditions,
+                  "converged": found.converged, "search": found.message, **uncertainty}
         import yaml
         write_text_atomic(out / "calibrated.yaml",
                           f"# Written by blister calibrate from {Path(obs_path).name}: the base config with the\n"
@@ -190,10 +209,30 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     return result
 
 
+def _uncertainty(keys, profiles, points, to_x, samples=8):
+    """Intervals [config units] per key and level, whether the data constrain each key, the
+    correlations, the profiles, and parameter sets drawn for predictions."""
+    out = {"intervals": {}, "constrained": {}, "profiles": {}, "correlation": None, "samples": None}
+    for key, prof in zip(keys, profiles):
+        j = keys.index(key)
+
+        def value(u):
+            full = np.zeros(len(keys))
+            full[j] = u
+            return float(to_x(full)[j])
+        out["intervals"][key] = {level: (value(a), value(b), open_lo, open_hi)
+                                 for level, (a, b, open_lo, open_hi) in prof.intervals.items()}
+        out["constrained"][key] = prof.constrained("95")
+        out["profiles"][key] = prof
+    out["correlation"] = weighted_correlation(points)
+    out["samples"] = np.array([to_x(u) for u in resample(points, samples)])
+    return out
+
+
 def _start(base, keys, conditions, curve, lo, hi):
-    """Where the prior pulls each fitted key: its value in the base config, but for
-    l_over_lc its geometric value (eq. 9's l_c = V_c^(1/3): spacing / V_c^(1/3)), and the
-    middle of its bounds where the base leaves a key null."""
+    """Where the search starts (evaluated first): each fitted key's value in the base
+    config, but for l_over_lc its geometric value (eq. 9's l_c = V_c^(1/3): spacing /
+    V_c^(1/3)), and the middle of its bounds where the base leaves a key null."""
     spec = run_at(base, [], [], conditions)
     out = []
     for j, key in enumerate(keys):
@@ -203,32 +242,6 @@ def _start(base, keys, conditions, curve, lo, hi):
             value = spec.lattice.spacing_m / V_c ** (1.0 / 3.0)
         out.append(value if value is not None else math.exp(0.5 * (lo[j] + hi[j])))
     return np.clip(out, np.exp(lo), np.exp(hi))
-
-
-def _search(f, lo, hi, budget):
-    """Minimise f over the box [lo, hi] (log scale): a grid, then Brent or Nelder-Mead."""
-    from scipy.optimize import minimize, minimize_scalar
-    k = lo.size
-    if k == 1:
-        grid = np.linspace(lo[0], hi[0], max(3, min(11, budget // 2)))
-        values = [f(np.array([u])) for u in grid]
-        i = int(np.argmin(values))
-        a, b = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-        res = minimize_scalar(lambda u: f(np.array([u])), bounds=(a, b), method="bounded",
-                              options={"xatol": 1e-3, "maxiter": max(budget - grid.size, 1)})
-        best = min([(values[i], grid[i]), (res.fun, float(res.x))])
-        return np.array([best[1]])
-    per = max(2, min(5 if k <= 2 else 3, int(budget ** (1.0 / k))))
-    axes = [np.linspace(a, b, per) for a, b in zip(lo, hi)]
-    grid = np.array(np.meshgrid(*axes, indexing="ij")).reshape(k, -1).T
-    values = [f(u) for u in grid]
-    start = grid[int(np.argmin(values))]
-    res = minimize(lambda u: f(u) + 1e3 * float(np.sum(np.maximum(lo - u, 0) + np.maximum(u - hi, 0))),
-                   start, method="Nelder-Mead",
-                   options={"maxfev": max(budget - len(grid), 1), "xatol": 1e-3, "fatol": 1e-6,
-                            "initial_simplex": np.vstack([start] + [start + np.eye(k)[j] * 0.1 * (hi - lo)[j]
-                                                                    for j in range(k)])})
-    return np.clip(res.x if res.fun <= min(values) else start, lo, hi)
 
 
 # ---------------------------------------------------------------------------- outputs
@@ -274,12 +287,37 @@ def report(result, source):
              f"observed conditions on a {spec.lattice.sites} x {spec.lattice.sites} lattice. Densities "
              f"are per mm^2, read when the gel's influx falls below {spec.read.stall_fraction:g} of its "
              f"peak (later: {spec.read.late_stall_fraction:g}).", "",
-             "## Fitted values", "", "| key | value | bounds | at a bound |", "|---|---:|---|---|"]
+             "## Fitted values", "",
+             f"Search: {result['search']}. Intervals: where each key's profile likelihood stays within "
+             "Delta chi^2 = 1 (68 %) and 3.84 (95 %) of its minimum; '>' or '<' marks an end that "
+             "reaches the bound (the data do not bound the key on that side).", "",
+             "| key | best | 68 % interval | 95 % interval | constrained by the data | bounds |",
+             "|---|---:|---|---|---|---|"]
+
+    def shown(iv):
+        a, b, open_lo, open_hi = iv
+        return f"{'<' if open_lo else ''}{a:.4g} - {b:.4g}{'>' if open_hi else ''}"
+    unconstrained = []
     for key, value in result["fit"].items():
         lo, hi = result["bounds"][key]
-        edge = "low" if value <= lo * (1 + 1e-3) else "high" if value >= hi * (1 - 1e-3) else ""
-        lines.append(f"| `{key}` | {value:.6g} | [{lo:g}, {hi:g}] | {edge} |")
-    lines += ["", f"Objective {result['objective']:.4g}; worst yes/no margin (log gamma_L, > 0: the "
+        ivs = result.get("intervals", {}).get(key)
+        said = {"yes": "yes", "one side": "on one side only", "no": "**no**"}.get(result.get("constrained", {}).get(key), "not computed")
+        if said == "**no**":
+            a, b = ivs["68"][:2]
+            unconstrained.append(f"`{key}`: anything in {a:.4g} - {b:.4g} is equally good (Delta chi^2 < 1)")
+        lines.append(f"| `{key}` | {value:.4g} | {shown(ivs['68']) if ivs else '-'} | {shown(ivs['95']) if ivs else '-'} "
+                     f"| {said} | [{lo:g}, {hi:g}] |")
+    corr = result.get("correlation")
+    if corr is not None:
+        keys = list(result["fit"])
+        pairs = [f"`{keys[i]}` ~ `{keys[j]}`: {corr[i, j]:+.2f}" for i in range(len(keys)) for j in range(i + 1, len(keys))]
+        lines += ["", "Correlation (of the log values, likelihood-weighted over the evaluations): "
+                  + "; ".join(pairs) + "."]
+    if unconstrained:
+        lines += ["", "Not constrained: " + "; ".join(unconstrained) + ". The best value of such a key "
+                  "is one of many equally good ones: predictions carry the whole range (`blister ensemble "
+                  "--calibration`)."]
+    lines += ["", f"Objective (chi^2) {result['objective']:.4g}; worst yes/no margin (log gamma_L, > 0: the "
               f"statement holds by the criterion) {result['worst_margin']:.3f}.", "",
               "## Each observation beside the model", "",
               "| rho/rho0 | T [K] | observed | model: density [1/mm^2] | later read | replicates with blisters | "

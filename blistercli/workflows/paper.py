@@ -127,7 +127,8 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
         write_text_atomic(base_path, yaml.safe_dump(b))
         fits[chi] = calibrate(shipped("observations/paper-experiment.yaml"), out / f"calibrate-{chi}",
                               base_override=base_path, n_jobs=n_jobs, curve=curve,
-                              max_evaluations=4 if quick else None, force=True)   # the paper's own folders
+                              max_evaluations=4 if quick else None, force=True,   # the paper's own folders
+                              intervals=not quick)
 
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
     doc = comparison(curve, pd_spec, runs, fits, pred, quick)

@@ -37,7 +37,10 @@ def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
     _, result = synthetic
     assert result["fit"]["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
     assert all(result["met"])
-    assert result["evaluations"] <= 30
+    from blistercli.calibration.uncertainty import OFFSETS
+    assert result["evaluations"] <= 30 + 2 * (len(OFFSETS) + 1) + 1     # the search's budget and the profile's walk
+    a, b, open_lo, open_hi = result["intervals"]["site.l_over_lc"]["95"]
+    assert a <= TRUTH <= b and not (open_lo and open_hi)
 
 
 def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_path):
@@ -53,13 +56,14 @@ def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_pa
     with h5py.File(d / "out/calibration.h5") as f:
         assert f["x"].shape == (result["evaluations"], 1) and f["terms"].shape[1] == 5   # 4 obs + 1 trend
         assert f["objective"].attrs["units"] and f.attrs["input_hash"]
-        assert np.min(f["objective"][()]) == pytest.approx(result["objective"], abs=1e-12)
+        # the fit is the point the profiles are centred on: no evaluation beats it by REPROFILE_GAIN
+        assert result["objective"] - cal.REPROFILE_GAIN <= np.min(f["objective"][()]) <= result["objective"]
 
 
 def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
     d, result = synthetic
     files = sorted((d / "out/evaluations").glob("*.npz"))
-    assert len(files) == result["evaluations"]
+    assert len(files) == len({tuple(f"{v:.12g}" for v in t[0]) for t in result["trace"]})   # one per x
     for f in files[::3]:
         f.unlink()
     calls = []
@@ -114,3 +118,42 @@ def test_a_calibration_is_applied_to_other_conditions_in_one_command(synthetic, 
     used = yaml.safe_load((tmp_path / "p" / "config.yaml").read_text())
     assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
     assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")
+
+
+CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58, 320.0), (1.0, 330.0),
+                 (1.58, 330.0), (2.23, 330.0)]
+
+
+@pytest.mark.slow
+def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
+    """The audit's case: densities the tool made at skin.modulus_factor = 200, l/l_c = 0.4
+    (another seed, twice the replicates), fitted from (15, 2.5). The 5 x 5 grid returned
+    (11.1, 0.01). Now the modulus factor (which the data pin: where blisters start) comes
+    within 10 % and l/l_c's truth lies inside its 95 % interval. Not asserted, because it
+    does not hold: the modulus factor's interval is one step of the objective wide, set by
+    the fit's own seeds (common random numbers), and misses 200 by that step; l/l_c, which
+    these eight conditions bound only loosely, is not within 10 %."""
+    truth, truth_keys = (200.0, 0.4), ("skin.modulus_factor", "site.l_over_lc")
+    base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}}
+    spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]),
+                               ["skin.modulus_factor", "site.l_over_lc"], truth, CONDITIONS_2D)
+    values = cal.evaluate(spec, curve, serial_map)
+    full = spec.full_density_per_mm2
+    obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
+            "std_per_mm2": max(0.1 * float(v[0].mean()), 0.02 * full)} for (r, T), v in zip(CONDITIONS_2D, values)]
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
+    (tmp_path / "obs.yaml").write_text(yaml.safe_dump({
+        "base": "base.yaml", "observations": obs,
+        "fit": {"skin.modulus_factor": [10.0, 1000.0], "site.l_over_lc": [0.01, 3.0]}}))
+    result = cal.calibrate(tmp_path / "obs.yaml", tmp_path / "out", mapper=serial_map, curve=curve,
+                           start=np.array([15.0, 2.5]), max_evaluations=60)
+    assert result["fit"]["skin.modulus_factor"] == pytest.approx(truth[0], rel=0.1)
+    a, b, _, _ = result["intervals"]["site.l_over_lc"]["95"]
+    assert a <= truth[1] <= b
+    for key in truth_keys:
+        a, b, _, _ = result["intervals"][key]["68"]
+        assert a <= result["fit"][key] <= b, key                       # the best inside its own
+    assert result["constrained"]["skin.modulus_factor"] == "yes"
+    assert result["constrained"]["site.l_over_lc"] in ("yes", "one side")
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "68 % interval" in report and "Correlation" in report

@@ -121,13 +121,14 @@ def dask_map(scheduler, n_jobs):
 SCHEDULER_TIMEOUT_S = 5.0
 
 
-def _check_reachable(scheduler, seconds=SCHEDULER_TIMEOUT_S):
+def _check_reachable(scheduler, seconds=None):
     """Refuse, within ``seconds``, an address nothing listens on, one that accepts but
     never answers, or one that answers in another protocol (a dashboard's HTTP port):
     Dask's client can wait on such a handshake with no end, whatever its timeout."""
     import asyncio
     import socket
     from urllib.parse import urlparse
+    seconds = SCHEDULER_TIMEOUT_S if seconds is None else seconds
 
     from distributed.core import rpc
     address = scheduler if "://" in scheduler else f"tcp://{scheduler}"

@@ -1,0 +1,137 @@
+"""How sure a fit is: profile likelihoods, intervals and correlations.
+
+The objective is a chi^2 (-2 log L up to a constant). The profile of key j is the
+objective minimised over the other keys at each value of key j; its 68 % and 95 %
+intervals are where it stays within 1 and 3.84 of its minimum (Wilks, one degree of
+freedom). A profile that stays within the level up to a bound leaves the key not
+constrained on that side; one that stays within it over the whole range, unconstrained
+(reported as such, with the equally good range, never as a point value).
+Correlations come from the evaluated points weighted by exp(-(chi^2 - min)/2), a
+likelihood-weighted sample of the ridge the profiles walk along.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+LEVELS = {"68": 1.0, "95": 3.84}
+
+
+@dataclass
+class Profile:
+    """One key's profile: grid [search coordinates], the profile values, the other keys'
+    conditional best at each grid value, and the intervals per level (lo, hi, open_lo, open_hi)."""
+
+    grid: np.ndarray
+    values: np.ndarray
+    others: np.ndarray
+    intervals: dict
+
+    def constrained(self, level="95"):
+        """"yes", "one side" or "no": whether the data bound the key at ``level``."""
+        _, _, open_lo, open_hi = self.intervals[level]
+        return "no" if open_lo and open_hi else "one side" if open_lo or open_hi else "yes"
+
+
+# the profile walks out from the optimum by these multiples of its first step, each side
+OFFSETS = (1, 2, 3, 5, 8, 13, 21, 34)
+STOP = LEVELS["95"] + 2.0          # past this (twice running) the walk on that side ends
+
+
+def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=6):
+    """The profile of key ``j`` of ``f`` on [lo[j], hi[j]]: from the optimum outward, both
+    ways, at OFFSETS x ``step`` x the range (fine near the optimum, coarse far out), each
+    point minimising over the other keys from the previous point's conditional optimum in
+    a narrow bracket (the ridge moves little between neighbours). A side ends at the bound,
+    or when the profile has been above the 95 % level by more than 2 twice running."""
+    from scipy.optimize import minimize, minimize_scalar
+    best_u = np.asarray(best_u, float)
+    rest = [k for k in range(best_u.size) if k != j]
+    span = hi - lo
+
+    def at(x, v):
+        u = best_u.copy()
+        u[j] = x
+        u[rest] = np.clip(v, lo[rest], hi[rest])
+        return float(f(u))
+
+    def conditional(x, from_v):
+        if not rest:
+            return at(x, from_v), from_v
+        here = at(x, from_v)
+        if len(rest) == 1:
+            k = rest[0]
+            width = 5 * step * span[k]
+            res = minimize_scalar(lambda v: at(x, [v]), bounds=(max(lo[k], from_v[0] - width),
+                                                                 min(hi[k], from_v[0] + width)),
+                                  method="bounded", options={"maxiter": inner_budget, "xatol": step * span[k]})
+            return (res.fun, np.array([res.x])) if res.fun < here else (here, from_v)
+        res = minimize(lambda v: at(x, v), from_v, method="Nelder-Mead", bounds=list(zip(lo[rest], hi[rest])),
+                       options={"maxfev": inner_budget * len(rest), "xatol": step, "fatol": 1e-3})
+        return (float(res.fun), np.asarray(res.x)) if res.fun < here else (here, from_v)
+
+    centre = at(best_u[j], best_u[rest])
+    points = {best_u[j]: (centre, best_u[rest].copy())}
+    for sign in (-1.0, 1.0):
+        v, above = best_u[rest].copy(), 0
+        end = lo[j] if sign < 0 else hi[j]
+        for k in OFFSETS + (np.inf,):                # the last step goes to the bound
+            x = float(np.clip(best_u[j] + sign * k * step * span[j], lo[j], hi[j])) if np.isfinite(k) else end
+            value, v = conditional(x, v)
+            points[x] = (value, v.copy())
+            above = above + 1 if value > centre + STOP else 0
+            if above == 2 or x in (lo[j], hi[j]):
+                break
+    grid = np.array(sorted(points))
+    values = np.array([points[x][0] for x in grid])
+    others = np.array([points[x][1] for x in grid])
+    return Profile(grid, values, others, {name: interval(grid, values, level) for name, level in LEVELS.items()})
+
+
+def interval(grid, values, level):
+    """(lo, hi, open_lo, open_hi) where ``values`` stay within ``level`` of their minimum,
+    by linear interpolation at the crossings; open: no crossing before the grid's end."""
+    i = int(np.argmin(values))
+    floor = values[i] + level
+    lo_x, open_lo = grid[0], True
+    for k in range(i, 0, -1):
+        if values[k - 1] > floor:
+            a, b = values[k - 1], values[k]
+            lo_x = grid[k] - (grid[k] - grid[k - 1]) * (floor - b) / (a - b) if a != b else grid[k - 1]
+            open_lo = False
+            break
+    hi_x, open_hi = grid[-1], True
+    for k in range(i, grid.size - 1):
+        if values[k + 1] > floor:
+            a, b = values[k], values[k + 1]
+            hi_x = grid[k] + (grid[k + 1] - grid[k]) * (floor - a) / (b - a) if a != b else grid[k + 1]
+            open_hi = False
+            break
+    return float(lo_x), float(hi_x), open_lo, open_hi
+
+
+def weighted_correlation(points):
+    """The correlation matrix of the evaluated points ((u, chi^2) pairs) weighted by
+    exp(-(chi^2 - min)/2); None for one key or too little weight off the best point."""
+    u = np.array([p[0] for p in points], float)
+    chi2 = np.array([p[1] for p in points], float)
+    if u.ndim != 2 or u.shape[1] < 2:
+        return None
+    w = np.exp(-(chi2 - chi2.min()) / 2.0)
+    if np.sum(w > 1e-3) < u.shape[1] + 2:
+        return None
+    mean = np.average(u, axis=0, weights=w)
+    cov = np.cov((u - mean).T, aweights=w)
+    sd = np.sqrt(np.diag(cov))
+    if np.any(sd == 0):
+        return None
+    return cov / np.outer(sd, sd)
+
+
+def resample(points, n, seed=0):
+    """``n`` points drawn from the evaluated ones with weights exp(-(chi^2 - min)/2): the
+    parameter sets a prediction runs to carry the fit's uncertainty."""
+    u = np.array([p[0] for p in points], float)
+    chi2 = np.array([p[1] for p in points], float)
+    w = np.exp(-(chi2 - chi2.min()) / 2.0)
+    rng = np.random.default_rng(seed)
+    return u[rng.choice(len(u), size=n, p=w / w.sum())]
