@@ -15,9 +15,12 @@ log = logging.getLogger("blistercli")
 @click.option("--out", type=click.Path(), help="Output folder (default runs/calibrate-<file name>/).")
 @click.option("--n-jobs", type=int, help="Parallel workers (overrides n_jobs of the base config).")
 @click.option("--force", is_flag=True, help="Replace another calibration (or files blistercli did not write) in --out.")
+@click.option("--backend", type=click.Choice(["joblib", "dask"]), default="joblib", show_default=True,
+              help="Local processes (joblib) or a Dask cluster for the replicates of each evaluation.")
+@click.option("--scheduler", help="Dask scheduler address (default: start a local cluster).")
 @verbosity
 @click.pass_context
-def command(ctx, observations_path, config_path, out, n_jobs, force):
+def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler):
     """Fit the keys under fit: to the observations; write calibrated.yaml, report.md and
     calibration.h5.
 
@@ -37,8 +40,16 @@ def command(ctx, observations_path, config_path, out, n_jobs, force):
                              "give a file, or observations/paper-experiment.yaml") from None
     folder = Path(out) if out else Path("runs") / f"calibrate-{path.stem}"
     try:
-        result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
-                           force=force)
+        mapper = None
+        if backend == "dask":
+            from blistercli.workflows.ensemble.runner import dask_map
+            mapper = dask_map(scheduler, n_jobs)
+        try:
+            result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
+                               force=force, mapper=mapper)
+        finally:
+            if mapper is not None:
+                mapper.close()
     except KeyboardInterrupt:
         click.echo(f"interrupted: the evaluations made are kept in {folder}/evaluations; "
                    "run the same command again to resume", err=True)

@@ -157,3 +157,20 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
     assert result["constrained"]["site.l_over_lc"] in ("yes", "one side")
     report = (tmp_path / "out" / "report.md").read_text()
     assert "68 % interval" in report and "Correlation" in report
+
+
+@pytest.mark.slow
+def test_a_calibration_on_dask_gives_joblibs_numbers(tmp_path):
+    pytest.importorskip("dask.distributed")
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump({"seed": 3, "replicates": 2, "n_jobs": 2,
+                                                       "lattice": {"sites": 4, "spacing_m": 2e-3}}))
+    (tmp_path / "obs.yaml").write_text(yaml.safe_dump({
+        "base": "base.yaml", "fit": {"site.l_over_lc": [0.05, 2.0]},
+        "observations": [{"rho_rel": 0.54, "T_K": 330.0, "density_per_mm2": 0.02, "std_per_mm2": 0.01}]}))
+    reports = []
+    for backend in ("joblib", "dask"):
+        invoke("calibrate", tmp_path / "obs.yaml", "--out", tmp_path / backend, "--backend", backend, "-q",
+               cwd=tmp_path, check=True)
+        with h5py.File(tmp_path / backend / "calibration.h5") as f:
+            reports.append((f.attrs["fitted"], f["objective"][()].tolist()))
+    assert reports[0] == reports[1]

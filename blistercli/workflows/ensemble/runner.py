@@ -88,33 +88,60 @@ def adaptive_map(n_jobs):
 
 def dask_map(scheduler, n_jobs):
     """A mapper on a Dask cluster at ``scheduler`` (or a local one), through joblib's
-    Dask backend; its workers must see the output folder."""
+    Dask backend; its workers must see the output folder. The client (and a local
+    cluster) start on the first call and serve every later one until ``close()``: a
+    calibration maps once per evaluation."""
     try:
-        from dask.distributed import Client, LocalCluster
+        import dask.distributed  # noqa: F401
     except ImportError:
         raise InputError("--backend", "dask is not installed",
                          "pip install 'blistercli[dask]' or use --backend joblib") from None
     if scheduler:
         _check_reachable(scheduler)
+    return DaskMapper(scheduler, n_jobs)
 
-    def mapper(fn, arg_tuples):
+
+class DaskMapper:
+    """``mapper(fn, arg_tuples)`` on one Dask client, kept open until :meth:`close`."""
+
+    def __init__(self, scheduler, n_jobs):
+        self.scheduler, self.n_jobs, self._stack = scheduler, n_jobs, None
+
+    def _start(self):
+        from dask.distributed import Client, LocalCluster
+        stack = contextlib.ExitStack()
+        if self.scheduler:
+            try:
+                client = stack.enter_context(Client(self.scheduler, timeout="5s"))
+            except (OSError, TimeoutError) as exc:
+                stack.close()
+                raise InputError("--scheduler", f"cannot reach {self.scheduler}: {exc}",
+                                 "check the address, or omit it for a local cluster") from None
+        else:
+            workers = self.n_jobs if self.n_jobs and self.n_jobs > 0 else (os.cpu_count() or 1)
+            cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1,
+                                                       processes=True, dashboard_address=None))
+            client = stack.enter_context(Client(cluster))
+        log.info("dask backend: %s", self.scheduler or client.dashboard_link)
+        self._stack = stack
+
+    def __call__(self, fn, arg_tuples):
         import joblib
-        with contextlib.ExitStack() as stack:
-            if scheduler:
-                try:
-                    client = stack.enter_context(Client(scheduler, timeout="5s"))
-                except (OSError, TimeoutError) as exc:
-                    raise InputError("--scheduler", f"cannot reach {scheduler}: {exc}",
-                                     "check the address, or omit it for a local cluster") from None
-            else:
-                workers = n_jobs if n_jobs and n_jobs > 0 else (os.cpu_count() or 1)
-                cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1,
-                                                           processes=True, dashboard_address=None))
-                client = stack.enter_context(Client(cluster))
-            log.info("dask backend: %s", scheduler or client.dashboard_link)
-            stack.enter_context(joblib.parallel_config(backend="dask"))
+        if self._stack is None:
+            self._start()
+        with joblib.parallel_config(backend="dask"):
             yield from joblib_map(-1)(fn, arg_tuples)
-    return mapper
+
+    def close(self):
+        if self._stack is not None:
+            self._stack.close()
+            self._stack = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 # how long a scheduler has to answer the handshake before the address is refused
@@ -228,6 +255,7 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
                 unusable.get(status, []).append(folder.part_path(s.label, r).name)
     store.report_unusable(unusable)
     total = len(setups) * reps
+    owns_mapper = mapper is None
     if mapper is None and todo:
         # connect first: a bad scheduler address is an input error, reported before any work
         parallel = backend == "dask" or (n_jobs != 1 and len(todo) > 1)
@@ -243,6 +271,7 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
         from tqdm import tqdm
         bar = tqdm(total=len(todo), unit="replicate", desc=spec.name, leave=False)
     fresh, kept_bytes = {}, 0
+    opened = mapper if isinstance(mapper, DaskMapper) and owns_mapper else None
     try:
         args = ((setups[c], spec.lattice, spec.integrator, spec.read, curve, spec.seed, c, r,
                  folder.part_path(setups[c].label, r), ident(c, r)) for c, r in todo)
@@ -256,6 +285,8 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
     finally:
         if bar:
             bar.close()
+        if opened:
+            opened.close()
     labels = [s.label for s in setups]
     if not todo:
         why = folder.up_to_date(spec.resolved, labels, reps)
