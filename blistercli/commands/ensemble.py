@@ -34,23 +34,38 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, 
     from blistercli.config import ensemble as config
     from blistercli.config.resources import resolve_config_path
     from blistercli.workflows.ensemble.runner import run_ensemble
-    changes = {}
+    path = resolve_config_path(config_path, "CONFIG.yaml")
+    settings = config.parse_set(settings)
+    fitted, samples = {}, []
     if calibration_dir:
-        from blistercli.store.calibration import read_fit
-        changes.update(read_fit(calibration_dir))
-    changes.update(config.parse_set(settings))             # --set wins over the calibration
-    spec = config.load(resolve_config_path(config_path, "CONFIG.yaml"), changes=changes)
+        from blistercli.store.calibration import read_fit, read_samples
+        fitted, samples = read_fit(calibration_dir), read_samples(calibration_dir)
+
+    def load(changes):                                    # --set wins over the calibration
+        return config.load(path, changes=dict(changes, **settings))
+    spec = load(fitted)
     if n_jobs is not None:
         config.check_n_jobs(n_jobs, "--n-jobs")
     folder = Path(out) if out else Path("runs") / spec.name
+    run_kw = dict(n_jobs=n_jobs, force=force, progress=not quiet(ctx), backend=backend, scheduler=scheduler)
     try:
-        rows = run_ensemble(spec, folder, n_jobs=n_jobs, force=force, progress=not quiet(ctx),
-                            backend=backend, scheduler=scheduler)
+        if samples:
+            from blistercli.workflows.ensemble.predict import run_prediction
+            rows = run_prediction(load, fitted, [{k: v for k, v in s.items() if k not in settings} for s in samples],
+                                  folder, **run_kw)
+        else:
+            rows = run_ensemble(spec, folder, **run_kw)
     except KeyboardInterrupt:
         click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "
                    f"run the same command again to resume", err=True)
         raise SystemExit(130)
     for row in rows:
-        log.info("%s: n = %.4g +- %.2g /mm^2", row["case"], row["density_mean_per_mm2"],
-                 row["density_std_per_mm2"])
+        if row.get("prediction_q50_per_mm2") is not None:
+            log.info("%s: n = %.4g (16-84 %%: %.4g - %.4g) /mm^2 with the calibration's uncertainty; "
+                     "%.0f %% of replicates blister", row["case"], row["prediction_q50_per_mm2"],
+                     row["prediction_q16_per_mm2"], row["prediction_q84_per_mm2"],
+                     100 * row["prediction_blistering_fraction"])
+        else:
+            log.info("%s: n = %.4g +- %.2g /mm^2", row["case"], row["density_mean_per_mm2"],
+                     row["density_std_per_mm2"])
     click.echo(str(folder / "summary.csv"))

@@ -148,3 +148,16 @@ def read_fit(folder):
     if why:
         raise InputError("--calibration", f"{path} {why}", "run blister calibrate again with this version")
     return {str(k): float(v) for k, v in fitted.items()}
+
+
+def read_samples(folder):
+    """[{dotted key: value}, ...]: the parameter sets the calibration in ``folder`` drew with
+    weights exp(-Delta chi^2 / 2) (empty if it computed no intervals)."""
+    import h5py
+    path = Path(folder) / "calibration.h5"
+    read_fit(folder)                                   # the same checks, the same messages
+    with h5py.File(path, "r") as f:
+        if "samples" not in f:
+            return []
+        keys = json.loads(f.attrs["fit_keys"])
+        return [{k: float(v) for k, v in zip(keys, row)} for row in f["samples"][()]]

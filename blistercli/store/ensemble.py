@@ -36,19 +36,22 @@ KIND = "ensemble"
 HISTORY_COLUMNS = ("t", "V_star", "n_inflated", "influx")
 SUMMARY_COLUMNS = ["case", "rho_rel", "T_K", "alpha", "replicates", "density_mean_per_mm2",
                    "density_std_per_mm2", "density_q16_per_mm2", "density_q50_per_mm2",
-                   "density_q84_per_mm2", "blistering_fraction", "density_late_mean_per_mm2",
+                   "density_q84_per_mm2", "blistering_fraction", "prediction_q16_per_mm2",
+                   "prediction_q50_per_mm2", "prediction_q84_per_mm2", "prediction_blistering_fraction",
+                   "prediction_parameter_sets", "density_late_mean_per_mm2",
                    "density_late_std_per_mm2", "read_V_star", "late_V_star", "mean_volume_mm3",
                    "inflated_fraction", "skipped_replicates"]
-_INTEGER_COLUMNS = ("replicates", "skipped_replicates")
+_INTEGER_COLUMNS = ("replicates", "skipped_replicates", "prediction_parameter_sets")
 CONFIG_HEADER = "# written by blister ensemble: the resolved config of the run in this folder\n"
 RESOLVED_KEYS = {"name", "seed", "replicates", "n_jobs", "lattice", "cases", "alpha", "skin", "gel",
                  "integrator", "read"}
 
 
 def _own_name(name):
-    """What this tool leaves in a folder before its config.yaml is there: the lock, and an
-    interrupted atomic write. Anything else there (whatever its name) is not its own."""
-    return name == ".lock" or (name.startswith(".") and name.endswith(".tmp"))
+    """What this tool leaves in a folder before its config.yaml is there: the lock, a
+    prediction's sub-runs (each with a config.yaml of its own), and an interrupted atomic
+    write. Anything else there (whatever its name) is not its own."""
+    return name in (".lock", "parameter-samples") or (name.startswith(".") and name.endswith(".tmp"))
 # why a stored part is not reused, as the run reports it
 REASONS = {"damaged": "are damaged (unreadable)",
            "stale": "were made by another version or config",

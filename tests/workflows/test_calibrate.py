@@ -109,14 +109,26 @@ def test_bad_observation_files_are_one_line_exit_2(tmp_path, doc, words):
     assert not (tmp_path / "out" / "calibrated.yaml").exists()
 
 
-def test_a_calibration_is_applied_to_other_conditions_in_one_command(synthetic, tmp_path):
-    """blister ensemble CONFIG --calibration DIR: any conditions with the fitted values."""
+def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synthetic, tmp_path):
+    """blister ensemble CONFIG --calibration DIR: any conditions with the fitted values, and
+    every parameter set the calibration drew run as a sub-run; the prediction columns pool
+    their replicates (parameter and seed uncertainty together)."""
+    from blistercli.store.ensemble import read_results, read_summary
     d, result = synthetic
     cfg = tmp_path / "predict.yaml"
     cfg.write_text(yaml.safe_dump(dict(BASE, name="predict", cases=[{"rho_rel": 0.8, "T_K": 325.0}])))
     invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", "-q", cwd=tmp_path, check=True)
     used = yaml.safe_load((tmp_path / "p" / "config.yaml").read_text())
     assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
+    (row,) = read_summary(tmp_path / "p")
+    sets = sorted((tmp_path / "p" / "parameter-samples").iterdir())
+    assert row["prediction_parameter_sets"] == len(sets) == len(result["samples"])
+    pooled = np.concatenate([[r.inflated.sum() / read_results(s).area_mm2 for r in read_results(s).case("rhoT_000").replicates]
+                             for s in sets])
+    assert row["prediction_q50_per_mm2"] == pytest.approx(np.median(pooled))
+    assert row["prediction_q16_per_mm2"] <= row["prediction_q50_per_mm2"] <= row["prediction_q84_per_mm2"]
+    again = invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", cwd=tmp_path, check=True)
+    assert again.stderr.count("up to date") == len(sets) + 1
     assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")
 
 

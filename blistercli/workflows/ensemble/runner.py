@@ -221,22 +221,23 @@ def warn_if_defects_overlap(spec):
 
 
 def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=None,
-                 backend="joblib", scheduler=None, mapper=None):
+                 backend="joblib", scheduler=None, mapper=None, extra=None):
     """Run every missing replicate of ``spec`` (a :class:`RunSpec`) into ``folder``, then
     write results.h5 and summary.csv; returns the per-case summary rows.
 
     Holds the folder's lock, so two runs never mix files. ``backend``: "joblib"
     (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
-    ``mapper`` replaces both.
+    ``mapper`` replaces both. ``extra``: {case label: {column: value}} for the summary rows
+    (a prediction's pooled columns).
     """
     folder = store.EnsembleFolder(folder)
     folder.check_writable()
     n_jobs = spec.n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     with folder.lock():
-        return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper)
+        return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra or {})
 
 
-def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper):
+def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra):
     from blistercli.store import curves
     folder.prepare(spec.resolved, force)
     curve = curve or curves.master_curve()
@@ -290,6 +291,9 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
     labels = [s.label for s in setups]
     if not todo:
         why = folder.up_to_date(spec.resolved, labels, reps)
+        if why is None and extra and any(
+                row.get(k) != v for row in folder.stored_rows(labels) for k, v in extra.get(row["case"], {}).items()):
+            why = "the prediction's columns changed"
         if why is None:
             log.info("%s is up to date", folder.path)      # checked: leave the outputs as they are
             return folder.stored_rows(labels)
@@ -301,6 +305,6 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
             parts = [fresh.pop((c, r), None) or folder.load_part(s.label, r, ident(c, r)) for r in range(reps)]
             if any(p is None for p in parts):
                 raise RuntimeError(f"replicate of {s.label} missing after the run")
-            yield s, summary.summarise(spec.lattice, s, parts), parts
+            yield s, dict(summary.summarise(spec.lattice, s, parts), **extra.get(s.label, {})), parts
     return folder.write_results(spec.resolved, spec.seed, case_records(), spec.model.skin.R0_m,
                                 attrs=summary.fit_attrs)

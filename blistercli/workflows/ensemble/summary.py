@@ -35,6 +35,9 @@ def summarise(lattice, setup, parts):
         "density_q50_per_mm2": float(np.quantile(dens, 0.50)),
         "density_q84_per_mm2": float(np.quantile(dens, 0.84)),
         "blistering_fraction": float(np.mean(counts > 0)),
+        # filled by a prediction that carries a calibration's uncertainty (predict.py)
+        "prediction_q16_per_mm2": None, "prediction_q50_per_mm2": None, "prediction_q84_per_mm2": None,
+        "prediction_blistering_fraction": None, "prediction_parameter_sets": None,
         "density_late_mean_per_mm2": float(late.mean()) if rho_T else None,
         "density_late_std_per_mm2": spread(late) if rho_T else None,
         "read_V_star": float(np.mean([p.read_V_star for p in parts])),
@@ -68,3 +71,15 @@ def fit_attrs(rows):
     if not fit:
         return {}
     return {"alpha_fit_S_per_mm2": fit[0], "alpha_fit_R2": fit[1], "alpha_fit_cases": fit[2]}
+
+
+def pooled(densities_per_set):
+    """The prediction columns of one case from its densities [1/mm^2] under each parameter
+    set (a list of arrays, one per set, one value per replicate): quantiles and the
+    fraction that blister over every replicate of every set together."""
+    d = np.concatenate([np.asarray(x, float) for x in densities_per_set])
+    return {"prediction_q16_per_mm2": float(np.quantile(d, 0.16)),
+            "prediction_q50_per_mm2": float(np.quantile(d, 0.50)),
+            "prediction_q84_per_mm2": float(np.quantile(d, 0.84)),
+            "prediction_blistering_fraction": float(np.mean(d > 0)),
+            "prediction_parameter_sets": len(densities_per_set)}

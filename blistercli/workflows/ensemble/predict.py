@@ -1,0 +1,38 @@
+"""Predictions that carry a calibration's uncertainty.
+
+The central run uses the calibration's fitted values (its summary rows are the seeds'
+statistics, as any run's). Each parameter set the calibration drew with weights
+exp(-Delta chi^2 / 2) then runs the same conditions as its own resumable sub-run
+(``parameter-samples/set_NN/``, with its own seeds: seed + NN + 1), and every replicate of
+every set together gives the prediction columns: quantiles and the fraction of
+replicates that blister, parameter and seed uncertainty in one.
+"""
+import logging
+from pathlib import Path
+
+from blistercli.store import ensemble as ensemble_store
+from blistercli.workflows.ensemble import summary
+from blistercli.workflows.ensemble.runner import run_ensemble
+
+log = logging.getLogger("blistercli")
+
+
+def run_prediction(load, fitted, samples, folder, **run_kw):
+    """``load(changes)`` gives the RunSpec of the user's config with dotted ``changes``;
+    ``fitted`` the calibration's values, ``samples`` its parameter sets. Returns the
+    central run's summary rows, with the prediction columns."""
+    folder = Path(folder)
+    central = load(fitted)
+    per_case = {}
+    for k, values in enumerate(samples):
+        spec = load(dict(values, seed=central.seed + k + 1))
+        sub = folder / "parameter-samples" / f"set_{k:02d}"
+        log.info("parameter set %d of %d: %s", k + 1, len(samples),
+                 ", ".join(f"{key} = {v:.4g}" for key, v in values.items()))
+        run_ensemble(spec, sub, **dict(run_kw, progress=False))
+        results = ensemble_store.read_results(sub)
+        for case in results.cases:
+            per_case.setdefault(case.label, []).append(
+                [r.inflated.sum() / results.area_mm2 for r in case.replicates])
+    extra = {label: summary.pooled(sets) for label, sets in per_case.items()}
+    return run_ensemble(central, folder, extra=extra, **run_kw)
