@@ -37,6 +37,7 @@ $(BENCH_STAMP): $(STAMP)
 	touch $(BENCH_STAMP)
 
 ## bench: measured benchmarks (against SUNDIALS CVODE too), written to docs/benchmarks.md
+## (one section again, in place: .venv/bin/python benchmarks/run.py --update calibrate)
 bench: $(BENCH_STAMP)
 	$(PIN) $(BIN)/python benchmarks/run.py
 

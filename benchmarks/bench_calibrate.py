@@ -46,3 +46,41 @@ def bench_calibrate(lines):
               f"| one evaluation of the objective (median of 3) | {statistics.median(times):.2f} |",
               f"| a one-parameter fit (skin.modulus_factor, {result['evaluations']} evaluations) | {fit_time:.1f} |",
               ""]
+    two, predict = _with_intervals(obs_path, conditions, curve, mapper)
+    lines += ["`blister calibrate` on the shipped file as it is (skin.modulus_factor and site.l_over_lc) "
+              "with both profiles, then `blister ensemble --calibration` at the same twelve conditions "
+              "(20 replicates each) carrying the fit's uncertainty: the central run and one sub-run per "
+              "parameter set.", "",
+              "| what | evaluations or runs | time [s] |", "|---|---:|---:|",
+              f"| a two-parameter fit with 68/95 % intervals | {two['evaluations']} | {two['seconds']:.1f} |",
+              f"| a prediction with propagated uncertainty, 12 conditions | {predict['runs']} runs | "
+              f"{predict['seconds']:.1f} |", "",
+              "The fit: " + "; ".join(f"`{k}` = {v:.4g} (95 %: {a:.4g} - {b:.4g}, constrained: {two['constrained'][k]})"
+                                       for k, v in two["fit"].items()
+                                       for a, b in [two["intervals"][k]["95"][:2]]) + ".", ""]
+
+
+def _with_intervals(obs_path, conditions, curve, mapper):
+    """A two-parameter calibration with intervals, then a prediction that carries it."""
+    import tempfile
+
+    import yaml
+
+    from blistercli.config import ensemble as config
+    from blistercli.store.calibration import read_fit, read_samples
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.predict import run_prediction
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        t = time.perf_counter()
+        two = cal.calibrate(obs_path, d / "fit", curve=curve, mapper=mapper)
+        two["seconds"] = time.perf_counter() - t
+        cfg = d / "predict.yaml"
+        cfg.write_text(yaml.safe_dump({"name": "predict", "replicates": 20, "n_jobs": 2,
+                                       "cases": [{"rho_rel": r, "T_K": T} for r, T in conditions]}))
+        samples = read_samples(d / "fit")
+        t = time.perf_counter()
+        run_prediction(lambda changes: config.load(cfg, changes=changes), read_fit(d / "fit"), samples,
+                       d / "predict", curve=curve)
+        predict = {"seconds": time.perf_counter() - t, "runs": len(samples) + 1}
+    return two, predict

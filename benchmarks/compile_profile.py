@@ -3,7 +3,6 @@ events; exclusive times: a kernel's own, its callees' taken off). Run in a fresh
 with fresh caches: ``python benchmarks/compile_profile.py`` prints JSON as its last line."""
 import json
 import os
-import sys
 import tempfile
 import time
 

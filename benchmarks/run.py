@@ -27,13 +27,17 @@ SECTIONS = {"master": bench_master.bench_master, "lattice": bench_lattice.bench_
 
 
 def main(argv):
-    chosen = argv or list(SECTIONS)
+    update = "--update" in argv
+    chosen = [a for a in argv if a != "--update"] or list(SECTIONS)
     unknown = [c for c in chosen if c not in SECTIONS]
     if unknown:
         sys.exit(f"unknown section(s) {', '.join(unknown)}; choose from {', '.join(SECTIONS)}")
+    if update:
+        return _update(chosen)
     lines = ["# Benchmarks", "",
              "Written by `make bench` (benchmarks/run.py); every number below was measured in "
-             "that one run on the machine listed at the end.", ""]
+             "that one run on the machine listed at the end, unless a section says when it was "
+             "measured again.", ""]
     for name in chosen:
         print(f"benchmark: {name}", file=sys.stderr)
         SECTIONS[name](lines)
@@ -41,6 +45,30 @@ def main(argv):
     DOCS.mkdir(exist_ok=True)
     (DOCS / "benchmarks.md").write_text("\n".join(lines))
     print("\n".join(lines))
+
+
+def _update(chosen):
+    """Measure the ``chosen`` sections again and put them in place of theirs in
+    docs/benchmarks.md, each saying when (``python benchmarks/run.py --update calibrate``)."""
+    import time
+    path = DOCS / "benchmarks.md"
+    text = path.read_text()
+    for name in chosen:
+        print(f"benchmark: {name}", file=sys.stderr)
+        lines = []
+        SECTIONS[name](lines)
+        title = next(line for line in lines if line.startswith("## "))
+        lines.insert(lines.index(title) + 1, f"\n(Measured again on {time.strftime('%Y-%m-%d %H:%M %Z')}, "
+                     "on the machine below, apart from the rest of this file.)")
+        block = "\n".join(lines).rstrip() + "\n\n"
+        start = text.find(title + "\n")
+        if start < 0:                                   # a new section: before the machine's
+            start = end = text.index("## Machine")
+        else:
+            nxt = text.find("\n## ", start + len(title))
+            end = len(text) if nxt < 0 else nxt + 1
+        text = text[:start] + block + text[end:]
+    path.write_text(text)
 
 
 if __name__ == "__main__":
