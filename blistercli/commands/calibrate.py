@@ -59,3 +59,10 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
     log.info("objective %.4g after %d evaluations (%.1f s)", result["objective"], result["evaluations"],
              result["seconds"])
     click.echo(str(folder / "report.md"))
+    if result.get("profiles"):
+        try:
+            from blistercli.commands.plot import plot_output
+            for p in plot_output(folder / "calibration.h5"):
+                click.echo(str(p))
+        except InputError as exc:            # no matplotlib: the report and the trace are written
+            log.warning("no profile figure: %s", exc)

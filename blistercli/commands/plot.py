@@ -8,9 +8,9 @@ from blistercli.commands.options import verbosity
 
 def _what_folder(path):
     """Why a folder that holds no results.h5 cannot be plotted, in words."""
-    if (path / "calibration.h5").exists() or (path / "evaluations").is_dir():
-        return (f"{path} is a calibration folder (its fit is report.md)",
-                "plot the ensemble of its calibrated.yaml: blister ensemble .../calibrated.yaml, then plot that")
+    if (path / "evaluations").is_dir():
+        return (f"{path} is an unfinished calibration (no calibration.h5)",
+                "run the same blister calibrate command again to finish it")
     if (path / "parts").is_dir() or (path / "config.yaml").exists():
         return (f"{path} is an unfinished ensemble run (no results.h5)",
                 "run the same blister ensemble command again to finish it")
@@ -42,6 +42,8 @@ def plot_output(path, out_stem=None):
     from blistercli.store.hdf5 import kind_of
     from blistercli.viz import common, ensemble, phase as phase_viz, skin
     path = Path(path)
+    if path.is_dir() and (path / "calibration.h5").exists():
+        path = path / "calibration.h5"
     if path.is_dir():
         if not (path / "results.h5").exists():
             raise InputError("RUN", *_what_folder(path))
@@ -63,8 +65,13 @@ def plot_output(path, out_stem=None):
         d = _read(path, phase.read, "phase diagram")
         return phase_viz.phase_figures(d, blister_model(d.config), curves.master_curve(), stem)
     if kind == "calibration":
-        raise InputError("RUN", f"{path} is a calibration trace (its fit is report.md beside it)",
-                         "plot the ensemble of calibrated.yaml beside it once it has run")
+        from blistercli.store.calibration import read_profiles
+        from blistercli.viz.calibration import profile_figure
+        profiles, fitted = _read(folder, read_profiles, "calibration")
+        if not profiles:
+            raise InputError("RUN", f"{path} holds no profiles (a calibration without intervals)",
+                             "run blister calibrate again to compute them")
+        return [profile_figure(profiles, fitted, folder / "profiles.png", title=folder.name)]
     raise InputError("RUN", f"{path} is a {kind} file, which has no standard figures",
                      "give an ensemble folder, a pv-table or a phase-diagram file")
 

@@ -161,3 +161,20 @@ def read_samples(folder):
             return []
         keys = json.loads(f.attrs["fit_keys"])
         return [{k: float(v) for k, v in zip(keys, row)} for row in f["samples"][()]]
+
+
+def read_profiles(folder):
+    """{key: (values [config units], Delta chi^2, {level: (lo, hi)}, constrained)} of the
+    calibration in ``folder``, and its best values ({key: value})."""
+    import h5py
+    import numpy as np
+    fitted = read_fit(folder)
+    out = {}
+    with h5py.File(Path(folder) / "calibration.h5", "r") as f:
+        for key in json.loads(f.attrs["fit_keys"]):
+            g = f[f"profiles/{key}"]
+            chi2 = g["chi2"][()]
+            out[key] = (np.exp(g["log_value"][()]), chi2 - chi2.min(),
+                        {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
+                        str(g.attrs["constrained"]))
+    return out, fitted

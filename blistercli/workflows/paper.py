@@ -289,6 +289,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
         f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits[P]['fit']['skin.modulus_factor']:.1f} | {fits[C]['fit']['skin.modulus_factor']:.1f} |",
         f"| ... worst margin, statements missed | {fits[P]['worst_margin']:.3f}, {_missed(fits[P])} | {fits[C]['worst_margin']:.3f}, {_missed(fits[C])} |",
+        f"| ... 95 % intervals (profile likelihood, conditional on the fit's seeds) | {_intervals(fits[P])} | {_intervals(fits[C])} |",
         "",
         "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
         "beta2 T)/(1 - beta0), grows as (T - T0) with T0 = -beta1/beta2 fixed by the gel alone "
@@ -336,6 +337,18 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
               "at once (above); where eq. 11 and the lattice differ, the lattice is the model's "
               "answer and eq. 11 its scaling estimate.", ""]
     return "\n".join(line for line in lines if line is not None)
+
+
+def _intervals(fit):
+    """The 95 % interval of every fitted key, with whether the data constrain it."""
+    if not fit.get("intervals"):
+        return "not computed (--quick)"
+    out = []
+    for key, ivs in fit["intervals"].items():
+        a, b, open_lo, open_hi = ivs["95"]
+        out.append(f"{key.split('.')[-1]} {'<' if open_lo else ''}{a:.3g} - {b:.3g}{'>' if open_hi else ''} "
+                   f"(constrained: {fit['constrained'][key]})")
+    return "; ".join(out)
 
 
 def _beta_grid(model, curve):

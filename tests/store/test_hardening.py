@@ -317,7 +317,7 @@ def test_plot_of_a_damaged_output_names_the_file_and_what_is_missing(outputs, cl
 
 @pytest.mark.parametrize("what, words", [
     ("empty folder", ["not an ensemble folder"]), ("half-written run", ["unfinished", "again"]),
-    ("text file", ["not a readable HDF5 file"]), ("calibration folder", ["calibration folder"]),
+    ("text file", ["not a readable HDF5 file"]), ("calibration folder", ["unfinished calibration", "again"]),
     ("foreign hdf5", ["not written by blistercli"])])
 def test_plot_of_what_is_not_a_finished_output_says_what_it_is(clean_run, tmp_path, what, words):
     target = tmp_path / "x"
@@ -511,7 +511,14 @@ def test_plot_into_a_place_that_cannot_be_written_is_a_clear_error(clean_run, tm
     assert_one_line_error(invoke("plot", target, cwd=tmp_path), "--out")
 
 
-def test_plot_of_a_calibration_trace_says_what_it_is(small_fit, tmp_path):
+def test_plot_of_a_calibration_draws_its_profiles(small_fit, tmp_path):
+    """A calibration folder (or its calibration.h5) is blistercli's: plotted, not refused."""
+    import matplotlib.image
     d, _, _ = small_fit
-    proc = invoke("plot", d / "out" / "calibration.h5", cwd=tmp_path)
-    assert_one_line_error(proc, "RUN", "calibration trace", "report.md")
+    out = tmp_path / "cal"
+    shutil.copytree(d / "out", out)
+    for target in (out, out / "calibration.h5"):
+        (figure,) = invoke("plot", target, cwd=tmp_path, check=True).stdout.split()
+        assert figure.endswith("profiles.png")
+        img = matplotlib.image.imread(figure)
+        assert min(img.shape[:2]) >= 300 and np.std(img[..., :3]) > 0.02

@@ -1,0 +1,31 @@
+"""A calibration's figure: each fitted key's profile likelihood with its intervals."""
+import numpy as np
+
+from blistercli.viz import common
+
+
+def profile_figure(profiles, fitted, path, title="calibration"):
+    """One panel per key: Delta chi^2 of its profile against its value (log axis), the
+    68 % and 95 % levels, the intervals shaded and the best value marked."""
+    plt = common.plt()
+    keys = list(profiles)
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.6 * len(keys), 3.8), squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        x, d_chi2, intervals, constrained = profiles[key]
+        order = np.argsort(x)
+        ax.plot(x[order], d_chi2[order], "o-", color="k", ms=3, lw=1)
+        for level, value, shade in (("68", 1.0, 0.25), ("95", 3.84, 0.12)):
+            ax.axhline(value, color="tab:blue", lw=0.8, ls="--")
+            lo, hi = intervals[level]
+            ax.axvspan(lo, hi, color="tab:blue", alpha=shade, lw=0, label=f"{level} % interval")
+        ax.axvline(fitted[key], color="tab:red", lw=1, label=f"best {fitted[key]:.4g}")
+        if x.max() > 10 * x.min():                 # a log axis only across decades (its labels
+            ax.set_xscale("log")                   # crowd over a narrow range)
+        ax.set_ylim(0, max(8.0, 1.1 * min(float(np.max(d_chi2)), 30.0)))
+        ax.set_xlabel(key)
+        ax.set_ylabel("Delta chi^2 (profile)")
+        ax.set_title(f"{key}: constrained {constrained}", fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{title}: profile likelihoods (levels 1 and 3.84: 68 % and 95 %)", fontsize=10)
+    fig.tight_layout()
+    return common.save(fig, path)
