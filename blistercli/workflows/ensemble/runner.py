@@ -155,9 +155,9 @@ def _check_reachable(scheduler, seconds=None):
     import asyncio
     import socket
     from urllib.parse import urlparse
-    seconds = SCHEDULER_TIMEOUT_S if seconds is None else seconds
 
     from distributed.core import rpc
+    seconds = SCHEDULER_TIMEOUT_S if seconds is None else seconds
     address = scheduler if "://" in scheduler else f"tcp://{scheduler}"
     where = urlparse(address)
     if where.scheme in ("tcp", "tls"):   # nothing listening: refused at once
@@ -189,8 +189,8 @@ def _check_reachable(scheduler, seconds=None):
                          "give the scheduler's address (tcp://host:8786)")
 
 
-# A fresh install's first compile of a time loop took about this long here (make bench,
-# "Start-up"); the message says so until this machine has measured its own
+# About what a fresh install's first compile of a time loop takes on the bench machine
+# (docs/benchmarks.md, "Start-up"): said before compiling, so the wait is expected
 COMPILE_ESTIMATE_S = 25.0
 
 
