@@ -158,7 +158,7 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
         "base": "base.yaml", "observations": obs,
         "fit": {"skin.modulus_factor": [10.0, 1000.0], "site.l_over_lc": [0.01, 3.0]}}))
     result = cal.calibrate(tmp_path / "obs.yaml", tmp_path / "out", mapper=serial_map, curve=curve,
-                           start=np.array([15.0, 2.5]), max_evaluations=60)
+                           start=np.array([15.0, 2.5]), max_evaluations=40)
     assert result["fit"]["skin.modulus_factor"] == pytest.approx(truth[0], rel=0.1)
     a, b, _, _ = result["intervals"]["site.l_over_lc"]["95"]
     assert a <= truth[1] <= b
