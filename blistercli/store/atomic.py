@@ -40,11 +40,20 @@ def atomic_path(path):
     os.close(fd)
     try:
         yield Path(tmp)
+        # mkstemp makes the file 0600; the output gets the mode open() would give it
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _umask():
+    """The process's umask (read by setting it, then putting it back)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def write_text_atomic(path, text):
@@ -59,15 +68,32 @@ def folder_lock(folder, what="blister run"):
     import fcntl
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    fh = open(folder / ".lock", "a")
-    try:
-        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
+    path = folder / ".lock"
+    for _ in range(10):
+        fh = open(path, "a")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.close()
+            raise InputError("--out", f"another {what} is writing to {folder}",
+                             "wait for it to finish, or choose another name/--out") from None
+        # a run that ends removes its lock file: the one locked here must still be the
+        # file at that name, or this run locked a removed one and opens the name again
+        try:
+            if os.stat(path).st_ino == os.fstat(fh.fileno()).st_ino:
+                break
+        except FileNotFoundError:
+            pass
+        fcntl.flock(fh, fcntl.LOCK_UN)
         fh.close()
-        raise InputError("--out", f"another {what} is writing to {folder}",
-                         "wait for it to finish, or choose another name/--out") from None
+    else:
+        raise InputError("--out", f"the lock of {folder} keeps changing", "try again")
     try:
         yield folder
     finally:
+        # removed while still held (see above); a killed run's file stays, harmless: the
+        # flock goes with the process
+        with contextlib.suppress(OSError):
+            os.unlink(folder / ".lock")
         fcntl.flock(fh, fcntl.LOCK_UN)
         fh.close()

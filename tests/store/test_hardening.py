@@ -522,3 +522,21 @@ def test_plot_of_a_calibration_draws_its_profiles(small_fit, tmp_path):
         assert figure.endswith("profiles.png")
         img = matplotlib.image.imread(figure)
         assert min(img.shape[:2]) >= 300 and np.std(img[..., :3]) > 0.02
+
+
+def test_outputs_get_the_mode_the_umask_gives_and_no_lock_stays(tmp_path):
+    """Written through a temporary file, outputs were left 0600 whatever the umask, so
+    labmates could not read them; and a finished run left its .lock behind."""
+    import os
+    import stat
+
+    import yaml
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(SMALL))
+    old = os.umask(0o022)
+    try:
+        invoke("ensemble", tmp_path / "c.yaml", "--out", tmp_path / "o", "-q", cwd=tmp_path, check=True)
+    finally:
+        os.umask(old)
+    for name in ("config.yaml", "results.h5", "summary.csv"):
+        assert stat.S_IMODE((tmp_path / "o" / name).stat().st_mode) == 0o644, name
+    assert not (tmp_path / "o" / ".lock").exists()
