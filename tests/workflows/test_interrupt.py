@@ -43,8 +43,15 @@ def test_sigkill_at_random_points_then_resume(tmp_path, reference):
     rng = np.random.default_rng(11)
     kills = 0
     for _ in range(3):
+        before = len(list((out / "parts").glob("*.npz")))
         proc = _start(cfg, out, tmp_path)
-        time.sleep(rng.uniform(0.8, 2.0))
+        # kill while the run is working: once it has written a part of this round (a fixed
+        # sleep let a fast machine finish first), then a random moment later
+        deadline = time.monotonic() + 60
+        while (proc.poll() is None and time.monotonic() < deadline
+               and len(list((out / "parts").glob("*.npz"))) <= before):
+            time.sleep(0.01)
+        time.sleep(rng.uniform(0.0, 0.2))
         if proc.poll() is None:
             proc.send_signal(signal.SIGKILL)
             kills += 1
