@@ -9,6 +9,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 
 import bench_calibrate  # noqa: E402
+import bench_coverage  # noqa: E402
 import bench_lattice  # noqa: E402
 import bench_master  # noqa: E402
 import bench_phase  # noqa: E402
@@ -23,7 +24,7 @@ SECTIONS = {"master": bench_master.bench_master, "lattice": bench_lattice.bench_
             "default": bench_replicates.bench_default, "phase": bench_phase.bench_phase,
             "scaling": bench_scaling.bench_scaling, "pipelines": bench_scaling.bench_pipelines,
             "startup": bench_startup.bench_startup, "compile": bench_startup.bench_compile,
-            "calibrate": bench_calibrate.bench_calibrate}
+            "calibrate": bench_calibrate.bench_calibrate, "coverage": bench_coverage.bench_coverage}
 
 
 def main(argv):

@@ -7,7 +7,8 @@ freedom). A profile that stays within the level up to a bound leaves the key not
 constrained on that side; one that stays within it over the whole range, unconstrained
 (reported as such, with the equally good range, never as a point value).
 Correlations come from the evaluated points weighted by exp(-(chi^2 - min)/2), a
-likelihood-weighted sample of the ridge the profiles walk along.
+likelihood-weighted sample of the ridge the profiles walk along. Parameter sets for
+predictions are drawn from the intervals and the correlation (:func:`draw_sets`).
 """
 from dataclasses import dataclass
 
@@ -125,6 +126,31 @@ def weighted_correlation(points):
     if np.any(sd == 0):
         return None
     return cov / np.outer(sd, sd)
+
+
+def draw_sets(best_u, profiles, correlation, lo, hi, n, seed=0):
+    """``n`` parameter sets [search coordinates] that carry the fit's uncertainty: each
+    key's value from a split normal whose halves match its 68 % profile interval (an open
+    side reaches to the bound), the keys tied by ``correlation`` (a Gaussian copula),
+    clipped to the bounds. Resampling the evaluated points instead collapses onto the best
+    one wherever chi^2 is steep."""
+    best_u = np.asarray(best_u, float)
+    k = best_u.size
+    rng = np.random.default_rng(seed)
+    corr = np.eye(k) if correlation is None else np.asarray(correlation, float)
+    try:
+        chol = np.linalg.cholesky(corr + 1e-9 * np.eye(k))
+    except np.linalg.LinAlgError:
+        chol = np.eye(k)
+    z = rng.standard_normal((n, k)) @ chol.T
+    out = np.empty((n, k))
+    for j, prof in enumerate(profiles):
+        a, b, open_lo, open_hi = prof.intervals["68"]
+        left = (best_u[j] - (lo[j] if open_lo else a))
+        right = ((hi[j] if open_hi else b) - best_u[j])
+        floor = 1e-3 * (hi[j] - lo[j])                 # a point interval still spreads a little
+        out[:, j] = best_u[j] + np.where(z[:, j] < 0, max(left, floor), max(right, floor)) * z[:, j]
+    return np.clip(out, lo, hi)
 
 
 def resample(points, n, seed=0):

@@ -39,7 +39,7 @@ import numpy as np
 
 from blistercli import __version__
 from blistercli.calibration.search import minimise
-from blistercli.calibration.uncertainty import profile, resample, weighted_correlation
+from blistercli.calibration.uncertainty import draw_sets, profile, weighted_correlation
 from blistercli.config.ensemble import check_n_jobs
 from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
                                             value_at)
@@ -191,7 +191,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
         elapsed = time.perf_counter() - started
         points = [(np.log(t[0]), t[1]) for t in trace]
-        uncertainty = _uncertainty(keys, profiles, points, to_x)
+        uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi)
         cfg = dict(spec.resolved, name="calibrated")
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
@@ -209,7 +209,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     return result
 
 
-def _uncertainty(keys, profiles, points, to_x, samples=8):
+def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, samples=8):
     """Intervals [config units] per key and level, whether the data constrain each key, the
     correlations, the profiles, and parameter sets drawn for predictions."""
     out = {"intervals": {}, "constrained": {}, "profiles": {}, "correlation": None, "samples": None}
@@ -225,7 +225,9 @@ def _uncertainty(keys, profiles, points, to_x, samples=8):
         out["constrained"][key] = prof.constrained("95")
         out["profiles"][key] = prof
     out["correlation"] = weighted_correlation(points)
-    out["samples"] = np.array([to_x(u) for u in resample(points, samples)])
+    if profiles:
+        out["samples"] = np.array([to_x(u) for u in draw_sets(best_u, profiles, out["correlation"], lo, hi,
+                                                             samples)])
     return out
 
 

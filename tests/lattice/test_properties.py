@@ -80,9 +80,9 @@ def test_fuzzed_configs_are_accepted_or_rejected_with_a_named_field(doc):
     except InputError as exc:
         assert exc.field and "\n" not in str(exc)
         return
-    # accepted: it must be a complete, self-consistent config
-    assert cfg["cases"] or cfg["alpha"]
-    yaml.safe_dump(cfg)
+    # accepted: it must be a complete, self-consistent config that resolves to itself
+    assert cfg.cases or cfg.alphas
+    assert config.resolve(yaml.safe_load(yaml.safe_dump(cfg.resolved))).hash == cfg.hash
 
 
 @settings(max_examples=150, deadline=None)

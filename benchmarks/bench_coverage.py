@@ -1,0 +1,82 @@
+"""Section coverage: do the calibration's prediction intervals cover held-out data at
+their nominal rate?
+
+Synthetic truth: skin.modulus_factor = 200, site.l_over_lc = 0.4 on a 6 x 6 lattice.
+Each draw makes its own data (8 replicates at the truth, its own seeds) at six fitted and
+two held-out conditions, fits the six from a far start (its own fit seeds), draws 40
+parameter sets from the fit (weights exp(-Delta chi^2/2)), and predicts each held-out
+condition's 8-replicate mean under each set (own seeds): the 95 % prediction interval is
+the 2.5-97.5 % range of those 40 means, parameter and seed uncertainty together. The
+held-out observation is covered when it falls inside.
+"""
+import time
+from pathlib import Path
+
+import numpy as np
+
+from blistercli.store import curves
+
+TRUTH = (200.0, 0.4)
+KEYS = ("skin.modulus_factor", "site.l_over_lc")
+FIT = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.58, 320.0), (1.0, 330.0), (2.23, 330.0)]
+HELD_OUT = [(1.0, 320.0), (1.58, 330.0)]
+SETS, REPLICATES = 40, 8
+
+
+def _means(spec, curve, mapper):
+    """The replicates' mean density at each condition (case) of ``spec``."""
+    from blistercli.workflows import calibrate as cal
+    return [float(v[0].mean()) for v in cal.evaluate(spec, curve, mapper)]
+
+
+def bench_coverage(lines, draws=10):
+    import tempfile
+
+    import yaml
+
+    from blistercli.calibration.uncertainty import draw_sets
+    from blistercli.config import observations as obs
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import serial_map
+    curve = curves.master_curve()
+    lattice = {"sites": 6, "spacing_m": 2e-3}
+    covered, widths, started = [], [], time.perf_counter()
+    for d in range(draws):
+        def at(x, seed, conditions):
+            base = {"seed": seed, "replicates": REPLICATES, "n_jobs": 1, "lattice": lattice,
+                    "cases": [], "alpha": []}
+            return obs.run_at(base, list(KEYS), x, conditions)
+        data = dict(zip(FIT + HELD_OUT, _means(at(TRUTH, 500 + d, FIT + HELD_OUT), curve, serial_map)))
+        full = at(TRUTH, 0, FIT).full_density_per_mm2
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = Path(tmp)
+            (tmp / "base.yaml").write_text(yaml.safe_dump({"seed": 11 + 100 * d, "replicates": 4, "n_jobs": 1,
+                                                           "lattice": lattice}))
+            (tmp / "obs.yaml").write_text(yaml.safe_dump({
+                "base": "base.yaml", "fit": {KEYS[0]: [10.0, 1000.0], KEYS[1]: [0.01, 3.0]},
+                "observations": [{"rho_rel": r, "T_K": T, "density_per_mm2": data[r, T],
+                                  "std_per_mm2": max(0.1 * data[r, T], 0.02 * full)} for r, T in FIT]}))
+            fit = cal.calibrate(tmp / "obs.yaml", tmp / "out", mapper=serial_map, curve=curve,
+                                start=np.array([15.0, 2.5]), max_evaluations=40)
+        lo, hi = np.log([10.0, 0.01]), np.log([1000.0, 3.0])
+        best = np.log([fit["fit"][k] for k in KEYS])
+        sets = np.exp(draw_sets(best, [fit["profiles"][k] for k in KEYS], fit["correlation"], lo, hi, SETS, seed=d))
+        predicted = np.array([_means(at(x, 9000 + 50 * d + k, HELD_OUT), curve, serial_map)
+                              for k, x in enumerate(sets)])          # [set, held-out condition]
+        for j, cond in enumerate(HELD_OUT):
+            lo, hi = np.quantile(predicted[:, j], [0.025, 0.975])
+            covered.append(lo <= data[cond] <= hi)
+            widths.append(hi - lo)
+    n = len(covered)
+    rate = float(np.mean(covered))
+    se = float(np.sqrt(rate * (1 - rate) / n)) if 0 < rate < 1 else float(np.sqrt(0.95 * 0.05 / n))
+    lines += ["## Coverage of the prediction intervals", "",
+              f"{draws} draws of synthetic data at skin.modulus_factor = {TRUTH[0]:g}, site.l_over_lc = "
+              f"{TRUTH[1]:g} (6 x 6 sites, {REPLICATES} replicates per observation, each draw its own data "
+              f"and fit seeds); fitted on {len(FIT)} conditions from a far start, predicted at "
+              f"{len(HELD_OUT)} held-out ones from {SETS} parameter sets drawn from the fit, each "
+              "predicting an 8-replicate mean with its own seeds (benchmarks/bench_coverage.py).", "",
+              "| nominal | held-out cases | covered | coverage | mean width [1/mm^2] | time [s] |",
+              "|---:|---:|---:|---:|---:|---:|",
+              f"| 95 % | {n} | {int(np.sum(covered))} | {rate:.2f} +- {se:.2f} | {np.mean(widths):.4f} | "
+              f"{time.perf_counter() - started:.0f} |", ""]
