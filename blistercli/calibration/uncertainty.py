@@ -151,13 +151,3 @@ def draw_sets(best_u, profiles, correlation, lo, hi, n, seed=0):
         floor = 1e-3 * (hi[j] - lo[j])                 # a point interval still spreads a little
         out[:, j] = best_u[j] + np.where(z[:, j] < 0, max(left, floor), max(right, floor)) * z[:, j]
     return np.clip(out, lo, hi)
-
-
-def resample(points, n, seed=0):
-    """``n`` points drawn from the evaluated ones with weights exp(-(chi^2 - min)/2): the
-    parameter sets a prediction runs to carry the fit's uncertainty."""
-    u = np.array([p[0] for p in points], float)
-    chi2 = np.array([p[1] for p in points], float)
-    w = np.exp(-(chi2 - chi2.min()) / 2.0)
-    rng = np.random.default_rng(seed)
-    return u[rng.choice(len(u), size=n, p=w / w.sum())]

@@ -120,7 +120,7 @@ def write_trace(path, inputs, result):
                              "correlation of the fitted keys' log values (likelihood-weighted evaluations)")
         if result.get("samples") is not None:
             hdf5.add_dataset(f, "samples", result["samples"], "config units",
-                             "parameter sets drawn with weights exp(-Delta chi^2 / 2): what predictions run")
+                             "parameter sets drawn from the intervals and the correlation: what predictions run")
         f.attrs["converged"] = bool(result.get("converged", False))
         f.attrs["search"] = result.get("search", "")
         f.attrs["fit_keys"] = json.dumps(keys)
@@ -151,8 +151,8 @@ def read_fit(folder):
 
 
 def read_samples(folder):
-    """[{dotted key: value}, ...]: the parameter sets the calibration in ``folder`` drew with
-    weights exp(-Delta chi^2 / 2) (empty if it computed no intervals)."""
+    """[{dotted key: value}, ...]: the parameter sets the calibration in ``folder`` drew
+    from its intervals and correlation (empty if it computed no intervals)."""
     import h5py
     path = Path(folder) / "calibration.h5"
     read_fit(folder)                                   # the same checks, the same messages

@@ -1,8 +1,8 @@
 """Predictions that carry a calibration's uncertainty.
 
 The central run uses the calibration's fitted values (its summary rows are the seeds'
-statistics, as any run's). Each parameter set the calibration drew with weights
-exp(-Delta chi^2 / 2) then runs the same conditions as its own resumable sub-run
+statistics, as any run's). Each parameter set the calibration drew from its intervals
+and correlation (calibration.uncertainty.draw_sets) then runs the same conditions as its own resumable sub-run
 (``parameter-samples/set_NN/``, with its own seeds: seed + NN + 1), and every replicate of
 every set together gives the prediction columns: quantiles and the fraction of
 replicates that blister, parameter and seed uncertainty in one.
