@@ -4,7 +4,8 @@ their nominal rate?
 Synthetic truth: skin.modulus_factor = 200, site.l_over_lc = 0.4 on a 6 x 6 lattice.
 Each draw makes its own data (8 replicates at the truth, its own seeds) at six fitted and
 two held-out conditions, fits the six from a far start (its own fit seeds), draws 40
-parameter sets from the fit (weights exp(-Delta chi^2/2)), and predicts each held-out
+parameter sets from the fit's intervals and correlation (calibration.uncertainty.draw_sets),
+and predicts each held-out
 condition's 8-replicate mean under each set (own seeds): the 95 % prediction interval is
 the 2.5-97.5 % range of those 40 means, parameter and seed uncertainty together. The
 held-out observation is covered when it falls inside.

@@ -115,15 +115,14 @@ def test_disk_full_while_writing_leaves_the_previous_table_intact(tmp_path, monk
 @pytest.fixture
 def own_cache(tmp_path, monkeypatch):
     """A cache folder of this test's own, with the in-memory copies forgotten."""
-    from blistercli.lattice import network
-    from blistercli.store import curves
     monkeypatch.setenv("BLISTERCLI_CACHE_DIR", str(tmp_path / "cache"))
-    monkeypatch.setattr(curves, "_MEMORY", {})
-    monkeypatch.setattr(network, "_ANALYSES", {})
+    _forget_memory(monkeypatch)
     return tmp_path / "cache"
 
 
 def _forget_memory(monkeypatch):
+    """Drop the in-process copies of the master curve and the lattice analyses, so the
+    next command reads the (damaged) cache files."""
     from blistercli.lattice import network
     from blistercli.store import curves
     monkeypatch.setattr(curves, "_MEMORY", {})
