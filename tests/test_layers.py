@@ -13,7 +13,7 @@ ALLOWED = {
     "lattice": {"physics", "store.cache", "store.stamps", "store.atomic"},
     "config": {"physics", "lattice", "store.stamps"},
     "store": {"physics", "lattice"},
-    "calibration": set(),
+    "calibration": {"physics"},
     "workflows": {"physics", "lattice", "config", "store", "calibration"},
     "viz": {"physics", "lattice", "store"},
 }

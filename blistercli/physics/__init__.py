@@ -10,6 +10,5 @@ commands resolve their configs into the objects these functions take.
 - :mod:`.skin`               the dimensional skin of a case: modulus, critical point; :class:`SkinParams`
 - :mod:`.single_blister`     one blister fed by V_g: equilibria, beta, the boundary (eqs. 5-6, Figs. 5-6)
 - :mod:`.lattice_criterion`  whether a lattice sharing one gel grows a blister (quasi-static)
-- :mod:`.calibration`        those criteria against yes/no statements: margins, best compromise
 - :mod:`.scaling`            the paper's scaling prediction of the density (eqs. 10-11)
 """

@@ -20,7 +20,8 @@ from blistercli.config import phase as phase_config
 from blistercli.config.resources import shipped
 from blistercli.config.schema import load_yaml
 from blistercli.constants import RHO0
-from blistercli.physics import calibration, criteria, delamination, gel, scaling, single_blister
+from blistercli.calibration import quasistatic
+from blistercli.physics import criteria, delamination, gel, scaling, single_blister
 from blistercli.store import curves
 from blistercli.store import ensemble as ensemble_store
 from blistercli.store.atomic import write_text_atomic
@@ -217,9 +218,9 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         v, inf = single_blister.reached_equilibrium(models[m], curve, np.array([RHO0, RHO0]),
                                                     np.array([310.0, 320.0]))
         single[m] = (v, inf)
-        for c in calibration.CRITERIA:
-            met[m, c] = int(np.sum(calibration.margins(models[m], curve, lattice, statements, criterion=c) > 0))
-        best, margins = calibration.best_compromise(models[m], curve, lattice, statements, bounds)
+        for c in quasistatic.CRITERIA:
+            met[m, c] = int(np.sum(quasistatic.margins(models[m], curve, lattice, statements, criterion=c) > 0))
+        best, margins, _ = quasistatic.best_compromise(models[m], curve, lattice, statements, bounds)
         failing = [f"{r:g} rho0 {t:g} K" for (r, t, _), mm in zip(statements, margins) if mm < 0]
         Ts = np.array(TEMPS)
         rc = criteria.boundary(best, curve, Ts, criterion="lattice", lattice=lattice) / RHO0

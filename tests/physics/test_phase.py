@@ -5,7 +5,8 @@ import pytest
 
 from blistercli.config import observations, phase
 from blistercli.constants import RHO0
-from blistercli.physics import calibration, criteria, gel, lattice_criterion
+from blistercli.calibration import quasistatic
+from blistercli.physics import criteria, gel, lattice_criterion
 from blistercli.physics import single_blister as sb
 from helpers import assert_one_line_error, invoke
 
@@ -29,7 +30,7 @@ def test_calibrated_defaults_meet_the_statements_clear_of_the_boundary(curve, rh
     few per cent of it)."""
     _, got = sb.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
     assert bool(got[0]) is inflated
-    assert calibration.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
+    assert quasistatic.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
 
 
 def test_no_skin_modulus_meets_both_incompatible_statements(curve):
@@ -42,10 +43,10 @@ def test_no_skin_modulus_meets_both_incompatible_statements(curve):
     factors = np.geomspace(*BOUNDS["skin.modulus_factor"], 25)
     for chi in ("paper", "cai-suo"):
         model = DEFAULT.with_values({"gel.chi": gel.CHI_MODELS[chi]})
-        worst = [calibration.margins(model.with_values({"skin.modulus_factor": m}), curve, LATTICE, pair).min()
+        worst = [quasistatic.margins(model.with_values({"skin.modulus_factor": m}), curve, LATTICE, pair).min()
                  for m in factors]
         assert max(worst) < 0, chi
-        best, margins = calibration.best_compromise(model, curve, LATTICE, STATEMENTS, BOUNDS)
+        best, margins, _ = quasistatic.best_compromise(model, curve, LATTICE, STATEMENTS, BOUNDS)
         assert margins.min() < -0.1, chi
 
 
@@ -151,9 +152,10 @@ def test_linearity_needs_one_swelling_reference(curve, chi_model):
 
 
 def test_the_best_compromise_is_found_from_any_start(curve):
-    fits = [calibration.best_compromise(DEFAULT.with_values({"skin.modulus_factor": m}), curve, LATTICE,
+    fits = [quasistatic.best_compromise(DEFAULT.with_values({"skin.modulus_factor": m}), curve, LATTICE,
                                         STATEMENTS, BOUNDS) for m in (30.0, 600.0)]
-    (a, ma), (b, mb) = fits
+    (a, ma, sa), (b, mb, sb_) = fits
+    assert sa.converged and sb_.converged
     assert a.skin.modulus_factor == pytest.approx(b.skin.modulus_factor, rel=1e-3)
     assert ma.min() == pytest.approx(mb.min(), abs=1e-6)
     # and the defaults (calibrated on the ensembles) sit within a few per cent of it

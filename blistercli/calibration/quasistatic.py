@@ -1,4 +1,4 @@
-"""The quasi-static criteria against yes/no statements: margins and a fast fit.
+"""The quasi-static evaluator: the criteria against yes/no statements, margins and a fast fit.
 
 The signed log-margin of a criterion (gamma_L of the lattice's largest defect, or
 the single blister's gamma) is > 0 where the model agrees with a statement
@@ -7,12 +7,17 @@ the single blister's gamma) is > 0 where the model agrees with a statement
 the worst margin over named parameters (dotted config keys): fast and smooth, it
 says whether *any* parameter value meets a set of statements and by how much the
 best one misses. ``blister calibrate`` (workflows/calibrate.py) fits on the lattice
-ensembles themselves.
+ensembles themselves, with the same search (:mod:`.search`).
 """
+import logging
+
 import numpy as np
 
+from blistercli.calibration.search import minimise
 from blistercli.constants import RHO0
 from blistercli.physics import lattice_criterion, single_blister
+
+log = logging.getLogger("blistercli")
 
 CRITERIA = ("lattice", "gamma")
 
@@ -39,31 +44,35 @@ def margins(model, curve, lattice, observations, criterion="lattice"):
     return np.where(want, lb, -lb)
 
 
-def best_compromise(model, curve, lattice, observations, bounds, criterion="lattice"):
+def _value(model, key):
+    section, _, name = key.partition(".")
+    return getattr(model if section == "site" else getattr(model, section), name)
+
+
+def best_compromise(model, curve, lattice, observations, bounds, criterion="lattice", budget=None):
     """Fit the parameters of ``bounds`` ({dotted key: (low, high)}, log-scale) to maximise
     the worst margin.
 
-    A coarse grid search then Nelder-Mead on -min(margins). Returns the new
-    model and the margins; all margins > 0 means every observation is met.
+    The objective is -min(margins), minimised by :func:`.search.minimise` (the search
+    ``blister calibrate`` uses: a seeded Sobol design, then local refinement) to a
+    tolerance far below the margins' meaning. Returns the new model, the margins (all
+    > 0: every observation is met) and the search's result (convergence, evaluations).
     """
-    from scipy.optimize import minimize
-
-    def make(x):
-        return model.with_values({k: float(np.exp(v)) for k, v in zip(fit, x)})
-
     fit = tuple(bounds)
     lo = np.log([bounds[k][0] for k in fit])
     hi = np.log([bounds[k][1] for k in fit])
 
-    def cost(x):
-        if np.any(x < lo) or np.any(x > hi):
-            return 1e3
-        m = margins(make(x), curve, lattice, observations, criterion)
+    def make(u):
+        return model.with_values({k: float(np.exp(v)) for k, v in zip(fit, u)})
+
+    def cost(u):
+        m = margins(make(u), curve, lattice, observations, criterion)
         return -np.min(m) if np.all(np.isfinite(m)) else 1e3
 
-    spans = [np.linspace(a, b, {1: 25, 2: 15}.get(len(fit), 9)) for a, b in zip(lo, hi)]
-    grid = np.array(np.meshgrid(*spans, indexing="ij")).reshape(len(fit), -1).T
-    best = min(grid, key=cost)
-    res = minimize(cost, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
-    out = make(res.x)
-    return out, margins(out, curve, lattice, observations, criterion)
+    start = np.clip(np.log([_value(model, k) for k in fit]), lo, hi)      # the model's own values, first
+    found = minimise(cost, lo, hi, start=start, budget=budget or 60 * len(fit), design=16 * len(fit),
+                     xatol=1e-5, fatol=1e-7)
+    if not found.converged:
+        log.warning("best_compromise: %s", found.message)
+    out = make(found.u)
+    return out, margins(out, curve, lattice, observations, criterion), found
