@@ -70,7 +70,7 @@ def best_compromise(model, curve, lattice, observations, bounds, criterion="latt
         return -np.min(m) if np.all(np.isfinite(m)) else 1e3
 
     start = np.clip(np.log([_value(model, k) for k in fit]), lo, hi)      # the model's own values, first
-    found = minimise(cost, lo, hi, start=start, budget=budget or 60 * len(fit), design=16 * len(fit),
+    found = minimise(cost, lo, hi, start=start, budget=budget or 400 * len(fit), design=16 * len(fit),
                      xatol=1e-5, fatol=1e-7)
     if not found.converged:
         log.warning("best_compromise: %s", found.message)

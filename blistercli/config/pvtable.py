@@ -12,7 +12,7 @@ from itertools import product
 
 from blistercli.config import sections
 from blistercli.config.schema import Field, validate
-from blistercli.config.spec import skin_params
+from blistercli.config.spec import gel_model, skin_params
 from blistercli.physics import fixed_neck, master
 from blistercli.physics.skin import SkinParams
 from blistercli.store.stamps import config_hash
@@ -28,6 +28,7 @@ SCHEMA = {
     "v_max": Field(float, default=master.V_MAX, low=8.0, high=1e4, help="last table volume V/R^3"),
     "points_per_decade": Field(int, default=master.POINTS_PER_DECADE[0], low=5, high=2000),
     "skin": sections.section_fields("skin"),
+    "gel": sections.section_fields("gel"),
     "cases": Field(list, default=[], items=CASE_SCHEMA),
 }
 MOVED = {f"cases[].{k}": f"cases[].skin.{k}" for k in sections.SKIN}
@@ -72,5 +73,6 @@ def resolve(raw):
         case["skin"] = validate(merged, sections.SKIN, f"cases[{i}].skin")
     master_inputs = master.master_inputs(**{k: inputs[k] for k in ("nodes", "v_min", "v_max",
                                                                   "points_per_decade")})
-    cases = tuple(PVCase(c["rho_rel"], c["T_K"], skin_params(c["skin"])) for c in inputs["cases"])
+    gel = gel_model(inputs["gel"])        # what a collapse law's skin is made of
+    cases = tuple(PVCase(c["rho_rel"], c["T_K"], skin_params(c["skin"], gel)) for c in inputs["cases"])
     return PVTableSpec(master_inputs, cases, inputs, config_hash(inputs))

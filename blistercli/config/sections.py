@@ -6,11 +6,11 @@ appears (``blister pv-table``, ``phase-diagram``, ``ensemble``, ``calibrate``;
 docs/glossary.md). Choice lists come from the registries that implement them, so a
 new chi model or integrator is offered as soon as it exists.
 
-The geometry follows the specimen (Sec. 2.1: a cylinder 10 mm across and 50 mm
-long): unless given, the lattice spacing is the one that lays ``lattice.sites``^2
-defects over a domain (the specimen's surface, or the paper's 5 cm square), and the
-gel each site draws on is the specimen's volume shared by the sites covering its
-surface, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geometry`).
+The defects' spacing is a property of the gel's surface (``lattice.spacing_m``), not
+of the specimen: the N x N lattice is a representative periodic patch of that surface,
+and ``lattice.sites`` only sets how large the patch is. The specimen (Sec. 2.1: a
+cylinder 10 mm across and 50 mm long) sets the gel each site draws on: its volume per
+unit surface times l^2, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geometry`).
 """
 import math
 from dataclasses import replace
@@ -19,6 +19,7 @@ from blistercli.config.schema import Field
 from blistercli.constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
 from blistercli.lattice.network import DIAGONALS
 from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, REFERENCE_SWELLINGS
+from blistercli.physics.skin import MODULUS_LAWS, SEMIDILUTE_EXPONENT
 
 # The calibration (docs/model.md, "Calibration"): the skin modulus factor (where blisters
 # appear) and l/l_c (how strongly they compete) are fitted by `blister calibrate
@@ -37,7 +38,12 @@ SKIN = {
     "modulus_factor": Field(float, default=CALIBRATED_MODULUS_FACTOR, low=1e-3, high=1e6, unit="1",
                             help="skin E = modulus_factor x 3 rho R T of the case (the paper's E: 1)"),
     "E_Pa": Field(float, optional=True, low=1e-3, high=1e12, unit="Pa",
-                  help="skin Young's modulus; overrides modulus_factor when given"),
+                  help="skin Young's modulus; overrides modulus_factor and modulus_law when given"),
+    "modulus_law": Field(str, default="constant", choices=MODULUS_LAWS,
+                         help="constant: E = modulus_factor 3 rho R T (the paper's); collapse: that "
+                              "x (phi_eq(T)/phi_eq(310 K))^collapse_exponent, a skin stiffening as its gel collapses"),
+    "collapse_exponent": Field(float, default=SEMIDILUTE_EXPONENT, low=0.0, high=10.0, unit="1",
+                               help="nu of the collapse law (9/4: semidilute scaling)"),
 }
 GEL = {
     "chi_model": Field(str, default="paper", choices=tuple(CHI_MODELS),
@@ -64,16 +70,14 @@ SPECIMEN = {
     "length_m": Field(float, default=0.05, low=1e-4, high=10.0, unit="m",
                       help="length of the specimen (Sec. 2.1: 5 cm)"),
 }
-# the domains an N x N lattice can cover when lattice.spacing_m is not given
-DOMAINS = ("specimen", "paper")
-PAPER_DOMAIN_EDGE_M = 0.05              # Sec. 4: "a square domain of edge length 5 cm"
+# The defect spacing l [m]: 400 defects over the paper's specimen's surface (its square
+# root / 20, 2.078 mm, as 3 figures), the lattice the model was calibrated on. The paper's
+# Sec. 4 lays 20 x 20 defects over a 5 cm square: l = 2.5 mm (configs/paper/fig8.yaml).
+DEFECT_SPACING_M = 2.08e-3
 LATTICE = {
     "sites": Field(int, default=20, low=2, high=400, unit="1", help="N, for an N x N periodic lattice"),
-    "spacing_m": Field(float, optional=True, low=1e-7, high=1.0, unit="m",
-                       help="defect spacing l; null: the domain's edge / sites"),
-    "domain": Field(str, default="specimen", choices=DOMAINS,
-                    help="what the sites cover when spacing_m is null: the specimen's surface "
-                         "(a square of its area) or the paper's 5 cm square (Sec. 4)"),
+    "spacing_m": Field(float, default=DEFECT_SPACING_M, low=1e-7, high=1.0, unit="m",
+                       help="defect spacing l, a property of the gel's surface (sites sets the patch size)"),
     "diagonal": Field(str, default="paper", choices=tuple(DIAGONALS),
                       help="paper: all 8 neighbours at l; geometric: diagonals at sqrt(2) l"),
     "defect_spread": Field(float, default=0.1, low=0.0, high=0.3, unit="1",
@@ -87,7 +91,9 @@ CASE = {"rho_rel": RHO_REL, "T_K": T_K}
 SECTIONS = {"skin": SKIN, "gel": GEL, "site": SITE, "lattice": LATTICE, "specimen": SPECIMEN}
 # keys of earlier layouts that moved between the shared sections, with where they are now
 MOVED = {"gel.volume_per_site_m3": "site.gel_volume_m3", "gel.gel_volume_per_site_m3": "site.gel_volume_m3",
-         "gel.l_over_lc": "site.l_over_lc"}
+         "gel.l_over_lc": "site.l_over_lc",
+         "lattice.domain": "lattice.spacing_m (the defects' spacing, a property of the gel's surface: "
+                           "default 2.08e-3; the paper's Sec. 4, 5 cm / 20 sites: 2.5e-3)"}
 
 
 def case_fields(**defaults):
@@ -112,14 +118,10 @@ def specimen_volume_and_area(specimen):
 
 
 def resolve_geometry(cfg):
-    """Fill in ``lattice.spacing_m`` and ``site.gel_volume_m3`` where they are null, in
-    place, from the ``specimen`` and ``lattice.domain``; returns ``cfg``. Idempotent:
-    resolving a resolved config changes nothing."""
+    """Fill in ``site.gel_volume_m3`` where it is null, in place, from the ``specimen`` and
+    the spacing; returns ``cfg``. Idempotent: resolving a resolved config changes nothing."""
     lat, site, spec = cfg["lattice"], cfg["site"], cfg["specimen"]
     volume, area = specimen_volume_and_area(spec)
-    if lat["spacing_m"] is None:
-        edge = math.sqrt(area) if lat["domain"] == "specimen" else PAPER_DOMAIN_EDGE_M
-        lat["spacing_m"] = edge / lat["sites"]
     if site["gel_volume_m3"] is None:
         site["gel_volume_m3"] = volume / area * lat["spacing_m"] ** 2
     return cfg

@@ -87,9 +87,10 @@ class RunSpec:
         return 1.0 / (self.lattice.spacing_m * 1e3) ** 2
 
 
-def skin_params(section):
-    """A validated ``skin`` section as a :class:`SkinParams`."""
-    return SkinParams(**section)
+def skin_params(section, gel=None):
+    """A validated ``skin`` section as a :class:`SkinParams` made of ``gel`` (a :class:`Gel`,
+    which the collapse law reads)."""
+    return SkinParams(**section, gel=gel)
 
 
 def gel_model(section):
@@ -100,8 +101,8 @@ def gel_model(section):
 
 def blister_model(resolved):
     """The :class:`BlisterModel` of a resolved config with ``skin``, ``gel`` and ``site``."""
-    return BlisterModel(gel_model(resolved["gel"]), skin_params(resolved["skin"]),
-                        resolved["site"]["gel_volume_m3"])
+    gel = gel_model(resolved["gel"])
+    return BlisterModel(gel, skin_params(resolved["skin"], gel), resolved["site"]["gel_volume_m3"])
 
 
 def lattice(section):

@@ -8,10 +8,8 @@ specimen:                # the gel cylinder (Sec. 2.1); it sets the gel each sit
   diameter_m: 0.01
   length_m: 0.05
 lattice:
-  sites: 20              # N, for an N x N periodic lattice (2-400)
-  spacing_m: null        # defect spacing l [m]; null: the domain's edge / sites
-  domain: specimen       # what the sites cover when spacing_m is null: specimen (a square of its
-                         # surface area) or paper (the paper's 5 cm square, Sec. 4)
+  sites: 20              # N, for an N x N periodic patch of the surface (2-400)
+  spacing_m: 2.08e-3     # defect spacing l [m], a property of the gel's surface (paper, Sec. 4: 2.5e-3)
   diagonal: paper        # paper: all 8 neighbours at l; geometric: diagonals at sqrt(2) l
   defect_spread: 0.1     # std of R/R0 (Normal, redrawn below 0.05; 0-0.3)
 cases:                   # rho-T cases: Darcy influx from the gel (eq. 9) ...
@@ -25,7 +23,10 @@ skin:                    # defaults: the calibration of docs/model.md
   H_m: 20.0e-6           # skin thickness [m]
   G0_J_per_m2: .inf      # adhesion energy [J/m^2]; .inf: never delaminates (paper: 0.05)
   modulus_factor: 121.0  # skin E = modulus_factor x 3 rho R T of the case
-  E_Pa: null             # skin modulus [Pa]; overrides modulus_factor when given
+  E_Pa: null             # skin modulus [Pa]; overrides modulus_factor and modulus_law when given
+  modulus_law: constant  # constant: E = modulus_factor 3 rho R T (the paper's); collapse: that
+                         # x (phi_eq(T)/phi_eq(310 K))^collapse_exponent (docs/model.md)
+  collapse_exponent: 2.25  # nu of the collapse law (9/4: semidilute scaling)
 gel:
   chi_model: paper       # paper (chi0 + chi1 T, Sec. 2.1) or cai-suo (chi(T, phi), Cai & Suo 2011)
   elastic_prefactor: paper   # paper: 3 rho R T (eq. 1 as printed); flory: rho R T

@@ -25,14 +25,12 @@ class Lattice:
     ----------
     sites : int           N, for an N x N lattice [-]
     spacing_m : float     defect spacing l [m]
-    domain : str          what the spacing was derived from (parameters.resolve_geometry)
     diagonal : str        "paper" (all 8 neighbours at l) or "geometric" (diagonals at sqrt(2) l)
     defect_spread : float standard deviation of R/R0 [-]
     """
 
     sites: int
     spacing_m: float
-    domain: str = "specimen"
     diagonal: str = "paper"
     defect_spread: float = 0.1
 

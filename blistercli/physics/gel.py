@@ -175,6 +175,17 @@ class Gel:
     def _swollen(self, rho):
         return swelling_equilibrium(self.T_ref_K, rho, self.chi, self.elastic_prefactor)
 
+    def polymer_fraction(self, T, rho):
+        """phi_eq = 1/J_eq of a free gel at ``T`` [K] and ``rho`` [mol/m^3] (vectorised) [-]."""
+        T, rho = np.broadcast_arrays(np.asarray(T, float), np.asarray(rho, float))
+        pairs, inv = np.unique(np.stack([T.ravel(), rho.ravel()], axis=1), axis=0, return_inverse=True)
+        phi = np.array([self._polymer_fraction(float(t), float(r)) for t, r in pairs])
+        return phi[np.ravel(inv)].reshape(T.shape)
+
+    @functools.lru_cache(maxsize=4096)
+    def _polymer_fraction(self, T, rho):
+        return 1.0 / swelling_equilibrium(T, rho, self.chi, self.elastic_prefactor)
+
     def forcing_pressure(self, V_star, rho, T, J_s):
         """P_g [Pa] at reduced volume V* (J = J_s (1 - V*), floored just above dry)."""
         J = np.maximum(J_s * (1.0 - np.asarray(V_star, float)), 1.0 + 1e-12)

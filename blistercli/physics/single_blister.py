@@ -33,6 +33,11 @@ class BlisterModel:
     skin: SkinParams
     gel_volume_m3: float
 
+    def __post_init__(self):
+        # the skin is made of this gel: a collapse law reads its phi_eq
+        if self.skin.gel is not self.gel:
+            object.__setattr__(self, "skin", replace(self.skin, gel=self.gel))
+
     def with_values(self, values):
         """A copy with dotted parameters replaced: {"skin.modulus_factor": 300.0,
         "gel.chi": ChiModel(...), "site.gel_volume_m3": 1e-9}."""

@@ -1,7 +1,8 @@
 """The dimensional skin over a defect: modulus, critical point and P-V curve [SI].
 
 :class:`SkinParams` is the ``skin`` section of every config, resolved: its
-modulus may follow the case (E = modulus_factor x 3 rho R T) or be given. At a
+modulus follows the case by a law of :data:`MODULUS_LAWS` (:func:`collapse_factor`)
+or is given. At a
 crosslink density and temperature it becomes a :class:`Skin` (R0, H, E, G0),
 whose pressure is the master curve scaled by mu H / R0 (mu = E/3) with the neck
 growing after delamination onset. Both wrap the plain functions of
@@ -12,13 +13,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from blistercli.constants import GAS_CONSTANT
+from blistercli.constants import GAS_CONSTANT, T_COLLAPSE_REFERENCE
 from blistercli.physics import delamination
+
+# E = modulus_factor x 3 rho R T x law: "constant" is the paper's (Sec. 3.1, law = 1);
+# "collapse" stiffens the skin as the gel it is made of collapses (docs/model.md)
+MODULUS_LAWS = ("constant", "collapse")
+SEMIDILUTE_EXPONENT = 9.0 / 4.0     # G ~ phi^(9/4), de Gennes' semidilute scaling
 
 
 def skin_modulus(rho, T):
     """Young's modulus E = 3 rho R T [Pa] for crosslinks ``rho`` [mol/m^3] at ``T`` [K]."""
     return 3.0 * rho * GAS_CONSTANT * T
+
+
+def collapse_factor(gel, rho, T, exponent=SEMIDILUTE_EXPONENT, T_reference=T_COLLAPSE_REFERENCE):
+    """(phi_eq(rho, T) / phi_eq(rho, T_reference))^exponent [-] (vectorised): how much
+    stiffer than at ``T_reference`` [K] a skin of the gel ``gel`` (a physics.gel.Gel) is
+    at ``T`` [K] and ``rho`` [mol/m^3], phi_eq being the gel's free-swelling polymer
+    fraction (eq. 1 with P_g = 0)."""
+    return (gel.polymer_fraction(T, rho) / gel.polymer_fraction(T_reference, rho)) ** exponent
 
 
 def critical_point(curve, R0, H, mu, G0):
@@ -96,8 +110,12 @@ class SkinParams:
     R0_m : float              mean defect radius [m]
     H_m : float               skin thickness [m]
     G0_J_per_m2 : float       adhesion energy [J/m^2]; inf: never delaminates
-    modulus_factor : float    E = modulus_factor x 3 rho R T of the case [-]
-    E_Pa : float or None      a fixed Young's modulus [Pa]; overrides modulus_factor
+    modulus_factor : float    E = modulus_factor x 3 rho R T x law of the case [-]
+    E_Pa : float or None      a fixed Young's modulus [Pa]; overrides modulus_factor and the law
+    modulus_law : str         one of MODULUS_LAWS
+    collapse_exponent : float nu of the collapse law [-]
+    gel : Gel or None         the gel the skin is made of (the collapse law reads its phi_eq);
+                              a BlisterModel sets it to its own gel
     """
 
     R0_m: float
@@ -105,12 +123,25 @@ class SkinParams:
     G0_J_per_m2: float
     modulus_factor: float
     E_Pa: float = None
+    modulus_law: str = "constant"
+    collapse_exponent: float = SEMIDILUTE_EXPONENT
+    gel: object = None
+
+    def __post_init__(self):
+        if self.modulus_law not in MODULUS_LAWS:
+            raise ValueError(f"modulus_law must be one of {MODULUS_LAWS}, got {self.modulus_law!r}")
+        if self.modulus_law == "collapse" and self.E_Pa is None and self.gel is None:
+            raise ValueError("the collapse law needs the gel the skin is made of (SkinParams.gel)")
 
     def modulus(self, rho, T):
         """E [Pa] at crosslink density ``rho`` [mol/m^3] and ``T`` [K] (vectorised)."""
         if self.E_Pa is not None:
             return np.broadcast_to(float(self.E_Pa), np.broadcast(rho, T).shape) * 1.0
-        return self.modulus_factor * skin_modulus(np.asarray(rho, float), np.asarray(T, float))
+        rho, T = np.asarray(rho, float), np.asarray(T, float)
+        E = self.modulus_factor * skin_modulus(rho, T)
+        if self.modulus_law == "collapse":
+            E = E * collapse_factor(self.gel, rho, T, self.collapse_exponent)
+        return E
 
     def shear_modulus(self, rho, T):
         return self.modulus(rho, T) / 3.0

@@ -63,7 +63,7 @@ def _load(name):
 
 
 def _small(raw, sites=8):
-    """The quick variant of an ensemble config: 8 x 8 sites on the same domain, 2 seeds."""
+    """The quick variant of an ensemble config: an 8 x 8 patch at the same spacing, 2 seeds."""
     return ensemble_config.with_changes(raw, {"replicates": 2, "lattice.sites": sites})
 
 
@@ -104,7 +104,7 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     fig8 = _load("fig8")
     # Fig. 8 under the paper's convention (S against its 0.13 /mm^2), and the same sweep on
     # the default lattice for eq. 11 beside Fig. 9's
-    specimen8 = ensemble_config.with_changes(fig8, {"name": "paper-fig8-specimen", "lattice.domain": "specimen"})
+    specimen8 = ensemble_config.with_changes(fig8, {"name": "paper-fig8-specimen", "lattice.spacing_m": None})
     for name, raw in (("fig8", fig8), ("fig8-specimen", specimen8), ("fig9", _load("fig9"))):
         spec = ensemble_config.resolve(_small(raw) if quick else raw)
         # the paper's folders are its own: a changed figure config replaces its run

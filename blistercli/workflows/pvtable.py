@@ -20,7 +20,8 @@ def case_curve(case, curve, n_points=400):
     P, neck = sk.loading_curve(curve, V)
     V_c, P_c = sk.critical(curve)
     V_d, P_d = sk.onset(curve)
-    inputs = {"rho_rel": case.rho_rel, "T_K": case.T_K, "skin": dict(vars(case.skin))}
+    skin = {k: v for k, v in vars(case.skin).items() if k != "gel"}     # the gel is the table's own
+    inputs = {"rho_rel": case.rho_rel, "T_K": case.T_K, "skin": skin}
     return table.PVCurve(inputs, V, P, neck, sk.E, sk.g0, V_c, P_c, V_d, P_d)
 
 

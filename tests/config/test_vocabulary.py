@@ -36,7 +36,7 @@ def test_every_command_reads_the_shared_sections_with_the_same_defaults():
     """The same defaults, and the same geometry derived from them (the spacing, V_g)."""
     ensemble = config.resolve({"alpha": [1.0]})
     diagram = phase.resolve({})
-    derived = {("lattice", "spacing_m"), ("site", "gel_volume_m3")}
+    derived = {("site", "gel_volume_m3")}
     for name in sections.SECTIONS:
         assert ensemble.resolved[name] == diagram.resolved[name], name
         for key, value in validate({}, sections.SECTIONS[name]).items():
@@ -46,18 +46,19 @@ def test_every_command_reads_the_shared_sections_with_the_same_defaults():
     assert ensemble.lattice.spacing_m > 2 * ensemble.model.skin.R0_m      # separate blisters
 
 
-def test_the_geometry_follows_the_specimen():
-    """The default lattice covers the specimen's surface (10 mm x 50 mm, ends included) with
-    20 x 20 sites; each site draws on the specimen's volume per surface under it. The paper's
-    convention: 20 x 20 on a 5 cm square."""
+def test_the_spacing_is_the_surfaces_and_the_gel_per_site_the_specimens():
+    """The defect spacing is a material property: neither the patch size nor the specimen
+    moves it (the default is 400 defects over the paper's specimen, 10 mm x 50 mm with its
+    ends, to 3 figures). Each site draws on the specimen's volume per surface under it."""
     import math
     cfg = config.resolve({"alpha": [1.0]})
     V, A = math.pi * 0.005**2 * 0.05, 2 * math.pi * 0.005 * 0.05 + 2 * math.pi * 0.005**2
-    assert cfg.lattice.spacing_m == pytest.approx(math.sqrt(A) / 20, rel=1e-12)
+    assert cfg.lattice.spacing_m == pytest.approx(math.sqrt(A) / 20, rel=2e-3)
     assert cfg.model.gel_volume_m3 == pytest.approx(V / A * cfg.lattice.spacing_m ** 2, rel=1e-12)
-    paper = config.resolve({"alpha": [1.0], "lattice": {"domain": "paper"}})
-    assert paper.lattice.spacing_m == pytest.approx(2.5e-3, rel=1e-12)
-    assert paper.model.gel_volume_m3 == pytest.approx(V / A * 2.5e-3**2, rel=1e-12)
+    other = config.resolve({"alpha": [1.0], "lattice": {"sites": 40}, "specimen": {"diameter_m": 0.008, "length_m": 0.04}})
+    assert other.lattice.spacing_m == cfg.lattice.spacing_m
+    V8, A8 = math.pi * 0.004**2 * 0.04, 2 * math.pi * 0.004 * 0.04 + 2 * math.pi * 0.004**2
+    assert other.model.gel_volume_m3 == pytest.approx(V8 / A8 * cfg.lattice.spacing_m ** 2, rel=1e-12)
     given = config.resolve({"alpha": [1.0], "lattice": {"spacing_m": 3e-3},
                             "specimen": {"diameter_m": 0.02}, "site": {"gel_volume_m3": 1e-8}})
     assert given.lattice.spacing_m == 3e-3 and given.model.gel_volume_m3 == 1e-8
@@ -128,10 +129,11 @@ def test_the_glossary_lists_every_shared_key_with_its_unit_and_default():
 
 
 @pytest.mark.parametrize("old, new", [("gel.volume_per_site_m3", "site.gel_volume_m3"),
-                                      ("gel.l_over_lc", "site.l_over_lc")])
+                                      ("gel.l_over_lc", "site.l_over_lc"),
+                                      ("lattice.domain", "lattice.spacing_m")])
 def test_a_key_that_moved_section_is_answered_with_where_it_went(old, new):
     from blistercli.errors import InputError
     section, key = old.split(".")
     with pytest.raises(InputError, match=new.replace(".", r"\.")) as exc:
-        config.resolve({"alpha": [1.0], section: {key: 0.5}})
+        config.resolve({"alpha": [1.0], section: {key: "paper" if key == "domain" else 0.5}})
     assert exc.value.field == old

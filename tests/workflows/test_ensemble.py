@@ -140,8 +140,10 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
     """The equal-pressure resting state of a case that cannot inflate, against the
     integration run anyway: it approaches that state as the stall criterion tightens."""
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
-        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}], "lattice": {"sites": 10},
-                                       "read": {"late_stall_fraction": stall_fraction}})
+        # a sparse lattice (each site on much gel): the skip rule proves n = 0 for both
+        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}],
+                              "lattice": {"sites": 10, "spacing_m": 4.1568e-3},
+                              "read": {"late_stall_fraction": stall_fraction}})
         (setup,) = ensemble.case_setups(cfg, curve)
         seed = ensemble.seed_for(cfg.seed, 0, 0)
         rest = run_case(cfg, setup, curve, seed)
@@ -200,6 +202,7 @@ def test_overlap_is_flagged_only_when_neighbouring_defects_overlap(tmp_path):
     proc = invoke("ensemble", _write(tmp_path, dict(packed, replicates=1, alpha=[1.0])), "--out",
                   tmp_path / "o", cwd=tmp_path, check=True)
     assert "defects overlap (2 R0 = 4 l)" in proc.stderr
+    assert "set lattice.spacing_m to at least 0.002 or skin.R0_m to at most 0.00025" in proc.stderr
 
 
 def test_example_config_lists_every_key_with_its_default():

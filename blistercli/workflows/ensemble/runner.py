@@ -214,8 +214,9 @@ def warn_if_defects_overlap(spec):
     R0, l = spec.model.skin.R0_m, spec.lattice.spacing_m
     if 2.0 * R0 > l:
         log.warning("skin.R0_m = %g m is more than half lattice.spacing_m = %g m: neighbouring "
-                    "defects overlap (2 R0 = %.3g l); each site is treated as a point reservoir, "
-                    "as in the paper (docs/model.md)", R0, l, 2.0 * R0 / l)
+                    "defects overlap (2 R0 = %.3g l), and each site is treated as a point reservoir "
+                    "(docs/model.md). For separate defects set lattice.spacing_m to at least %.3g "
+                    "or skin.R0_m to at most %.3g", R0, l, 2.0 * R0 / l, 2.0 * R0, 0.5 * l)
         return True
     return False
 
