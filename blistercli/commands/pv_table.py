@@ -2,6 +2,7 @@
 import click
 
 from blistercli.commands.options import verbosity
+from blistercli.physics.skin import MODULUS_LAWS
 
 
 def _many(name, help, *aliases):
@@ -20,12 +21,14 @@ def _many(name, help, *aliases):
 @_many("--G0-J-per-m2", "skin.G0_J_per_m2: adhesion energy [J/m^2]; inf: none", "G0_J_per_m2", "--G0")
 @_many("--modulus-factor", "skin.modulus_factor: E = factor x 3 rho R T", "modulus_factor")
 @_many("--E-Pa", "skin.E_Pa: a fixed Young's modulus [Pa]", "E_Pa")
+@click.option("--modulus-law", "modulus_law", multiple=True, type=click.Choice(MODULUS_LAWS),
+              help="skin.modulus_law: constant (the paper's) or collapse (repeatable)")
 @click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
 @click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
 @click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
-def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, nodes,
-            v_max, force):
+def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, modulus_law,
+            nodes, v_max, force):
     """Write the P-V master curve and dimensional cases to HDF5.
 
     Repeated options form the cartesian product of cases; skin values not given
@@ -38,7 +41,8 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
     for key, value in (("nodes", nodes), ("v_max", v_max)):
         if value is not None:
             raw[key] = value
-    skin = dict(R0_m=R0_m, H_m=H_m, G0_J_per_m2=G0_J_per_m2, modulus_factor=modulus_factor, E_Pa=E_Pa)
+    skin = dict(R0_m=R0_m, H_m=H_m, G0_J_per_m2=G0_J_per_m2, modulus_factor=modulus_factor, E_Pa=E_Pa,
+                modulus_law=modulus_law)
     if rho_rel or T_K or any(skin.values()):
         raw["cases"] = list(raw.get("cases") or []) + config.cases_from_options(rho_rel, T_K, **skin)
     path, cached = write_table(out, config.resolve(raw), force=force)

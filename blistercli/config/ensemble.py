@@ -48,7 +48,11 @@ SCHEMA = {
     "replicates": Field(int, default=20, low=1, high=100000, help="seeds per case"),
     "n_jobs": Field(int, default=1, low=-1, high=1024, help="joblib workers (-1: all cores)"),
     "lattice": sections.section_fields("lattice"),
-    "cases": Field(list, default=[], items=sections.CASE, help="rho-T cases: Darcy influx from the gel (eq. 9)"),
+    "cases": Field(list, default=[], items=dict(sections.CASE, skin=sections.CASE_SKIN),
+                   help="rho-T cases: Darcy influx from the gel (eq. 9); each may carry its own skin keys"),
+    "grid": Field(dict, items={"rho_rel": Field(list, default=[], items=sections.RHO_REL),
+                               "T_K": Field(list, default=[], items=sections.T_K)},
+                  help="more rho-T cases: every rho_rel with every T_K (after cases:)"),
     "alpha": Field(list, default=[], items=Field(float, low=1e-4, high=1e4),
                    help="prescribed-influx cases (eq. 8)"),
     "alpha_reference": Field(dict, items=sections.case_fields(rho_rel=1.0, T_K=320.0),
@@ -78,6 +82,17 @@ def resolve_dict(raw):
     """The resolved config dict of a raw config (what :func:`resolve` wraps)."""
     cfg = sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
     check_run_name(cfg["name"])
+    grid = cfg.pop("grid")           # recorded as the cases it stands for
+    if bool(grid["rho_rel"]) != bool(grid["T_K"]):
+        empty = "rho_rel" if not grid["rho_rel"] else "T_K"
+        raise InputError(f"grid.{empty}", "is empty while the other list is not", "give both lists, or neither")
+    cfg["cases"] += [{"rho_rel": r, "T_K": t, "skin": {}} for r in grid["rho_rel"] for t in grid["T_K"]]
+    for i, case in enumerate(cfg["cases"]):
+        # only the keys a case gives are recorded: a case without its own skin reads as before
+        own = sections.case_skin(case, cfg["skin"], f"cases[{i}].skin")
+        case.pop("skin", None)
+        if own:
+            case["skin"] = own
     rd = cfg["read"]
     if rd["late_stall_fraction"] > rd["stall_fraction"]:
         raise InputError("read.late_stall_fraction", f"{rd['late_stall_fraction']:g} is above "

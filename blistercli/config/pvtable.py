@@ -7,7 +7,7 @@ critical point. Repeated command-line options form the cartesian product of case
 (:func:`cases_from_options`).
 """
 import copy
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from itertools import product
 
 from blistercli.config import sections
@@ -18,10 +18,7 @@ from blistercli.physics.skin import SkinParams
 from blistercli.store.stamps import config_hash
 
 CASE_DEFAULTS = {"rho_rel": 1.0, "T_K": 320.0}
-# a case's own skin keys replace those of the top-level skin section
-SKIN_OVERRIDES = {k: replace(f, default=None, optional=True) for k, f in sections.SKIN.items()}
-CASE_SCHEMA = dict(sections.case_fields(**CASE_DEFAULTS),
-                   skin=Field(dict, items=SKIN_OVERRIDES, help="skin keys that differ from the top-level skin"))
+CASE_SCHEMA = dict(sections.case_fields(**CASE_DEFAULTS), skin=sections.CASE_SKIN)
 SCHEMA = {
     "nodes": Field(int, default=fixed_neck.DEFAULT_NODES, low=8, high=200, help="collocation nodes"),
     "v_min": Field(float, default=master.V_MIN, low=1e-6, high=0.05, help="first table volume V/R^3"),

@@ -15,7 +15,7 @@ unit surface times l^2, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geom
 import math
 from dataclasses import replace
 
-from blistercli.config.schema import Field
+from blistercli.config.schema import Field, validate
 from blistercli.constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
 from blistercli.lattice.network import DIAGONALS
 from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, REFERENCE_SWELLINGS
@@ -88,6 +88,9 @@ RHO_REL = Field(float, low=RHO_REL_RANGE[0], high=RHO_REL_RANGE[1], unit="1",
                 help="crosslink density rho / rho0, rho0 = 103.02 mol/m^3")
 T_K = Field(float, low=T_RANGE_K[0], high=T_RANGE_K[1], unit="K", help="bath temperature")
 CASE = {"rho_rel": RHO_REL, "T_K": T_K}
+# a case's own skin keys, which replace those of the top-level skin section for that case
+SKIN_OVERRIDES = {k: replace(f, default=None, optional=True) for k, f in SKIN.items()}
+CASE_SKIN = Field(dict, items=SKIN_OVERRIDES, help="skin keys in which this case differs from the top-level skin")
 SECTIONS = {"skin": SKIN, "gel": GEL, "site": SITE, "lattice": LATTICE, "specimen": SPECIMEN}
 # keys of earlier layouts that moved between the shared sections, with where they are now
 MOVED = {"gel.volume_per_site_m3": "site.gel_volume_m3", "gel.gel_volume_per_site_m3": "site.gel_volume_m3",
@@ -99,6 +102,14 @@ MOVED = {"gel.volume_per_site_m3": "site.gel_volume_m3", "gel.gel_volume_per_sit
 def case_fields(**defaults):
     """CASE, with defaults where a schema gives them (e.g. the pv-table's rho_rel 1, 320 K)."""
     return {k: replace(f, default=defaults[k]) if k in defaults else f for k, f in CASE.items()}
+
+
+def case_skin(case, skin, where):
+    """The overrides a case gives (its non-null skin keys), checked merged with the run's
+    ``skin`` section; returns them (in place of the case's full list of keys)."""
+    given = {k: v for k, v in (case.get("skin") or {}).items() if v is not None}
+    validate(dict(skin, **given), SKIN, where)
+    return given
 
 
 def section_fields(name):

@@ -17,10 +17,12 @@ from blistercli.physics.skin import SkinParams
 
 @dataclass(frozen=True)
 class Condition:
-    """One bath condition: crosslink density rho/rho0 [-] and temperature T [K]."""
+    """One bath condition: crosslink density rho/rho0 [-] and temperature T [K], and the
+    skin keys in which this case differs from the run's skin ((key, value) pairs)."""
 
     rho_rel: float
     T_K: float
+    skin: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -120,7 +122,7 @@ def read_points(section):
 
 
 def condition(section):
-    return Condition(float(section["rho_rel"]), float(section["T_K"]))
+    return Condition(float(section["rho_rel"]), float(section["T_K"]), tuple(sorted(section.get("skin", {}).items())))
 
 
 def run_spec(resolved, hash_):

@@ -281,10 +281,10 @@ class EnsembleFolder:
             return "summary.csv is missing or unreadable"
         return None
 
-    def write_results(self, resolved, seed, cases, R0_m, attrs=None):
+    def write_results(self, resolved, seed, cases, attrs=None):
         """results.h5 and summary.csv. ``cases`` yields (setup, row, replicates) per case:
-        a :class:`CaseSetup`, its summary row and its :class:`ReplicateResult`s in
-        replicate order; R0_m the mean defect radius [m]; ``attrs`` more root attributes
+        a :class:`CaseSetup` (its R0_m scales the radii), its summary row and its
+        :class:`ReplicateResult`s in replicate order; ``attrs`` more root attributes
         (the run's statistics). Returns the rows."""
         from blistercli.store.stamps import config_hash
         rows = []
@@ -292,7 +292,7 @@ class EnsembleFolder:
             f.attrs["config_hash"] = config_hash(resolved)
             f.attrs["seed"] = seed
             for c, (setup, row, parts) in enumerate(cases):
-                _write_case(f.create_group(f"cases/{setup.label}"), c, setup, row, parts, R0_m)
+                _write_case(f.create_group(f"cases/{setup.label}"), c, setup, row, parts, setup.R0_m)
                 rows.append(row)
             f.attrs.update(attrs(rows) if callable(attrs) else attrs or {})
         write_summary_csv(self.summary_path, rows)

@@ -14,22 +14,49 @@ from blistercli.store import pvtable
 from helpers import invoke, run
 
 
-def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, curve):
-    """(rho0, 320 K) with the default skin: pv-table's P_c, the phase diagram's and the
+@pytest.mark.parametrize("law", ["constant", "collapse"])
+def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, curve, law):
+    """(rho0, 320 K) under each modulus law: pv-table's P_c, the phase diagram's and the
     ensemble's are one number, to round-off."""
-    invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--out", tmp_path / "t.h5", cwd=tmp_path, check=True)
+    invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--modulus-law", law, "--out", tmp_path / "t.h5",
+           cwd=tmp_path, check=True)
     table = pvtable.read(tmp_path / "t.h5").cases[0].P_c_Pa
-    model = phase.resolve({}).model
+    model = phase.resolve({"skin": {"modulus_law": law}}).model
     diagram = float(model.skin.critical(curve, RHO0, 320.0)[1])
     cfg = tmp_path / "e.yaml"
-    cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
+    cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
     invoke("ensemble", cfg, "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
     ensemble = ensemble_store.read_results(tmp_path / "e").case("rhoT_000").P_c_Pa
     assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
     # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
-    paper_skin = float(model.with_values({"skin.modulus_factor": 1.0}).skin.critical(curve, RHO0, 320.0)[1])
-    assert table / paper_skin == pytest.approx(sections.CALIBRATED_MODULUS_FACTOR, rel=1e-12)
+    paper_skin = float(model.with_values({"skin.modulus_factor": 1.0, "skin.modulus_law": "constant"})
+                       .skin.critical(curve, RHO0, 320.0)[1])
+    factor = model.skin.modulus_factor * (1.0 if law == "constant" else _phi_ratio(320.0) ** 2.25)
+    assert table / paper_skin == pytest.approx(factor, rel=1e-12)
+
+
+def _phi_ratio(T, rho=RHO0):
+    """phi_eq(T) / phi_eq(310 K) of the default gel, from eq. 1's roots directly."""
+    from blistercli.physics import gel
+    J = [gel.swelling_equilibrium(t, rho, gel.CHI_MODELS["paper"], 3.0) for t in (T, 310.0)]
+    return J[1] / J[0]
+
+
+def test_a_case_carries_its_own_skin_keys_and_a_grid_names_every_pair(curve):
+    """A case's skin: {...} is the run's skin with those keys replaced, for that case only;
+    the resolved config records only the keys given. grid: is the cartesian product."""
+    from blistercli.workflows.ensemble.cases import case_setups
+    spec = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0, "skin": {"modulus_factor": 300.0}},
+                                     {"rho_rel": 1.0, "T_K": 320.0}],
+                           "grid": {"rho_rel": [0.5, 2.0], "T_K": [310.0, 330.0]}})
+    own, shared = case_setups(spec, curve)[:2]
+    alone = case_setups(config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "skin": {"modulus_factor": 300.0}}),
+                        curve)[0]
+    assert own.P_c_Pa == alone.P_c_Pa and shared.P_c_Pa < own.P_c_Pa
+    assert spec.resolved["cases"][0]["skin"] == {"modulus_factor": 300.0} and "skin" not in spec.resolved["cases"][1]
+    assert [(c.rho_rel, c.T_K) for c in spec.cases[2:]] == [(0.5, 310.0), (0.5, 330.0), (2.0, 310.0), (2.0, 330.0)]
+    assert "grid" not in spec.resolved and config.resolve(spec.resolved).hash == spec.hash
 
 
 def test_every_command_reads_the_shared_sections_with_the_same_defaults():

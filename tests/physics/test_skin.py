@@ -77,3 +77,20 @@ def test_volume_constraint_and_boundary_conditions_hold():
 def test_non_convergence_is_reported():
     with pytest.raises(ConvergenceError, match="did not converge"):
         fixed_neck.solve_at_volume(50.0, fixed_neck.Grid.build(20), max_iter=2)
+
+
+def test_the_collapse_law_stiffens_the_skin_as_its_gel_collapses():
+    """E = m 3 rho R T (phi_eq(T)/phi_eq(310 K))^nu: the constant law at 310 K and at nu = 0,
+    stiffer above 310 K (the gel keeps collapsing), and a given E_Pa overrides any law."""
+    from blistercli.config.ensemble import resolve
+    from blistercli.constants import RHO0
+    law = {"cases": [{"rho_rel": 1.0, "T_K": 320.0}]}
+    constant = resolve(dict(law)).model.skin
+    collapse = resolve(dict(law, skin={"modulus_law": "collapse"})).model.skin
+    flat = resolve(dict(law, skin={"modulus_law": "collapse", "collapse_exponent": 0.0})).model.skin
+    fixed = resolve(dict(law, skin={"modulus_law": "collapse", "E_Pa": 1e6})).model.skin
+    T = np.array([310.0, 315.0, 320.0, 330.0])
+    ratio = collapse.modulus(RHO0, T) / constant.modulus(RHO0, T)
+    assert ratio[0] == pytest.approx(1.0, rel=1e-12) and np.all(np.diff(ratio) > 0) and ratio[-1] > 1.5
+    np.testing.assert_allclose(flat.modulus(RHO0, T), constant.modulus(RHO0, T), rtol=1e-14)
+    assert np.all(fixed.modulus(RHO0, T) == 1e6)

@@ -114,6 +114,10 @@ def test_a_folder_with_another_config_is_refused(tmp_path):
     ("alpha: [0]\n", ["alpha[0]"]),
     ("alpha: [1\n", ["line"]),
     ("cases: [{rho_rel: 1.0}]\n", ["cases[0].T_K", "required"]),
+    ("cases: [{rho_rel: 1.0, T_K: 320, skin: {modulus_factor: -1}}]\n", ["cases[0].skin.modulus_factor"]),
+    ("cases: [{rho_rel: 1.0, T_K: 320, skin: {modulus_law: soft}}]\n", ["cases[0].skin.modulus_law", "collapse"]),
+    ("grid: {rho_rel: [1.0]}\n", ["grid.T_K", "both"]),
+    ("lattice: {domain: paper}\nalpha: [1]\n", ["lattice.domain", "lattice.spacing_m"]),
     ("seed: 1\n", ["cases"]),
     ("alpha: [1]\nn_jobs: 0\n", ["n_jobs", "-1"]),
 ])

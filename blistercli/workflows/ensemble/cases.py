@@ -32,6 +32,7 @@ class CaseSetup:
     J_s: float
     t_end: float            # alpha cases: when the water is in (rho-T cases run until they stall)
     gel: Gel = None         # rho-T cases: the gel that feeds the sites
+    R0_m: float = np.nan    # the case's mean defect radius [m]
     injected_per_site: float = np.nan   # alpha cases: the water injected per site by t_end [V_c]
 
     def feed(self):
@@ -55,23 +56,29 @@ def case_setups(spec, curve):
     model, lattice = spec.model, spec.lattice
     out = []
 
-    def critical(rho_rel, T):
+    def critical(model, rho_rel, T):
         V_c, P_c, v_d, mu = model.skin.critical(curve, rho_rel * RHO0, T)
         V_c, P_c, v_d, mu = (float(np.ravel(x)[0]) for x in (V_c, P_c, v_d, mu))
         R0, H = model.skin.R0_m, model.skin.H_m
         return V_c / R0**3, P_c * R0 / (mu * H), v_d, V_c, P_c
 
     for i, case in enumerate(spec.cases):
-        v_c, p_c, v_d, V_c, P_c = critical(case.rho_rel, case.T_K)
+        own = case_model(model, case)
+        v_c, p_c, v_d, V_c, P_c = critical(own, case.rho_rel, case.T_K)
         J_s = float(model.gel.swollen_ratio(case.rho_rel * RHO0)[0])
         out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case.rho_rel, case.T_K, np.nan, v_c, p_c, v_d, V_c, P_c,
                              spec.l_over_lc, V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf,
-                             model.gel))
+                             model.gel, own.skin.R0_m))
     ref = spec.alpha_reference
-    v_c, p_c, v_d, V_c, P_c = critical(ref.rho_rel, ref.T_K)
+    v_c, p_c, v_d, V_c, P_c = critical(model, ref.rho_rel, ref.T_K)
     J_s = float(model.gel.swollen_ratio(ref.rho_rel * RHO0)[0])
     water = spec.read.water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
     for i, a in enumerate(spec.alphas):
         out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
-                             1.0, 0.0, J_s, water / a, injected_per_site=water))
+                             1.0, 0.0, J_s, water / a, R0_m=model.skin.R0_m, injected_per_site=water))
     return out
+
+
+def case_model(model, case):
+    """The :class:`BlisterModel` of one rho-T case: the run's, with the case's own skin keys."""
+    return model.with_values({f"skin.{k}": v for k, v in case.skin}) if case.skin else model

@@ -211,7 +211,9 @@ def warn_if_defects_overlap(spec):
     """Say so when neighbouring mean defects overlap (2 R0 > l): the lattice never uses a
     site's footprint (each is a pressure-volume reservoir, eq. 7), so it still runs, but
     not as a film of separate blisters."""
-    R0, l = spec.model.skin.R0_m, spec.lattice.spacing_m
+    from blistercli.workflows.ensemble.cases import case_model
+    R0 = max([spec.model.skin.R0_m] + [case_model(spec.model, c).skin.R0_m for c in spec.cases])
+    l = spec.lattice.spacing_m
     if 2.0 * R0 > l:
         log.warning("skin.R0_m = %g m is more than half lattice.spacing_m = %g m: neighbouring "
                     "defects overlap (2 R0 = %.3g l), and each site is treated as a point reservoir "
@@ -307,5 +309,4 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
             if any(p is None for p in parts):
                 raise RuntimeError(f"replicate of {s.label} missing after the run")
             yield s, dict(summary.summarise(spec.lattice, s, parts), **extra.get(s.label, {})), parts
-    return folder.write_results(spec.resolved, spec.seed, case_records(), spec.model.skin.R0_m,
-                                attrs=summary.fit_attrs)
+    return folder.write_results(spec.resolved, spec.seed, case_records(), attrs=summary.fit_attrs)
