@@ -68,4 +68,8 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, 
         else:
             log.info("%s: n = %.4g +- %.2g /mm^2", row["case"], row["density_mean_per_mm2"],
                      row["density_std_per_mm2"])
+    from blistercli.workflows.ensemble.summary import alpha_fit, describe_alpha_fit
+    fit = alpha_fit(rows)
+    if fit:
+        log.info("%s", describe_alpha_fit(fit))
     click.echo(str(folder / "summary.csv"))

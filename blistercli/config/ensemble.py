@@ -80,7 +80,9 @@ def resolve(raw):
 
 def resolve_dict(raw):
     """The resolved config dict of a raw config (what :func:`resolve` wraps)."""
-    cfg = sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
+    cfg = validate(raw, SCHEMA, moved=MOVED)
+    given_factor = cfg["skin"]["modulus_factor"] is not None
+    cfg = sections.resolve_calibrated(sections.resolve_geometry(cfg))
     check_run_name(cfg["name"])
     grid = cfg.pop("grid")           # recorded as the cases it stands for
     if bool(grid["rho_rel"]) != bool(grid["T_K"]):
@@ -89,7 +91,7 @@ def resolve_dict(raw):
     cfg["cases"] += [{"rho_rel": r, "T_K": t, "skin": {}} for r in grid["rho_rel"] for t in grid["T_K"]]
     for i, case in enumerate(cfg["cases"]):
         # only the keys a case gives are recorded: a case without its own skin reads as before
-        own = sections.case_skin(case, cfg["skin"], f"cases[{i}].skin")
+        own = sections.case_skin(case, cfg["skin"], f"cases[{i}].skin", given_factor)
         case.pop("skin", None)
         if own:
             case["skin"] = own

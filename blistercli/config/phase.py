@@ -59,7 +59,7 @@ class PhaseSpec:
 
 def resolve(raw):
     """The :class:`PhaseSpec` of a raw config."""
-    cfg = sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED))
+    cfg = sections.resolve_calibrated(sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED)))
     g = cfg["grid"]
     for lo, hi in (("rho_rel_min", "rho_rel_max"), ("T_min_K", "T_max_K")):
         if g[lo] >= g[hi]:

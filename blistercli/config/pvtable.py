@@ -67,7 +67,8 @@ def resolve(raw):
     for i, case in enumerate(inputs["cases"]):
         merged = copy.deepcopy(inputs["skin"])
         merged.update({k: v for k, v in case["skin"].items() if v is not None})
-        case["skin"] = validate(merged, sections.SKIN, f"cases[{i}].skin")
+        case["skin"] = sections.resolve_calibrated({"skin": validate(merged, sections.SKIN, f"cases[{i}].skin")})["skin"]
+    inputs = sections.resolve_calibrated(inputs)
     master_inputs = master.master_inputs(**{k: inputs[k] for k in ("nodes", "v_min", "v_max",
                                                                   "points_per_decade")})
     gel = gel_model(inputs["gel"])        # what a collapse law's skin is made of

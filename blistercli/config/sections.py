@@ -21,13 +21,16 @@ from blistercli.lattice.network import DIAGONALS
 from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, REFERENCE_SWELLINGS
 from blistercli.physics.skin import MODULUS_LAWS, SEMIDILUTE_EXPONENT
 
-# The calibration (docs/model.md, "Calibration"): the skin modulus factor (where blisters
-# appear) and l/l_c (how strongly they compete) are fitted by `blister calibrate
-# observations/paper-experiment.yaml` and rounded (down, for l/l_c: the fit sits at the
-# largest value that keeps the experiments' trends); docs/paper-comparison.md has the fit.
-# The rest are stated choices.
-CALIBRATED_MODULUS_FACTOR = 121.0
-CALIBRATED_L_OVER_LC = 0.15
+# The calibration (docs/model.md, "Calibration"), per modulus law: the skin modulus factor
+# (where blisters appear) and l/l_c (how strongly they compete), fitted by `blister
+# calibrate observations/paper-experiment.yaml` with that law and rounded;
+# docs/paper-comparison.md has the fits. A null modulus_factor or l_over_lc is the
+# chosen law's. The rest are stated choices.
+CALIBRATED = {"constant": {"modulus_factor": 121.0, "l_over_lc": 0.15},
+              "collapse": {"modulus_factor": 87.0, "l_over_lc": 0.1}}
+# the collapse law meets every statement of the experiments, the paper's does not
+# (docs/paper-comparison.md, "The two modulus laws"): predictions use it
+DEFAULT_MODULUS_LAW = "collapse"
 
 SKIN = {
     "R0_m": Field(float, default=DEFECT_RADIUS, low=1e-7, high=0.1, unit="m",
@@ -35,11 +38,12 @@ SKIN = {
     "H_m": Field(float, default=SKIN_THICKNESS, low=1e-9, high=0.01, unit="m", help="skin thickness"),
     "G0_J_per_m2": Field(float, default=math.inf, low=0.0, high=math.inf, unit="J/m^2",
                          help="adhesion energy; .inf: never delaminates (the paper's Fig. 4: 0.05)"),
-    "modulus_factor": Field(float, default=CALIBRATED_MODULUS_FACTOR, low=1e-3, high=1e6, unit="1",
-                            help="skin E = modulus_factor x 3 rho R T of the case (the paper's E: 1)"),
+    "modulus_factor": Field(float, optional=True, low=1e-3, high=1e6, unit="1",
+                            help="skin E = modulus_factor x 3 rho R T of the case (x the law's factor; "
+                                 "the paper's E: 1); null: the calibration of the modulus law"),
     "E_Pa": Field(float, optional=True, low=1e-3, high=1e12, unit="Pa",
                   help="skin Young's modulus; overrides modulus_factor and modulus_law when given"),
-    "modulus_law": Field(str, default="constant", choices=MODULUS_LAWS,
+    "modulus_law": Field(str, default=DEFAULT_MODULUS_LAW, choices=MODULUS_LAWS,
                          help="constant: E = modulus_factor 3 rho R T (the paper's); collapse: that "
                               "x (phi_eq(T)/phi_eq(310 K))^collapse_exponent, a skin stiffening as its gel collapses"),
     "collapse_exponent": Field(float, default=SEMIDILUTE_EXPONENT, low=0.0, high=10.0, unit="1",
@@ -60,9 +64,9 @@ SITE = {
     "gel_volume_m3": Field(float, optional=True, low=1e-20, high=1.0, unit="m^3",
                            help="swollen gel V_g feeding one site; null: the specimen's "
                                 "volume per unit surface x spacing^2"),
-    "l_over_lc": Field(float, default=CALIBRATED_L_OVER_LC, low=1e-3, high=1e3, unit="1",
-                       help="l/l_c of eq. 9, site-to-site over gel-to-site Darcy path (calibrated; "
-                            "eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))"),
+    "l_over_lc": Field(float, optional=True, low=1e-3, high=1e3, unit="1",
+                       help="l/l_c of eq. 9, site-to-site over gel-to-site Darcy path; null: the "
+                            "calibration of the modulus law (eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))"),
 }
 SPECIMEN = {
     "diameter_m": Field(float, default=0.01, low=1e-4, high=1.0, unit="m",
@@ -104,10 +108,25 @@ def case_fields(**defaults):
     return {k: replace(f, default=defaults[k]) if k in defaults else f for k, f in CASE.items()}
 
 
-def case_skin(case, skin, where):
+def resolve_calibrated(cfg):
+    """Fill in a null ``skin.modulus_factor`` (and ``site.l_over_lc``, where the config has
+    a site section) with the calibration of the config's modulus law, in place; returns
+    ``cfg``. Idempotent."""
+    skin = cfg["skin"]
+    for section, key in (("skin", "modulus_factor"), ("site", "l_over_lc")):
+        if section in cfg and cfg[section][key] is None:
+            cfg[section][key] = CALIBRATED[skin["modulus_law"]][key]
+    return cfg
+
+
+def case_skin(case, skin, where, given_factor=True):
     """The overrides a case gives (its non-null skin keys), checked merged with the run's
-    ``skin`` section; returns them (in place of the case's full list of keys)."""
+    ``skin`` section; returns them (in place of the case's full list of keys). A case that
+    names another modulus law and no factor, in a run whose factor was not given, takes
+    that law's calibrated factor."""
     given = {k: v for k, v in (case.get("skin") or {}).items() if v is not None}
+    if not given_factor and given.get("modulus_law", skin["modulus_law"]) != skin["modulus_law"]:
+        given.setdefault("modulus_factor", CALIBRATED[given["modulus_law"]]["modulus_factor"])
     validate(dict(skin, **given), SKIN, where)
     return given
 

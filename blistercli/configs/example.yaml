@@ -22,9 +22,10 @@ skin:                    # defaults: the calibration of docs/model.md
   R0_m: 1.0e-3           # mean defect radius [m]
   H_m: 20.0e-6           # skin thickness [m]
   G0_J_per_m2: .inf      # adhesion energy [J/m^2]; .inf: never delaminates (paper: 0.05)
-  modulus_factor: 121.0  # skin E = modulus_factor x 3 rho R T of the case
+  modulus_factor: null   # skin E = modulus_factor x 3 rho R T of the case (x the law's factor);
+                         # null: the calibration of the modulus law (docs/paper-comparison.md)
   E_Pa: null             # skin modulus [Pa]; overrides modulus_factor and modulus_law when given
-  modulus_law: constant  # constant: E = modulus_factor 3 rho R T (the paper's); collapse: that
+  modulus_law: collapse  # constant: E = modulus_factor 3 rho R T (the paper's); collapse: that
                          # x (phi_eq(T)/phi_eq(310 K))^collapse_exponent (docs/model.md)
   collapse_exponent: 2.25  # nu of the collapse law (9/4: semidilute scaling)
 gel:
@@ -35,7 +36,8 @@ gel:
 site:                    # what one defect draws on
   gel_volume_m3: null    # swollen gel V_g feeding one site [m^3]; null: the specimen's
                          # volume per unit surface x spacing^2
-  l_over_lc: 0.15        # l / l_c of eq. 9 (calibrated; eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))
+  l_over_lc: null        # l / l_c of eq. 9; null: the calibration of the modulus law
+                         # (eq. 9's own l_c = V_c^(1/3) gives spacing / V_c^(1/3))
 integrator:
   method: auto           # auto: bdf at rtol <= 1e-4, tr-bdf2 above; or tr-bdf2 (2nd order, L-stable),
                          # backward-euler (the paper's), bdf (orders 1-5; rtol <= 1e-4)

@@ -255,7 +255,7 @@ def _met(o, dens):
     return bool(np.all((dens > 0) == o["blisters"]))
 
 
-def _trend_checks(result):
+def trend_checks(result):
     """(statement, met, detail) for each trend, from the densities at the read point."""
     conds, values = result["conditions"], result["values"]
     n = {c: float(v[0].mean()) for c, v in zip(conds, values)}
@@ -339,7 +339,7 @@ def report(result, source):
     lines += ["", "Met: a density within two standard deviations (the observation's and the seed "
               "mean's, combined); a yes/no statement in every replicate. A trend: strictly "
               "monotone (a fall may end at zero).", ""]
-    checks = _trend_checks(result)
+    checks = trend_checks(result)
     if checks:
         lines += ["## Trends", "", "| trend | met | term | model densities |", "|---|---|---:|---|"]
         for (label, ok, detail), term in zip(checks, result["terms"][len(result["observations"]):]):

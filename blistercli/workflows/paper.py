@@ -27,7 +27,7 @@ from blistercli.store import ensemble as ensemble_store
 from blistercli.store.atomic import write_text_atomic
 from blistercli.store.stamps import config_hash
 from blistercli.workflows import phasediagram
-from blistercli.workflows.calibrate import calibrate
+from blistercli.workflows.calibrate import calibrate, trend_checks
 from blistercli.workflows.ensemble.runner import run_ensemble
 from blistercli.workflows.ensemble.summary import alpha_fit
 
@@ -35,6 +35,7 @@ log = logging.getLogger("blistercli")
 
 CHI = tuple(gel.CHI_MODELS)            # every chi model, side by side
 RHOS, TEMPS = (0.54, 1.0, 1.58, 2.23), (310.0, 320.0, 330.0)
+FITS = (("constant", "paper"), ("constant", "cai-suo"), ("collapse", "paper"))      # (modulus law, chi model)
 # Cases A-F of Fig. 9b: rho rising at 330 K (A-C), then T falling at 1.58 rho0 (C-E), F: 2.23 at 320 K
 SURFACE_CASES = ((0.54, 330), (1.0, 330), (1.58, 330), (1.58, 320), (1.58, 310), (2.23, 320))
 
@@ -110,26 +111,31 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
         # the paper's folders are its own: a changed figure config replaces its run
         run_ensemble(spec, out / spec.name, n_jobs=n_jobs, force=True, curve=curve)
         runs[name] = (spec, out / spec.name)
-    # the same rho-T cases with the Cai-Suo chi model, everything else unchanged
-    cs = ensemble_config.resolve(ensemble_config.with_changes(
-        _small(_load("fig9")) if quick else _load("fig9"), {"name": "paper-fig9-cai-suo", "gel.chi_model": "cai-suo"}))
-    run_ensemble(cs, out / cs.name, n_jobs=n_jobs, force=True, curve=curve)
-    runs["fig9cs"] = (cs, out / cs.name)
+    # the same rho-T cases with the Cai-Suo chi model, and with the collapse law (each with
+    # its own calibration), everything else unchanged
+    for key, name, change in (("fig9cs", "paper-fig9-cai-suo", {"gel.chi_model": "cai-suo"}),
+                              ("fig9collapse", "paper-fig9-collapse", {"skin.modulus_law": "collapse"})):
+        spec = ensemble_config.resolve(ensemble_config.with_changes(
+            _small(_load("fig9")) if quick else _load("fig9"), dict(change, name=name)))
+        run_ensemble(spec, out / spec.name, n_jobs=n_jobs, force=True, curve=curve)
+        runs[key] = (spec, out / spec.name)
 
-    # blister calibrate on the experiments' statements, for both chi models
+    # blister calibrate on the experiments' statements: the constant law for both chi
+    # models, the collapse law for the paper's
     fits = {}
     base = load_yaml(shipped("calibration.yaml"))
-    for chi in CHI:
-        b = ensemble_config.with_changes(base, {"gel.chi_model": chi})
+    for law, chi in FITS:
+        b = ensemble_config.with_changes(base, {"gel.chi_model": chi, "skin.modulus_law": law})
         if quick:
             b = _small(b, sites=6)
-        base_path = out / f"calibration-base-{chi}.yaml"
+        tag = chi if law == "constant" else f"{law}-{chi}"
+        base_path = out / f"calibration-base-{tag}.yaml"
         import yaml
         write_text_atomic(base_path, yaml.safe_dump(b))
-        fits[chi] = calibrate(shipped("observations/paper-experiment.yaml"), out / f"calibrate-{chi}",
-                              base_override=base_path, n_jobs=n_jobs, curve=curve,
-                              max_evaluations=4 if quick else None, force=True,   # the paper's own folders
-                              intervals=not quick)
+        fits[law, chi] = calibrate(shipped("observations/paper-experiment.yaml"), out / f"calibrate-{tag}",
+                                   base_override=base_path, n_jobs=n_jobs, curve=curve,
+                                   max_evaluations=4 if quick else None, force=True,   # the paper's own folders
+                                   intervals=not quick)
 
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
     doc = comparison(curve, pd_spec, runs, fits, pred, quick)
@@ -159,7 +165,7 @@ def eq11(spec, alpha_folder, curve):
     R, TT = np.meshgrid(rho, T, indexing="ij")
     coef = single_blister.fit_eq5(R, TT, single_blister.beta(model, curve, R, TT)[0])[0]
     fit = alpha_fit(ensemble_store.read_summary(alpha_folder))
-    S = fit[0] if fit else np.nan
+    S = fit.S_per_mm2 if fit else np.nan
     V_c = float(model.skin.critical(curve, RHO0, 320.0)[0])
     k_geometric = lattice.spacing_m / np.cbrt(V_c)
     k = spec.l_over_lc
@@ -232,6 +238,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
     spec8, folder8 = runs["fig8"]
     rows8 = ensemble_store.read_summary(folder8)
     fit8 = alpha_fit(rows8)
+    ranges8 = {top: alpha_fit(rows8, alpha_max=top) for top in (1.0, 0.3)}
     half = alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in
                               zip(rows8, _density_at(folder8, 0.5).values())])
     a = np.array([r["alpha"] for r in rows8])
@@ -244,6 +251,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
     def table(key):
         return {(r["rho_rel"], r["T_K"]): r for r in ensemble_store.read_summary(runs[key][1])}
     n9 = {"paper": table("fig9"), "cai-suo": table("fig9cs")}
+    n9_collapse = table("fig9collapse")
     spec9 = runs["fig9"][0]
     lat9 = spec9.lattice
     P, C = CHI
@@ -288,23 +296,29 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"| needed by the statements: below 2.23/1.58 | {ratio_needed:.2f} | {ratio_needed:.2f} |",
         f"| best compromise by the lattice criterion: skin.modulus_factor, worst margin | {compromise[P][0]:.1f}, {compromise[P][1]:.3f} | {compromise[C][0]:.1f}, {compromise[C][1]:.3f} |",
         f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
-        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits[P]['fit']['skin.modulus_factor']:.1f} | {fits[C]['fit']['skin.modulus_factor']:.1f} |",
-        f"| ... worst margin, statements missed | {fits[P]['worst_margin']:.3f}, {_missed(fits[P])} | {fits[C]['worst_margin']:.3f}, {_missed(fits[C])} |",
-        f"| ... 95 % intervals (profile likelihood, conditional on the fit's seeds) | {_intervals(fits[P])} | {_intervals(fits[C])} |",
+        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits['constant', P]['fit']['skin.modulus_factor']:.1f} | {fits['constant', C]['fit']['skin.modulus_factor']:.1f} |",
+        f"| ... worst margin, statements missed | {fits['constant', P]['worst_margin']:.3f}, {_missed(fits['constant', P])} | {fits['constant', C]['worst_margin']:.3f}, {_missed(fits['constant', C])} |",
+        f"| ... 95 % intervals (profile likelihood, conditional on the fit's seeds) | {_intervals(fits['constant', P])} | {_intervals(fits['constant', C])} |",
         "",
         "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
         "beta2 T)/(1 - beta0), grows as (T - T0) with T0 = -beta1/beta2 fixed by the gel alone "
         "(for the paper's chi, near the temperature where chi = 1/2), so blisters at 1.58 rho0 and "
         "310 K with none at 2.23 rho0 and 330 K would need the ratio above to be below "
         f"{ratio_needed:.2f}. The calibration's reports: `runs/paper/calibrate-*/report.md`.",
+        *_laws_section(curve, lattice, statements, bounds, runs, fits),
         "", "## The lattice (Sec. 4, Fig. 8), under the paper's convention", "",
         f"{lat8.sites} x {lat8.sites} sites on a 5 cm square (l = {lat8.spacing_m * 1e3:.2f} mm), each "
         f"fed by the specimen's gel under it (V_g = {spec8.model.gel_volume_m3 * 1e9:.2f} mm^3); "
         f"{spec8.replicates} seeded replicates per alpha, {spec9.replicates} per rho-T case.", "",
         "| paper | quantity | quoted | tool | note |", "|---|---|---|---|---|",
-        (f"| Fig. 8d (model) | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8[0]:.3f} /mm^2, R^2 = {fit8[1]:.3f} ({fit8[2]} cases) | read when the gel's water is in (V* = 1 of the injection); read at half of it S = {half[0]:.3f} /mm^2 |"
+        (f"| Fig. 8d (model) | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8.S_per_mm2:.3f} /mm^2 over alpha {fit8.alpha_min:g}-{fit8.alpha_max:g} ({fit8.cases} cases with at most 80 % of sites inflated), R^2 = {fit8.R2:.3f}, chi^2/dof = {fit8.line_chi2_per_dof:.3g} | read when the gel's water is in (V* = 1 of the injection); read at half of it S = {half.S_per_mm2:.3f} /mm^2 |"
          if fit8 and half else "| Fig. 8d (model) | n = S alpha | 0.13 /mm^2 | too few cases | |"),
-        (f"| Sec. 4 (model) | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | |" if frac3 else ""),
+        (f"| Fig. 8d (model) | ... S over a narrower range | | " + "; ".join(
+            f"alpha <= {top:g}: {f.S_per_mm2:.3f} /mm^2" for top, f in ranges8.items() if f) + " | n(alpha) is not a line, so S depends on the range fitted |"
+         if fit8 else None),
+        (f"| Fig. 8d (model) | n ~ alpha^p over the same cases | p = 1 (a line) | p = {fit8.exponent:.3f} +- {fit8.exponent_se:.3f}, chi^2/dof = {fit8.power_chi2_per_dof:.3g} (the line's: {fit8.line_chi2_per_dof:.3g}) | weighted by the seeds' standard errors |"
+         if fit8 and np.isfinite(fit8.exponent) else None),
+        (f"| Sec. 4 (model) | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | |" if frac3 else None),
         f"| Sec. 4 (model) | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | |",
         f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {spec9.l_over_lc:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
         "", "## Fig. 9a: blister density at the twelve conditions [1/mm^2]", "",
@@ -316,20 +330,22 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"this model's own beta0, beta1, beta2 = {pred['coef'][0]:.4f}, {pred['coef'][1]:.1f} mol/m^3, "
         f"{pred['coef'][2]:.3f} mol/(m^3 K) (T0 = {pred['T0']:.1f} K) and S = {pred['S']:.3f} /mm^2 "
         f"of the same alpha sweep on this lattice, l/l_c = {pred['k']:g} (negative: 0, capped at "
-        f"every site, {pred['cap']:.3f} /mm^2); the Cai-Suo lattice at the read point; and what "
+        f"every site, {pred['cap']:.3f} /mm^2); the Cai-Suo lattice at the read point; the lattice "
+        "under the collapse modulus law (its own calibration) at the read point; and what "
         "the experiment says.", "",
-        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, later | eq. 11 | lattice, Cai-Suo |",
-        "|---:|---:|---|---:|---:|---:|---:|"]
+        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, later | eq. 11 | lattice, Cai-Suo | lattice, collapse law |",
+        "|---:|---:|---|---:|---:|---:|---:|---:|"]
     for r in RHOS:
         for t in TEMPS:
-            row, cs = n9[P].get((r, t)), n9[C].get((r, t))
+            row, cs, co = n9[P].get((r, t)), n9[C].get((r, t)), n9_collapse.get((r, t))
             if row is None:
                 continue
             seen = "none" if r == 2.23 else "blisters"
             lines.append(f"| {r:g} | {t:g} | {seen} | {row['density_mean_per_mm2']:.3f} +- "
                          f"{row['density_std_per_mm2']:.3f} | {row['density_late_mean_per_mm2']:.3f} +- "
                          f"{row['density_late_std_per_mm2']:.3f} | {pred['at'][r, t]:.3f} | "
-                         f"{cs['density_mean_per_mm2'] if cs else float('nan'):.3f} |")
+                         f"{cs['density_mean_per_mm2'] if cs else float('nan'):.3f} | "
+                         + (f"{co['density_mean_per_mm2']:.3f} +- {co['density_std_per_mm2']:.3f} |" if co else "- |"))
     lines += ["", "Reproduced: the balloon instability and its scaling; delamination with a frozen "
               "shape; inflation favoured by T and hindered by rho (one blister and the lattice); the "
               "two interaction regimes of Fig. 7; n rising with alpha and saturating with every site "
@@ -338,6 +354,59 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
               "at once (above); where eq. 11 and the lattice differ, the lattice is the model's "
               "answer and eq. 11 its scaling estimate.", ""]
     return "\n".join(line for line in lines if line is not None)
+
+
+def _laws_section(curve, lattice, statements, bounds, runs, fits):
+    """The paper's constant modulus law beside the collapse law, on the same statements."""
+    laws = ("constant", "collapse")
+    rows = {}
+    for law in laws:
+        spec = runs["fig9" if law == "constant" else "fig9collapse"][0]
+        model = spec.model
+        best, margins, _ = quasistatic.best_compromise(model, curve, lattice, statements, bounds)
+        coef = single_blister.fit_eq5(*_beta_grid(model, curve))[0]
+        fit = fits[law, "paper"]
+        trends = trend_checks(fit)
+        rows[law] = {
+            "criterion": int(np.sum(quasistatic.margins(model, curve, lattice, statements) > 0)),
+            "compromise": f"{best.skin.modulus_factor:.1f}, {margins.min():+.3f}",
+            "runs": _met_by_runs(runs["fig9" if law == "constant" else "fig9collapse"][1], statements),
+            "fit": fit, "T0": scaling.boundary_T0(coef),
+            "trends": f"{sum(ok for _, ok, _ in trends)} of {len(trends)}",
+            "met": f"{sum(fit['met'])} of {len(fit['met'])}", "chi2": fit["objective"],
+            "defaults": f"{model.skin.modulus_factor:g}, {spec.l_over_lc:g}"}
+    c, k = rows["constant"], rows["collapse"]
+    delta = c["chi2"] - k["chi2"]
+    n = len(statements)
+    lines = [
+        "", "## The two modulus laws on the same statements", "",
+        "The paper's skin has E = m 3 rho R T (`skin.modulus_law: constant`); the collapse law "
+        "stiffens it as its gel collapses, E = m 3 rho R T (phi_eq(T)/phi_eq(310 K))^(9/4) "
+        "(`collapse`, docs/model.md). Each law with its own calibration (paper chi, the same "
+        "observations, base and search); Fig. 9a's twelve cases run with each law's defaults.", "",
+        "| | constant (the paper's) | collapse |", "|---|---|---|",
+        f"| defaults: skin.modulus_factor, site.l_over_lc | {c['defaults']} | {k['defaults']} |",
+        f"| statements met by the lattice criterion (gamma_L) at the defaults, of {n} | {c['criterion']} | {k['criterion']} |",
+        f"| best compromise by the criterion: skin.modulus_factor, worst margin | {c['compromise']} | {k['compromise']} |",
+        f"| statements met by the integrated lattice at the defaults (every replicate), of {n} | {c['runs']} | {k['runs']} |",
+        f"| T0 of eq. 6 from the model's own beta fit [K] | {c['T0']:.1f} | {k['T0']:.1f} |",
+        f"| `blister calibrate`: observations met | {c['met']} | {k['met']} |",
+        f"| ... trends met | {c['trends']} | {k['trends']} |",
+        f"| ... best skin.modulus_factor, site.l_over_lc | {_best(c['fit'])} | {_best(k['fit'])} |",
+        f"| ... 95 % intervals | {_intervals(c['fit'])} | {_intervals(k['fit'])} |",
+        f"| ... minimum chi^2 | {c['chi2']:.4g} | {k['chi2']:.4g} |", "",
+        f"Comparison: both laws fit the same two keys (the collapse exponent is fixed at the "
+        f"semidilute 9/4, not fitted), so the likelihood-ratio statistic and the difference of "
+        f"Akaike's criterion are one number, Delta chi^2 = chi^2(constant) - chi^2(collapse) = "
+        f"{delta:.3g} in favour of {'collapse' if delta > 0 else 'constant'}. The yes/no terms "
+        "are a convention (a term of 1 at the criterion's boundary), so read it as a ranking, "
+        "not a p-value. Predictions use the collapse law by default (README); `blister paper` "
+        "reproduces the paper's figures with the constant law."]
+    return lines
+
+
+def _best(fit):
+    return ", ".join(f"{v:.4g}" for v in fit["fit"].values())
 
 
 def _intervals(fit):

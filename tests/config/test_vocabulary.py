@@ -6,6 +6,7 @@ import yaml
 
 from blistercli.config import ensemble as config
 from blistercli.config import phase, resources, sections
+from blistercli.config import pvtable as pvtable_config
 from blistercli.config.schema import validate
 from blistercli.constants import RHO0
 from blistercli.store import cache
@@ -63,13 +64,16 @@ def test_every_command_reads_the_shared_sections_with_the_same_defaults():
     """The same defaults, and the same geometry derived from them (the spacing, V_g)."""
     ensemble = config.resolve({"alpha": [1.0]})
     diagram = phase.resolve({})
-    derived = {("site", "gel_volume_m3")}
+    derived = {("site", "gel_volume_m3"), ("skin", "modulus_factor"), ("site", "l_over_lc")}
     for name in sections.SECTIONS:
         assert ensemble.resolved[name] == diagram.resolved[name], name
         for key, value in validate({}, sections.SECTIONS[name]).items():
             if (name, key) not in derived:
                 assert ensemble.resolved[name][key] == value, (name, key)
     assert ensemble.model == diagram.model and ensemble.lattice == diagram.lattice
+    law = ensemble.model.skin.modulus_law                  # the null keys are the law's calibration
+    assert ensemble.model.skin.modulus_factor == sections.CALIBRATED[law]["modulus_factor"]
+    assert ensemble.l_over_lc == sections.CALIBRATED[law]["l_over_lc"]
     assert ensemble.lattice.spacing_m > 2 * ensemble.model.skin.R0_m      # separate blisters
 
 
@@ -164,3 +168,21 @@ def test_a_key_that_moved_section_is_answered_with_where_it_went(old, new):
     with pytest.raises(InputError, match=new.replace(".", r"\.")) as exc:
         config.resolve({"alpha": [1.0], section: {key: "paper" if key == "domain" else 0.5}})
     assert exc.value.field == old
+
+
+def test_the_papers_constant_law_is_one_key_away_with_its_own_calibration():
+    """skin.modulus_law alone switches the model: a null modulus_factor and l_over_lc are the
+    chosen law's calibration, for the run and for a case that names the other law; a
+    factor given stays as given."""
+    other = {"constant": "collapse", "collapse": "constant"}[sections.DEFAULT_MODULUS_LAW]
+    case = {"rho_rel": 1.0, "T_K": 320.0}
+    switched = config.resolve({"cases": [case], "skin": {"modulus_law": other}})
+    assert switched.model.skin.modulus_factor == sections.CALIBRATED[other]["modulus_factor"]
+    assert switched.l_over_lc == sections.CALIBRATED[other]["l_over_lc"]
+    mixed = config.resolve({"cases": [case, dict(case, skin={"modulus_law": other})]})
+    assert mixed.resolved["cases"][1]["skin"] == {"modulus_law": other,
+                                                  "modulus_factor": sections.CALIBRATED[other]["modulus_factor"]}
+    given = config.resolve({"cases": [dict(case, skin={"modulus_law": other})], "skin": {"modulus_factor": 50.0}})
+    assert given.resolved["cases"][0]["skin"] == {"modulus_law": other}
+    assert pvtable_config.resolve({"skin": {"modulus_law": other}, "cases": [case]}).cases[0].skin.modulus_factor \
+        == sections.CALIBRATED[other]["modulus_factor"]

@@ -10,9 +10,11 @@ from blistercli.physics import criteria, gel, lattice_criterion
 from blistercli.physics import single_blister as sb
 from helpers import assert_one_line_error, invoke
 
-_DEFAULTS = phase.resolve({})
+# the paper's model: the constant modulus law with its calibration (most of this module)
+_DEFAULTS = phase.resolve({"skin": {"modulus_law": "constant"}})
 DEFAULT = _DEFAULTS.model
 LATTICE = _DEFAULTS.lattice
+COLLAPSE = phase.resolve({"skin": {"modulus_law": "collapse"}}).model
 
 
 STATEMENTS = observations.statements()          # the experiments' yes/no statements (Sec. 2.1)
@@ -31,6 +33,22 @@ def test_calibrated_defaults_meet_the_statements_clear_of_the_boundary(curve, rh
     _, got = sb.reached_equilibrium(DEFAULT, curve, np.array([rho_rel * RHO0]), np.array([T]))
     assert bool(got[0]) is inflated
     assert quasistatic.margins(DEFAULT, curve, LATTICE, [(rho_rel, T, inflated)], criterion="lattice")[0] > 0.1
+
+
+def test_the_collapse_laws_defaults_meet_every_statement(curve):
+    """The skin that stiffens as its gel collapses can meet all twelve statements, those the
+    paper's law cannot meet together included, by the lattice criterion (the best factor
+    by it; the default is the ensembles' fit, within its 5 % band): its boundary stays
+    between 1.58 and 2.23 rho0 from 310 to 330 K, where the paper's climbs past 2.23."""
+    best, margins, _ = quasistatic.best_compromise(COLLAPSE, curve, LATTICE, STATEMENTS, BOUNDS)
+    assert np.all(margins > 0), margins
+    defaults = quasistatic.margins(COLLAPSE, curve, LATTICE, STATEMENTS, criterion="lattice")
+    assert np.all(defaults > -0.05), defaults
+    rho_c = criteria.boundary(COLLAPSE, curve, np.array([310.0, 320.0, 330.0]), criterion="lattice",
+                              lattice=LATTICE) / RHO0
+    assert np.all((rho_c > 1.58) & (rho_c < 2.23)), rho_c
+    paper = criteria.boundary(DEFAULT, curve, np.array([310.0, 330.0]), criterion="lattice", lattice=LATTICE) / RHO0
+    assert paper[1] / paper[0] > 2.23 / 1.58
 
 
 def test_no_skin_modulus_meets_both_incompatible_statements(curve):
@@ -165,14 +183,14 @@ def test_the_best_compromise_is_found_from_any_start(curve):
 def test_phase_diagram_command(tmp_path):
     out = tmp_path / "pd.h5"
     invoke("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
-           cwd=tmp_path, check=True)
+           "--modulus-law", "constant", cwd=tmp_path, check=True)
     from blistercli.store import phase as phase_file
     d = phase_file.read(out)
     assert d.beta.shape == (20, 16) and d.V_eq_star.shape == (20, 16)
     assert d.rho_rel[0] == pytest.approx(0.5) and d.T_K[-1] == pytest.approx(335.0)
     assert np.all(np.isfinite(d.coef))
     assert list(d.boundary_T_K) == [310.0, 320.0, 330.0]
-    # inflation is favoured by T, hindered by rho: the boundary rises with T
+    # the paper's law: inflation is favoured by T, hindered by rho: the boundary rises with T
     for rho_c in (d.rho_rel_gamma, d.rho_rel_lattice):
         assert np.all(np.diff(rho_c) > 0) and np.all(np.isfinite(rho_c))
     with h5py.File(out) as f:                           # the layout: units beside the coefficients

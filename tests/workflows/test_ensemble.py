@@ -11,7 +11,8 @@ from blistercli.workflows import ensemble
 from blistercli.errors import InputError
 from helpers import assert_one_line_error, invoke, run_case
 
-SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6},
+# a sparse patch (each site on the gel of a 6 x 6 lattice over the specimen): quick runs with blisters
+SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6, "spacing_m": 6.93e-3},
          "alpha": [0.5, 4.0], "read": {"water_fraction": 0.25}}
 
 
@@ -144,8 +145,8 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
     """The equal-pressure resting state of a case that cannot inflate, against the
     integration run anyway: it approaches that state as the stall criterion tightens."""
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
-        # a sparse lattice (each site on much gel): the skip rule proves n = 0 for both
-        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}],
+        # the paper's law on a sparse lattice (each site on much gel): the skip rule proves n = 0
+        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}], "skin": {"modulus_law": "constant"},
                               "lattice": {"sites": 10, "spacing_m": 4.1568e-3},
                               "read": {"late_stall_fraction": stall_fraction}})
         (setup,) = ensemble.case_setups(cfg, curve)

@@ -31,8 +31,9 @@ def test_n_rises_with_alpha_nearly_linearly_then_saturates(alpha_rows):
     sd = np.array([r["density_std_per_mm2"] for r in alpha_rows])
     assert np.all(np.diff(n) > -2 * sd[1:])                   # monotone within the seed spread
     assert n[-1] > n[0] * 3
-    S, R2, used = ensemble.alpha_fit(alpha_rows)
-    assert used >= 3 and R2 > 0.85 and S > 0
+    fit = ensemble.alpha_fit(alpha_rows)
+    assert fit.cases >= 3 and fit.R2 > 0.85 and fit.S_per_mm2 > 0
+    assert fit.alpha_max < ALPHAS[-1] and 0.3 < fit.exponent < 1.3 and fit.exponent_se > 0
     assert alpha_rows[-1]["inflated_fraction"] == 1.0          # every site at large alpha
 
 
@@ -54,6 +55,20 @@ def test_20x20_and_40x40_agree_within_the_seed_spread(curve):
     assert abs(small["density_mean_per_mm2"] - large["density_mean_per_mm2"]) < 3 * spread
 
 
+@pytest.mark.slow
+def test_at_a_fixed_spacing_the_density_of_a_rho_T_case_does_not_depend_on_the_patch_size(curve):
+    """The spacing is the surface's; N only sets how large a patch of it the lattice is.
+    1.58 rho0 at 320 K (below the cap, where blisters compete): N = 20 against N = 40,
+    within two standard errors of the difference."""
+    case = {"cases": [{"rho_rel": 1.58, "T_K": 320.0}]}
+    small = _densities(dict(case, lattice={"sites": 20}), curve, reps=6)[0]
+    large = _densities(dict(case, lattice={"sites": 40}), curve, reps=3)[0]
+    cap = 1.0 / (config.resolve(case).lattice.spacing_m * 1e3) ** 2
+    assert 0.1 * cap < small["density_mean_per_mm2"] < 0.9 * cap        # set by the competition
+    se = np.hypot(small["density_std_per_mm2"] / np.sqrt(6), large["density_std_per_mm2"] / np.sqrt(3))
+    assert abs(small["density_mean_per_mm2"] - large["density_mean_per_mm2"]) < 2 * max(se, 1e-3)
+
+
 def test_tenfold_tighter_tolerance_changes_nothing_beyond_the_seed_spread(curve):
     base = {"lattice": {"sites": 12}, "alpha": [0.5, 2.0]}
     rtol = config.resolve(base).integrator.rtol
@@ -73,8 +88,10 @@ def test_n_falls_with_rho_and_rises_with_T(curve):
     slack = 2 * np.hypot(se[:, 1:], se[:, :-1]) + 1e-12        # two standard errors of a difference
     assert np.all(np.diff(n, axis=1) <= slack)                   # falls (or stays) with rho
     assert np.all(np.diff(n, axis=0) >= -np.hypot(se[1:], se[:-1]) * 2 - 1e-12)   # rises with T
-    assert n[0, 0] > 0 and n[1, 1] > 0 and n[2, 2] > 0           # blisters at each T, lower rho
-    assert n[0, 2] == 0 and n[0, 3] == 0 and n[1, 3] == 0        # the boundary: 1.58 rho0 at 310 K, ...
+    # the experiments' statements, all of them (the default collapse law): blisters below
+    # 2.23 rho0 at every T, in every replicate, and none at 2.23 rho0
+    assert np.all(n[:, :3] > 0) and np.all(n[:, 3] == 0)
+    assert np.all(np.array([r["blistering_fraction"] for r in rows]).reshape(3, 4)[:, :3] == 1.0)
     assert n[2, 1] > n[1, 1] > n[0, 1]                           # at rho0, clearly rising with T
 
 
@@ -83,8 +100,8 @@ def test_no_blister_at_2p23_rho0_at_310_and_320_K_and_the_miss_at_330_K(curve):
     """The experiments' 'fully hindered' case on the default 20 x 20 lattice: at 310 K the
     skip rule proves n = 0 for 20 seeds, and integrating 2 of them anyway agrees; at 320 K
     (next to the boundary) no seed of 20 has a blister when the count is read; at 330 K the
-    calibrated defaults grow blisters, the statement they miss (docs/model.md, Sec. 9)."""
-    cfg = config.resolve({"lattice": {"sites": 20},
+    paper's law, calibrated, grows blisters: the statement it misses (docs/model.md, Sec. 9)."""
+    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": "constant"},
                                    "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]})
     cold, warm, hot = ensemble.case_setups(cfg, curve)
     assert all(run_case(cfg, cold, curve, ensemble.seed_for(cfg.seed, 0, r)).skipped for r in range(20))
@@ -96,11 +113,17 @@ def test_no_blister_at_2p23_rho0_at_310_and_320_K_and_the_miss_at_330_K(curve):
     assert run_case(cfg, hot, curve, ensemble.seed_for(cfg.seed, 2, 0)).inflated.sum() > 0
 
 
-def test_skip_rule_is_never_wrong_near_the_boundary(curve):
+# cases on both sides of each modulus law's boundary (lattice criterion, 310-330 K)
+NEAR_BOUNDARY = {"constant": [(1.05, 310.0), (1.15, 310.0), (1.3, 310.0), (2.15, 320.0), (2.4, 320.0)],
+                 "collapse": [(1.85, 310.0), (1.95, 310.0), (1.75, 320.0), (1.85, 320.0), (2.1, 330.0)]}
+
+
+@pytest.mark.parametrize("law", ["constant", "collapse"])
+def test_skip_rule_is_never_wrong_near_the_boundary(curve, law):
     """Wherever the maximum-principle bound answers n = 0, the integrated lattice agrees;
     and the bound is sharp enough to answer most replicates that do end with n = 0."""
-    cases = [(1.05, 310.0), (1.15, 310.0), (1.3, 310.0), (2.15, 320.0), (2.4, 320.0)]
-    cfg = config.resolve({"lattice": {"sites": 20},
+    cases = NEAR_BOUNDARY[law]
+    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     skipped = zero = 0
     for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
@@ -116,7 +139,10 @@ def test_skip_rule_is_never_wrong_near_the_boundary(curve):
     assert zero >= 9 and skipped >= 0.8 * zero
 
 
-def test_lattice_criterion_predicts_the_integrated_lattice(curve):
+@pytest.mark.parametrize("law, cases", [
+    ("constant", [(0.54, 310.0), (1.0, 310.0), (1.0, 320.0), (1.58, 320.0), (1.58, 330.0), (2.0, 330.0)]),
+    ("collapse", [(1.5, 310.0), (2.0, 310.0), (1.5, 320.0), (2.0, 320.0), (1.7, 330.0), (2.3, 330.0)])])
+def test_lattice_criterion_predicts_the_integrated_lattice(curve, law, cases):
     """gamma_L with a replicate's own radii says whether that replicate grows a blister.
 
     The criterion is the quasi-static, equal-pressure limit; the lattice is
@@ -124,8 +150,7 @@ def test_lattice_criterion_predicts_the_integrated_lattice(curve):
     5 % are asserted (all of these are).
     """
     from blistercli.physics import lattice_criterion
-    cases = [(0.54, 310.0), (1.0, 310.0), (1.0, 320.0), (1.58, 320.0), (1.58, 330.0), (2.0, 330.0)]
-    cfg = config.resolve({"lattice": {"sites": 20},
+    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     model = cfg.model
     checked = 0
@@ -150,3 +175,17 @@ def test_identical_defects_reproduce_the_single_blister_criterion(curve):
                   for c, s in enumerate(ensemble.case_setups(cfg, curve)))
     assert hot.history.n_inflated.max() == 36 and hot.inflated.sum() > 0
     assert stiff.inflated_late.sum() == 0 and stiff.history.n_inflated.max() == 0
+
+
+def test_the_alpha_fit_states_its_range_and_tells_a_line_from_a_power_law():
+    a = np.array([0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 3.0])
+    rows = lambda n: [{"alpha": x, "density_mean_per_mm2": y, "density_std_per_mm2": 0.01 * y, "replicates": 4,
+                       "inflated_fraction": 1.0 if x > 2 else 0.5} for x, y in zip(a, n)]
+    line = ensemble.alpha_fit(rows(0.1 * a))
+    assert line.S_per_mm2 == pytest.approx(0.1) and line.exponent == pytest.approx(1.0)
+    assert (line.alpha_min, line.alpha_max, line.cases) == (0.05, 1.0, 6) and line.line_chi2_per_dof < 1e-20
+    power = ensemble.alpha_fit(rows(0.1 * a ** 0.79))
+    assert power.exponent == pytest.approx(0.79, abs=1e-9) and power.power_chi2_per_dof < 1e-12
+    assert power.line_chi2_per_dof > 100                                    # a line does not fit it
+    low = ensemble.alpha_fit(rows(0.1 * a ** 0.79), alpha_max=0.3)
+    assert low.alpha_max == 0.3 and low.S_per_mm2 > power.S_per_mm2         # S depends on the range

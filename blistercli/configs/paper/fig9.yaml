@@ -18,3 +18,5 @@ cases:
   - {rho_rel: 1.0, T_K: 330}
   - {rho_rel: 1.58, T_K: 330}
   - {rho_rel: 2.23, T_K: 330}
+# the paper's skin, E = modulus_factor 3 rho R T (its calibration: modulus_factor null)
+skin: {modulus_law: constant}

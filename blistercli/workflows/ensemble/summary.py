@@ -6,6 +6,8 @@ when the shrinking of the gel stalls; alpha: the gel's water injected) and, for
 rho-T cases, a later one (``read.late_stall_fraction``): the ``*_late`` columns say
 how much coarsening after the stall moves the count.
 """
+from typing import NamedTuple
+
 import numpy as np
 
 
@@ -48,21 +50,68 @@ def summarise(lattice, setup, parts):
     }
 
 
-def alpha_fit(rows, saturation=0.8):
-    """n = S alpha through the origin, over the cases before saturation.
+class AlphaFit(NamedTuple):
+    """n(alpha) over the cases used: n = S alpha through the origin (eq. 10), beside a power
+    law n = A alpha^p, each with its chi^2 per degree of freedom against the seed standard
+    errors (nan where a case has no seed spread to weigh it by)."""
 
-    Cases whose inflated fraction exceeds ``saturation`` are left out (every
-    site inflated: n no longer grows with alpha). Returns (S [/mm^2], R^2, used).
+    S_per_mm2: float
+    R2: float
+    cases: int
+    alpha_min: float
+    alpha_max: float
+    line_chi2_per_dof: float
+    exponent: float
+    exponent_se: float
+    power_chi2_per_dof: float
+
+
+def alpha_fit(rows, saturation=0.8, alpha_max=None):
+    """n(alpha) fitted over the cases before saturation (and up to ``alpha_max``).
+
+    Cases whose inflated fraction exceeds ``saturation`` are left out (every site
+    inflated: n no longer grows with alpha). S depends on the range fitted when n(alpha)
+    is not linear, so the range and the power law's exponent come with it. Returns an
+    :class:`AlphaFit`, or None with fewer than two cases.
     """
-    pts = [(r["alpha"], r["density_mean_per_mm2"]) for r in rows
-           if r["alpha"] is not None and r["inflated_fraction"] <= saturation]
+    pts = [(r["alpha"], r["density_mean_per_mm2"], r["density_std_per_mm2"] / np.sqrt(max(r["replicates"], 1)))
+           for r in rows if r["alpha"] is not None and r["inflated_fraction"] <= saturation
+           and (alpha_max is None or r["alpha"] <= alpha_max * (1 + 1e-12))]
     if len(pts) < 2:
         return None
-    a, n = np.array(pts).T
+    a, n, se = np.array(pts).T
     S = float(a @ n / (a @ a))
     ss_res = float(np.sum((n - S * a) ** 2))
     ss_tot = float(np.sum((n - n.mean()) ** 2))
-    return S, (1.0 - ss_res / ss_tot) if ss_tot > 0 else 1.0, len(pts)
+    R2 = (1.0 - ss_res / ss_tot) if ss_tot > 0 else 1.0
+    weighed = bool(np.all(se > 0))
+    line = float(np.sum(((n - S * a) / se) ** 2) / (len(a) - 1)) if weighed else np.nan
+    p, p_se, power = np.nan, np.nan, np.nan
+    if np.all(n > 0) and len(a) >= 3:
+        # log-log least squares, weighted by the seed standard error of log n
+        w = (n / se) ** 2 if weighed else np.ones_like(n)
+        X = np.stack([np.ones_like(a), np.log(a)], axis=1)
+        cov = np.linalg.inv(X.T @ (X * w[:, None]))
+        coef = cov @ (X.T @ (w * np.log(n)))
+        p = float(coef[1])
+        if weighed:
+            fit = np.exp(X @ coef)
+            power = float(np.sum(((n - fit) / se) ** 2) / (len(a) - 2))
+            p_se = float(np.sqrt(cov[1, 1] * max(power, 1.0)))
+    return AlphaFit(S, R2, len(pts), float(a.min()), float(a.max()), line, p, p_se, power)
+
+
+def describe_alpha_fit(fit):
+    """One sentence: S over its range, and the power law beside it."""
+    text = (f"n = S alpha over alpha {fit.alpha_min:g}-{fit.alpha_max:g} ({fit.cases} cases with at most "
+            f"80 % of sites inflated): S = {fit.S_per_mm2:.4g} /mm^2, R^2 = {fit.R2:.3f}")
+    if np.isfinite(fit.line_chi2_per_dof):
+        text += f", chi^2/dof = {fit.line_chi2_per_dof:.3g} against the seeds' standard errors"
+    if np.isfinite(fit.exponent):
+        text += f"; n ~ alpha^p with p = {fit.exponent:.3f}"
+        if np.isfinite(fit.exponent_se):
+            text += f" +- {fit.exponent_se:.3f} (chi^2/dof = {fit.power_chi2_per_dof:.3g})"
+    return text
 
 
 def fit_attrs(rows):
@@ -70,7 +119,7 @@ def fit_attrs(rows):
     fit = alpha_fit(rows)
     if not fit:
         return {}
-    return {"alpha_fit_S_per_mm2": fit[0], "alpha_fit_R2": fit[1], "alpha_fit_cases": fit[2]}
+    return {f"alpha_fit_{k}": v for k, v in fit._asdict().items()}
 
 
 def pooled(densities_per_set):
