@@ -146,11 +146,13 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
 
 def surface_labels(spec):
     """The case labels of Fig. 9b's cases A-F in a run of ``spec``."""
+    from blistercli.workflows.ensemble.cases import case_labels
+    names = case_labels(spec)
     labels = []
     for r, T in SURFACE_CASES:
         for i, c in enumerate(spec.cases):
             if abs(c.rho_rel - r) < 1e-9 and abs(c.T_K - T) < 1e-9:
-                labels.append(f"rhoT_{i:03d}")
+                labels.append(names[i])
     return labels
 
 
@@ -377,6 +379,18 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits):
             "defaults": f"{model.skin.modulus_factor:g}, {spec.l_over_lc:g}"}
     c, k = rows["constant"], rows["collapse"]
     delta = c["chi2"] - k["chi2"]
+    # which exponents of the collapse law can meet the statements (the criterion's best factor)
+    collapse_model = runs["fig9collapse"][0].model
+    exponents = []
+    for nu, label in ((1.0 / 3.0, "1/3 (affine)"), (2.0, "2"), (2.25, "9/4"), (2.5, "5/2"), (3.0, "3")):
+        _, m, _ = quasistatic.best_compromise(collapse_model.with_values({"skin.collapse_exponent": nu}),
+                                              curve, lattice, statements, bounds)
+        exponents.append(f"{label}: {int(np.sum(m > 0))} ({m.min():+.3f})")
+    spec9 = runs["fig9collapse"][0]
+    coverage = np.pi * spec9.model.skin.R0_m ** 2 / spec9.lattice.spacing_m ** 2
+    cap = spec9.full_density_per_mm2
+    fractions = [r["density_mean_per_mm2"] / cap for r in ensemble_store.read_summary(runs["fig9collapse"][1])
+                 if r["density_mean_per_mm2"] > 0]
     n = len(statements)
     lines = [
         "", "## The two modulus laws on the same statements", "",
@@ -394,7 +408,9 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits):
         f"| ... trends met | {c['trends']} | {k['trends']} |",
         f"| ... best skin.modulus_factor, site.l_over_lc | {_best(c['fit'])} | {_best(k['fit'])} |",
         f"| ... 95 % intervals | {_intervals(c['fit'])} | {_intervals(k['fit'])} |",
-        f"| ... minimum chi^2 | {c['chi2']:.4g} | {k['chi2']:.4g} |", "",
+        f"| ... minimum chi^2 | {c['chi2']:.4g} | {k['chi2']:.4g} |",
+        f"| the collapse exponent nu: statements met by the criterion at its best factor, of {n} (worst margin) | | {'; '.join(exponents)} |",
+        f"| defect coverage pi R0^2/l^2; densities that blister, as a fraction of the cap 1/l^2 = {cap:.3f} /mm^2 | {coverage:.2f} | {coverage:.2f}; {min(fractions):.2f} - {max(fractions):.2f} |", "",
         f"Comparison: both laws fit the same two keys (the collapse exponent is fixed at the "
         f"semidilute 9/4, not fitted), so the likelihood-ratio statistic and the difference of "
         f"Akaike's criterion are one number, Delta chi^2 = chi^2(constant) - chi^2(collapse) = "

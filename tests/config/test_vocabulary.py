@@ -28,7 +28,7 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
     cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
     invoke("ensemble", cfg, "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
-    ensemble = ensemble_store.read_results(tmp_path / "e").case("rhoT_000").P_c_Pa
+    ensemble = ensemble_store.read_results(tmp_path / "e").case("rho1.00_T320K").P_c_Pa
     assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
     # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
     paper_skin = float(model.with_values({"skin.modulus_factor": 1.0, "skin.modulus_law": "constant"})

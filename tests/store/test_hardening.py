@@ -74,7 +74,7 @@ def test_a_part_under_another_replicates_name_is_not_reused(clean_run, tmp_path)
     """Parts record their case, replicate and spawn key: one copied over another's name
     (here replicate 0 of the second case over replicate 1) is recomputed, not counted."""
     cfg, out, summary, parts = _copy(clean_run, tmp_path)
-    src, dst = out / "parts" / "alpha_001_r00000.npz", out / "parts" / "alpha_001_r00001.npz"
+    src, dst = out / "parts" / "alpha3.00_r00000.npz", out / "parts" / "alpha3.00_r00001.npz"
     shutil.copyfile(src, dst)
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     line, = [line for line in proc.stderr.splitlines() if "another replicate" in line]
@@ -251,12 +251,12 @@ def test_up_to_date_means_checked(clean_run, tmp_path, damage):
         (out / "summary.csv").unlink()
     else:
         with h5py.File(out / "results.h5", "r+") as f:
-            del f["cases/alpha_001/history"]
+            del f["cases/alpha3.00/history"]
     proc = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert "0 of 6 replicates to run" in proc.stderr and "up to date" not in proc.stderr
     assert ensemble_store.read_summary(out) == summary
     assert ensemble_store.EnsembleFolder(out).up_to_date(
-        yaml_load(out / "config.yaml"), ["alpha_000", "alpha_001"], 3) is None
+        yaml_load(out / "config.yaml"), ["alpha1.00", "alpha3.00"], 3) is None
     again = invoke("ensemble", cfg, "--out", out, cwd=tmp_path, check=True)
     assert "up to date" in again.stderr
 
@@ -297,7 +297,7 @@ def outputs(tmp_path_factory):
     ("t.h5", lambda f: f["master"].__delitem__("p"), ["P-V table", "p"]),
     ("t.h5", lambda f: f["master"].attrs.__delitem__("p_max"), ["P-V table", "p_max"]),
     ("p.h5", lambda f: f["grid"].__delitem__("beta"), ["phase diagram", "beta"]),
-    ("run", lambda f: f["cases/alpha_000"].__delitem__("history"), ["ensemble", "history"]),
+    ("run", lambda f: f["cases/alpha1.00"].__delitem__("history"), ["ensemble", "history"]),
 ])
 def test_plot_of_a_damaged_output_names_the_file_and_what_is_missing(outputs, clean_run, tmp_path, source,
                                                                      damage, words):

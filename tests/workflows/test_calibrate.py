@@ -123,7 +123,7 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
     (row,) = read_summary(tmp_path / "p")
     sets = sorted((tmp_path / "p" / "parameter-samples").iterdir())
     assert row["prediction_parameter_sets"] == len(sets) == len(result["samples"])
-    pooled = np.concatenate([[r.inflated.sum() / read_results(s).area_mm2 for r in read_results(s).case("rhoT_000").replicates]
+    pooled = np.concatenate([[r.inflated.sum() / read_results(s).area_mm2 for r in read_results(s).case("rho0.80_T325K").replicates]
                              for s in sets])
     assert row["prediction_q50_per_mm2"] == pytest.approx(np.median(pooled))
     assert row["prediction_q16_per_mm2"] <= row["prediction_q50_per_mm2"] <= row["prediction_q84_per_mm2"]

@@ -295,3 +295,11 @@ def test_summary_rows_show_how_many_replicates_blister_and_the_seed_quantiles(tm
         assert row["blistering_fraction"] == pytest.approx(np.mean(counts > 0))
         assert row["density_q16_per_mm2"] <= row["density_q50_per_mm2"] <= row["density_q84_per_mm2"]
         assert row["density_q50_per_mm2"] == pytest.approx(np.median(dens))
+
+
+def test_cases_are_named_by_what_they_are():
+    spec = config.resolve({"cases": [{"rho_rel": 0.8, "T_K": 312.0}, {"rho_rel": 1.575, "T_K": 312.5},
+                                     {"rho_rel": 0.8, "T_K": 312.0, "skin": {"modulus_factor": 50.0}}],
+                           "alpha": [1.0, 0.025]})
+    from blistercli.workflows.ensemble.cases import case_labels
+    assert case_labels(spec) == ["rho0.80_T312K", "rho1.575_T312.5K", "rho0.80_T312K_2", "alpha1.00", "alpha0.025"]

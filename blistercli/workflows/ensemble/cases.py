@@ -54,6 +54,7 @@ def case_setups(spec, curve):
     holds, V_g (1 - 1/J_s) with the J_s of ``spec.alpha_reference``: what a gel of that
     size can give at most (all of its water)."""
     model, lattice = spec.model, spec.lattice
+    labels = case_labels(spec)
     out = []
 
     def critical(model, rho_rel, T):
@@ -66,7 +67,7 @@ def case_setups(spec, curve):
         own = case_model(model, case)
         v_c, p_c, v_d, V_c, P_c = critical(own, case.rho_rel, case.T_K)
         J_s = float(model.gel.swollen_ratio(case.rho_rel * RHO0)[0])
-        out.append(CaseSetup(f"rhoT_{i:03d}", "rho-T", case.rho_rel, case.T_K, np.nan, v_c, p_c, v_d, V_c, P_c,
+        out.append(CaseSetup(labels[i], "rho-T", case.rho_rel, case.T_K, np.nan, v_c, p_c, v_d, V_c, P_c,
                              spec.l_over_lc, V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf,
                              model.gel, own.skin.R0_m))
     ref = spec.alpha_reference
@@ -74,8 +75,24 @@ def case_setups(spec, curve):
     J_s = float(model.gel.swollen_ratio(ref.rho_rel * RHO0)[0])
     water = spec.read.water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
     for i, a in enumerate(spec.alphas):
-        out.append(CaseSetup(f"alpha_{i:03d}", "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
+        out.append(CaseSetup(labels[len(spec.cases) + i], "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
                              1.0, 0.0, J_s, water / a, R0_m=model.skin.R0_m, injected_per_site=water))
+    return out
+
+
+def _number(x):
+    """Two decimals where they are exact, all the digits that matter where not."""
+    return f"{x:.2f}" if abs(float(f"{x:.2f}") - x) < 1e-12 else f"{x:g}"
+
+
+def case_labels(spec):
+    """The name of each case, rho-T cases then alpha values: what it is (``rho0.80_T312K``,
+    ``alpha1.00``), with ``_2``, ``_3`` ... on repeats (cases that differ only in their skin)."""
+    names = [f"rho{_number(c.rho_rel)}_T{c.T_K:g}K" for c in spec.cases] + [f"alpha{_number(a)}" for a in spec.alphas]
+    seen, out = {}, []
+    for name in names:
+        seen[name] = seen.get(name, 0) + 1
+        out.append(name if seen[name] == 1 else f"{name}_{seen[name]}")
     return out
 
 
