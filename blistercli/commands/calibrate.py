@@ -59,7 +59,7 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
     log.info("objective %.4g after %d evaluations (%.1f s)", result["objective"], result["evaluations"],
              result["seconds"])
     click.echo(str(folder / "report.md"))
-    if result.get("profiles"):
+    if result.get("trace"):
         try:
             from blistercli.commands.plot import plot_output
             for p in plot_output(folder / "calibration.h5"):

@@ -1,9 +1,13 @@
 """``blister plot``: the standard figures of any output, read through the store."""
+import logging
 from pathlib import Path
 
 import click
 
 from blistercli.commands.options import verbosity
+from blistercli.viz.common import FORMATS
+
+log = logging.getLogger("blistercli")
 
 
 def _what_folder(path):
@@ -30,10 +34,11 @@ def _read(path, reader, what):
                          "make it again with the command that wrote it") from None
 
 
-def plot_output(path, out_stem=None):
+def plot_output(path, out_stem=None, style=None, observations_path=None):
     """Read the output at ``path`` (an ensemble folder or an .h5 file of any command)
-    through its store and draw its standard figures; returns the paths written."""
-    from blistercli.config.spec import blister_model
+    through its store and draw its standard figures (``style``: a viz.common.FigureStyle;
+    ``observations_path``: an observations file drawn over an ensemble's densities);
+    returns the paths written."""
     from blistercli.errors import InputError
     from blistercli.store import curves
     from blistercli.store import ensemble as ensemble_store
@@ -56,34 +61,53 @@ def plot_output(path, out_stem=None):
         stem = stem or folder / "figures" / "ensemble"
         check_writable(stem, "--out")
         results = _read(folder, ensemble_store.read_results, "ensemble results.h5")
-        return ensemble.ensemble_figures(results, stem)
+        from blistercli.config.ensemble import resolve
+        from blistercli.workflows.ensemble.summary import describe_run
+        observations = []
+        if observations_path:
+            from blistercli.config.observations import load_observations
+            observations = load_observations(observations_path)[2]
+        return ensemble.ensemble_figures(results, stem, observations=observations,
+                                         description=describe_run(resolve(results.config)), style=style)
     stem = stem or path.with_suffix("")
     check_writable(stem, "--out")
     if kind == "pv-table":
-        return skin.pv_table_figures(_read(path, pvtable.read, "P-V table"), stem)
+        return skin.pv_table_figures(_read(path, pvtable.read, "P-V table"), stem, style=style)
     if kind == "phase-diagram":
         d = _read(path, phase.read, "phase diagram")
-        return phase_viz.phase_figures(d, blister_model(d.config), curves.master_curve(), stem)
+        from blistercli.config.phase import resolve as resolve_phase
+        spec = resolve_phase(d.config)
+        return phase_viz.phase_figures(d, spec.model, curves.master_curve(), stem, spec.conditions, style=style)
     if kind == "calibration":
-        from blistercli.store.calibration import read_profiles
-        from blistercli.viz.calibration import profile_figure
+        from blistercli.store.calibration import read_comparison, read_profiles
+        from blistercli.viz.calibration import observations_figure, profile_figure
         profiles, fitted = _read(folder, read_profiles, "calibration")
+        drawn = [observations_figure(*_read(folder, read_comparison, "calibration"), folder / "observations.png",
+                                     title=folder.name, style=style)]
         if not profiles:
-            raise InputError("RUN", f"{path} holds no profiles (a calibration without intervals)",
-                             "run blister calibrate again to compute them")
-        return [profile_figure(profiles, fitted, folder / "profiles.png", title=folder.name)]
+            log.warning("%s holds no profiles (a calibration without intervals): only the observations "
+                        "figure is drawn", path)
+            return drawn
+        return [profile_figure(profiles, fitted, folder / "profiles.png", title=folder.name, style=style)] + drawn
     raise InputError("RUN", f"{path} is a {kind} file, which has no standard figures",
                      "give an ensemble folder, a pv-table or a phase-diagram file")
 
 
 @click.command("plot")
 @click.argument("run_path", metavar="RUN")
-@click.option("--out", help="Stem of the PNG files (default beside the input).")
+@click.option("--out", help="Stem of the figure files (default beside the input).")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default="png", show_default=True,
+              help="File format: png, or pdf/svg (vector) for publication.")
+@click.option("--dpi", type=click.IntRange(30, 1200), default=150, show_default=True, help="Resolution of png output.")
+@click.option("--observations", "observations_path", type=click.Path(),
+              help="An observations file (as for blister calibrate) to draw over an ensemble's densities.")
 @verbosity
-def command(run_path, out):
-    """Standard figures of an output: an ensemble folder, a phase diagram or a P-V table."""
+def command(run_path, out, fmt, dpi, observations_path):
+    """Standard figures of an output: an ensemble folder, a phase diagram, a P-V table or
+    a calibration."""
     from blistercli.errors import InputError
+    from blistercli.viz.common import FigureStyle
     if not Path(run_path).exists():
         raise InputError("RUN", f"{run_path} does not exist", "give an ensemble folder or an .h5 output")
-    for p in plot_output(run_path, out):
+    for p in plot_output(run_path, out, FigureStyle(fmt, dpi), observations_path):
         click.echo(str(p))

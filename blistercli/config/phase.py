@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 
 from blistercli.config import sections
 from blistercli.config.schema import Field, validate
-from blistercli.config.spec import blister_model, lattice
+from blistercli.config.spec import blister_model, condition, lattice
 from blistercli.errors import InputError
 from blistercli.lattice.network import Lattice
 from blistercli.physics.single_blister import BlisterModel
@@ -24,7 +24,9 @@ GRID = {
     "boundary_T_K": Field(list, default=[310.0, 320.0, 330.0], items=sections.T_K,
                           help="temperatures at which rho_c of each criterion is solved for"),
 }
-SCHEMA = dict({"grid": Field(dict, items=GRID)},
+SCHEMA = dict({"grid": Field(dict, items=GRID),
+               "conditions": Field(list, default=[], items=sections.CASE,
+                                   help="the user's conditions, marked on the figures")},
               **sections.shared_schema("skin", "gel", "site", "lattice", "specimen"))
 MOVED = dict({k: f"grid.{k}" for k in GRID},
              **{k: f"gel.{k}" for k in sections.GEL},
@@ -53,6 +55,7 @@ class PhaseSpec:
     grid: Grid
     model: BlisterModel
     lattice: Lattice
+    conditions: tuple               # of Condition: marked on the figures
     resolved: dict = field(repr=False, compare=False)
     hash: str = ""
 
@@ -66,4 +69,5 @@ def resolve(raw):
             raise InputError(f"grid.{lo}", f"must be below grid.{hi} ({g[lo]:g} >= {g[hi]:g})",
                              "swap or widen the range")
     grid = Grid(**dict(g, boundary_T_K=tuple(g["boundary_T_K"])))
-    return PhaseSpec(grid, blister_model(cfg), lattice(cfg["lattice"]), cfg, config_hash(cfg))
+    return PhaseSpec(grid, blister_model(cfg), lattice(cfg["lattice"]),
+                     tuple(condition(c) for c in cfg["conditions"]), cfg, config_hash(cfg))

@@ -178,3 +178,20 @@ def read_profiles(folder):
                         {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
                         str(g.attrs["constrained"]))
     return out, fitted
+
+
+def read_comparison(folder):
+    """(observations, conditions [(rho_rel, T_K)], the model's density [1/mm^2] at each
+    condition at the fitted values) of the calibration in ``folder``: what its
+    observations figure draws."""
+    import h5py
+    import numpy as np
+    fitted = read_fit(folder)
+    with h5py.File(Path(folder) / "calibration.h5", "r") as f:
+        inputs = json.loads(f.attrs["inputs"])
+        keys = json.loads(f.attrs["fit_keys"])
+        x = f["x"][()]
+        best = int(np.argmin(np.max(np.abs(np.log(x) - np.log([fitted[k] for k in keys])), axis=1)))
+        dens = f["density_mean_per_mm2"][best]
+        conditions = [tuple(c) for c in json.loads(f.attrs["conditions"])]
+    return inputs["observations"], conditions, dens

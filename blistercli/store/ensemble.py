@@ -136,6 +136,7 @@ class StoredReplicate:
     inflated: np.ndarray
     defect_radius_m: np.ndarray
     history: History
+    neck_radius_m: np.ndarray = None
 
 
 @dataclass(frozen=True)
@@ -456,9 +457,10 @@ def read_results(folder):
         config = json.loads(f.attrs["inputs"])
         for label, g in f["cases"].items():
             vol, inflated, radius = g["volume"][()], g["inflated"][()], g["defect_radius"][()]
+            neck = g["neck_radius"][()]
             hist, at = g["history"][()], g["history_offsets"][()]
-            reps = [StoredReplicate(vol[r], inflated[r], radius[r], History.from_array(hist[at[r]:at[r + 1]]))
-                    for r in range(len(vol))]
+            reps = [StoredReplicate(vol[r], inflated[r], radius[r], History.from_array(hist[at[r]:at[r + 1]]),
+                                    neck[r]) for r in range(len(vol))]
             cases.append(CaseResults(label, str(g.attrs["kind"]), *(float(g.attrs[k]) for k in
                                      ("rho_rel", "T_K", "alpha", "V_c_m3", "P_c_Pa")), _row_of(g.attrs), reps))
     lattice = config.get("lattice", {})

@@ -1,10 +1,11 @@
-"""A calibration's figure: each fitted key's profile likelihood with its intervals."""
+"""A calibration's figures: each fitted key's profile likelihood with its intervals, and
+each observation beside the model at the fitted values."""
 import numpy as np
 
 from blistercli.viz import common
 
 
-def profile_figure(profiles, fitted, path, title="calibration"):
+def profile_figure(profiles, fitted, path, title="calibration", style=None):
     """One panel per key: Delta chi^2 of its profile against its value (log axis), the
     68 % and 95 % levels, the intervals shaded and the best value marked."""
     plt = common.plt()
@@ -28,4 +29,32 @@ def profile_figure(profiles, fitted, path, title="calibration"):
         ax.legend(fontsize=7)
     fig.suptitle(f"{title}: profile likelihoods (levels 1 and 3.84: 68 % and 95 %)", fontsize=10)
     fig.tight_layout()
-    return common.save(fig, path)
+    return common.save(fig, path, style)
+
+
+def observations_figure(observations, conditions, model_density, path, title="calibration", style=None):
+    """Each observation (a density with its std, or a yes/no statement) beside the model's
+    density at its condition, at the fitted values."""
+    plt = common.plt()
+    fig, ax = plt.subplots(figsize=(max(5.0, 0.55 * len(observations) + 2.0), 4.0))
+    x = np.arange(len(observations))
+    model = [model_density[conditions.index((o["rho_rel"], o["T_K"]))] for o in observations]
+    ax.plot(x, model, "o", color="tab:blue", label="model, fitted values (seed mean)")
+    said = set()
+    for i, o in enumerate(observations):
+        if o.get("density_per_mm2") is not None:
+            ax.errorbar(i, o["density_per_mm2"], yerr=o.get("std_per_mm2") or 0.0, fmt="D", color="k",
+                        capsize=3, label=None if "d" in said else "measured density (+- std)")
+            said.add("d")
+        else:
+            kind = "blisters" if o["blisters"] else "none"
+            ax.plot(i, 0.0, "^" if o["blisters"] else "x", color="k", ms=9, mew=2, clip_on=False,
+                    label=None if kind in said else f"statement: {kind}")
+            said.add(kind)
+    ax.set_xticks(x, [f"{o['rho_rel']:g} rho0\n{o['T_K']:g} K" for o in observations], fontsize=7)
+    ax.set_ylabel("n [1/mm^2]")
+    ax.set_ylim(bottom=0)
+    ax.set_title(f"{title}: each observation beside the model", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return common.save(fig, path, style)

@@ -1,5 +1,16 @@
-"""What every figure shares: matplotlib on demand, atomic saving, insets."""
+"""What every figure shares: matplotlib on demand, the output format, atomic saving, insets."""
+from dataclasses import dataclass
 from pathlib import Path
+
+FORMATS = ("png", "pdf", "svg")
+
+
+@dataclass(frozen=True)
+class FigureStyle:
+    """How figures are written: ``format`` one of FORMATS, ``dpi`` for raster output."""
+
+    format: str = "png"
+    dpi: int = 150
 
 
 def plt():
@@ -15,14 +26,16 @@ def plt():
     return pyplot
 
 
-def save(fig, path):
-    """Write ``fig`` to ``path`` (PNG) atomically and close it; returns the path."""
+def save(fig, path, style=None):
+    """Write ``fig`` to ``path`` atomically (its suffix replaced by the style's format) and
+    close it; returns the path written."""
     from blistercli.store.atomic import atomic_path
+    style = style or FigureStyle()
     pyplot = plt()
-    path = Path(path)
+    path = Path(path).with_suffix(f".{style.format}")
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+        fig.savefig(tmp, dpi=style.dpi, format=style.format)
     pyplot.close(fig)
     return path
 

@@ -1,113 +1,180 @@
-"""Ensemble figures: Fig. 8c-d (alpha sweeps), Fig. 9a (density against rho and T) and
-Fig. 9b (simulated surfaces), from a run's results (store.ensemble.EnsembleResults)."""
+"""Ensemble figures, from a run's results (store.ensemble.EnsembleResults): the density
+against alpha (Fig. 8c-d), against rho and T (Fig. 9a) and the simulated surfaces
+(Fig. 9b).
+
+Every figure says what run it shows (``description``: the lattice, the replicates, the
+skin law), draws the ceiling (every defect inflated, 1/l^2), and shows the spread of
+the replicates as their 16-84 % quantiles, which respect n >= 0 (a prediction with the
+calibration's uncertainty: its own 16-84 % band). ``observations`` (measured densities
+and yes/no statements) are drawn over the model."""
 import numpy as np
 
 from blistercli.viz import common
 
 
-def ensemble_figures(results, out_stem, surface_cases=None, predictions=None):
-    """Standard figures of an ensemble run (store.ensemble.EnsembleResults): n against
-    alpha / rho / T, n(V*), surfaces, as ``{out_stem}-fig8d.png`` etc.
+def _band(c):
+    """(n, lower, upper) of a case: the prediction's median and 16-84 % band when it has
+    one, else the seed mean and the replicates' 16-84 % quantiles."""
+    s = c.summary
+    if s.get("prediction_q50_per_mm2") is not None:
+        return s["prediction_q50_per_mm2"], s["prediction_q16_per_mm2"], s["prediction_q84_per_mm2"]
+    lo, hi = s.get("density_q16_per_mm2"), s.get("density_q84_per_mm2")
+    n = c.density
+    return n, (n if lo is None else min(lo, n)), (n if hi is None else max(hi, n))
 
-    Fig. 9a draws the density at the read point (markers, bars: seed std), shades the
-    band to the later read point, and ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11)
-    as dashed lines."""
+
+def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, observations=(),
+                     description="", titles=None, style=None):
+    """Standard figures of an ensemble run: n against alpha, n(V*), n against rho and T
+    and the surfaces, as ``{out_stem}-alpha.png`` etc. (``titles``: {figure: title} to
+    use instead, as ``blister paper`` names the paper's figures; the file names follow
+    them: fig8d, fig8c, fig9a, fig9b).
+
+    ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11) are drawn dashed; ``observations``
+    are dicts with rho_rel, T_K and either density_per_mm2 (with std_per_mm2) or
+    blisters (bool)."""
     plt = common.plt()
+    titles = titles or {}
+    names = {"alpha": "fig8d", "history": "fig8c", "rho-T": "fig9a", "surface": "fig9b"} if titles else \
+        {k: k for k in ("alpha", "history", "rho-T", "surface")}
     cases, area = results.cases, results.area_mm2
+    cap = 1.0 / (results.spacing_m * 1e3) ** 2
+    sub = f"\n{description}" if description else ""
     paths = []
+
+    def ceiling(ax):
+        ax.axhline(cap, color="0.4", ls=":", lw=1, label=f"every defect inflated (1/l^2 = {cap:.3g} /mm^2)")
+
     alpha = sorted((c for c in cases if c.kind == "alpha"), key=lambda c: c.alpha)
     if alpha:
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(6.4, 4.4))
         a = np.array([c.alpha for c in alpha])
-        ax.errorbar(a, [c.density for c in alpha], yerr=[c.density_std for c in alpha], fmt="o-", capsize=3,
-                    label="blister density n")
+        n, lo, hi = np.array([_band(c) for c in alpha]).T
+        ax.errorbar(a, n, yerr=[n - lo, hi - n], fmt="o-", capsize=3, label="blister density n (bars: 16-84 %)")
+        ceiling(ax)
         ax.set_xlabel("alpha = q_G l / (kappa P_c) [-]")
-        ax.set_ylabel("n [1/mm^2] (bars: seed std)")
+        ax.set_ylabel("n [1/mm^2]")
+        ax.set_ylim(bottom=0)
         ax2 = ax.twinx()
-        ax2.plot(a, [c.summary["mean_volume_mm3"] or np.nan for c in alpha], "s--", color="tab:orange", label="mean inflated volume")
+        ax2.plot(a, [c.summary["mean_volume_mm3"] or np.nan for c in alpha], "s--", color="tab:orange",
+                 label="mean inflated volume")
         ax2.set_ylabel("mean inflated volume [mm^3]")
         ax2.set_yscale("log")
-        ax.set_title("Fig. 8d: density and mean volume against alpha")
-        fig.legend(loc="lower right", fontsize=8)
-        paths.append(common.save(fig, f"{out_stem}-fig8d.png"))
-        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.set_title(titles.get("alpha", "Blister density and mean volume against alpha") + sub, fontsize=9)
+        fig.legend(loc="lower right", fontsize=7)
+        fig.tight_layout()
+        paths.append(common.save(fig, f"{out_stem}-{names['alpha']}", style))
+        fig, ax = plt.subplots(figsize=(6.4, 4.4))
         for c in alpha[:: max(1, len(alpha) // 4)]:
             h = c.replicates[0].history
             ax.plot(h.V_star, h.n_inflated / area, label=f"alpha = {c.alpha:g}")
+        ceiling(ax)
         ax.set_xlabel("V* (the fraction of the gel's water injected) [-]")
         ax.set_ylabel("n [1/mm^2]")
-        ax.set_title("Fig. 8c: blister density during inflation (seed 0)")
-        ax.legend(fontsize=8)
-        paths.append(common.save(fig, f"{out_stem}-fig8c.png"))
+        ax.set_title(titles.get("history", "Blister density during inflation (first replicate)") + sub, fontsize=9)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(common.save(fig, f"{out_stem}-{names['history']}", style))
     rhot = [c for c in cases if c.kind == "rho-T"]
     if rhot:
-        fig, ax = plt.subplots(figsize=(6.5, 4.5))
-        for T in sorted({c.T_K for c in rhot}):
-            cs = sorted((c for c in rhot if c.T_K == T), key=lambda c: c.rho_rel)
-            rho = [c.rho_rel for c in cs]
-            bar = ax.errorbar(rho, [c.density for c in cs], yerr=[c.density_std for c in cs], fmt="o-",
-                              capsize=3, label=f"T = {T:g} K, lattice")
-            ax.fill_between(rho, [c.density for c in cs], [c.summary["density_late_mean_per_mm2"] for c in cs],
-                            color=bar[0].get_color(),
-                            alpha=0.2, lw=0)
-            if predictions and T in predictions:
-                ax.plot(*predictions[T], "--", color=bar[0].get_color(), lw=1, label=f"T = {T:g} K, eq. 11")
-        ax.set_xlabel("crosslink density rho / rho0 [-]")
-        ax.set_ylabel("n [1/mm^2] (bars: seed std)")
-        ax.set_title("Fig. 9a: blister density (shaded: to the later read point)", fontsize=10)
-        ax.legend(fontsize=7)
-        paths.append(common.save(fig, f"{out_stem}-fig9a.png"))
-        chosen = surface_cases or [c.label for c in rhot][:6]
-        paths.append(surface_figure([c for c in rhot if c.label in chosen], results.sites, f"{out_stem}-fig9b.png",
-                                    order=chosen))
+        paths.append(_density_figure(plt, rhot, cap, ceiling, predictions, observations,
+                                     titles.get("rho-T", "Blister density against crosslink density") + sub,
+                                     f"{out_stem}-{names['rho-T']}", style))
+        chosen = surface_cases or [c.label for c in rhot]
+        paths.append(surface_figure([c for c in rhot if c.label in chosen], results.sites, results.spacing_m,
+                                    f"{out_stem}-{names['surface']}", order=chosen,
+                                    title=titles.get("surface", "Simulated surfaces") + sub, style=style))
     return paths
 
 
-def _height_map(volumes, inflated, n_side, scale, upsample=8):
-    """A smooth surface: one Gaussian bump per inflated site, height and width ~ V^(1/3).
+def _density_figure(plt, rhot, cap, ceiling, predictions, observations, title, path, style):
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    temps = sorted({c.T_K for c in rhot} | {o["T_K"] for o in observations})
+    colours = {T: f"C{i}" for i, T in enumerate(temps)}
+    for T in sorted({c.T_K for c in rhot}):
+        cs = sorted((c for c in rhot if c.T_K == T), key=lambda c: c.rho_rel)
+        rho = [c.rho_rel for c in cs]
+        n, lo, hi = np.array([_band(c) for c in cs]).T
+        col = colours[T]
+        ax.errorbar(rho, n, yerr=[n - lo, hi - n], fmt="o-", capsize=3, color=col, label=f"T = {T:g} K, model")
+        ax.fill_between(rho, n, [c.summary["density_late_mean_per_mm2"] for c in cs], color=col, alpha=0.15, lw=0)
+        if predictions and T in predictions:
+            ax.plot(*predictions[T], "--", color=col, lw=1, label=f"T = {T:g} K, eq. 11 (scaling estimate)")
+    ceiling(ax)
+    said = set()
+    for o in observations:
+        col = colours[o["T_K"]]
+        if o.get("density_per_mm2") is not None:
+            ax.errorbar(o["rho_rel"], o["density_per_mm2"], yerr=o.get("std_per_mm2") or 0.0, fmt="D",
+                        color=col, mec="k", capsize=3, ms=6, zorder=5,
+                        label=None if "density" in said else "measured density")
+            said.add("density")
+        else:
+            kind = "blisters" if o["blisters"] else "none"
+            ax.plot(o["rho_rel"], 0.0, "^" if o["blisters"] else "x", color=col, ms=9, mew=2,
+                    clip_on=False, zorder=5, label=None if kind in said else f"experiment: {kind} (at n = 0)")
+            said.add(kind)
+    ax.set_xlabel("crosslink density rho / rho0 [-]")
+    ax.set_ylabel("n [1/mm^2]")
+    ax.set_ylim(bottom=-0.02 * cap, top=1.08 * cap)
+    ax.set_title(title + "\n(bars: 16-84 % of the replicates; shaded: to the later read point)", fontsize=9)
+    ax.legend(fontsize=6.5, loc="upper right", ncol=2)
+    fig.tight_layout()
+    return common.save(fig, path, style)
 
-    ``scale`` is common to all panels, so an uninflated surface stays flat.
-    """
-    size = np.where(inflated > 0, np.cbrt(np.maximum(volumes, 0.0)), 0.0).reshape(n_side, n_side) / scale
-    m = n_side * upsample
-    x = (np.arange(m) + 0.5) / upsample
-    h = np.zeros((m, m))
-    for (i, j), s in np.ndenumerate(size):
-        if s <= 0:
-            continue
-        w = 0.12 + 0.3 * s
-        dx = (x[:, None] - (i + 0.5) + n_side / 2) % n_side - n_side / 2
-        dy = (x[None, :] - (j + 0.5) + n_side / 2) % n_side - n_side / 2
-        h = np.maximum(h, s * np.exp(-(dx**2 + dy**2) / (2 * w**2)))
-    return h
+
+def cap_height(volume, a):
+    """Height h [m] of a spherical cap of volume ``volume`` [m^3] over a circle of radius
+    ``a`` [m]: the real root of pi h (3 a^2 + h^2)/6 = V (vectorised)."""
+    V, a = np.maximum(np.asarray(volume, float), 0.0), np.asarray(a, float)
+    q = 3.0 * V / np.pi
+    d = np.sqrt(q * q + a**6)                       # Cardano: h^3 + 3 a^2 h - 6 V/pi = 0
+    return np.cbrt(q + d) + np.cbrt(q - d)
 
 
-def surface_figure(cases, n_side, path, order=None):
-    """Fig. 9b: one replicate's surface per case, wrapped on a cylinder (2 x 3 panels)."""
+def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated surfaces", style=None):
+    """One replicate's surface per case, seen from above: the periodic patch of N x N
+    defects at the true spacing [mm], each blister a dome over its neck (its real radius),
+    coloured by its height, every defect outlined; one colour bar for all panels."""
     plt = common.plt()
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.colors import Normalize
     if order:
         by_label = {c.label: c for c in cases}
         cases = [by_label[k] for k in order if k in by_label]
+    l_mm = spacing_m * 1e3
+    ij = np.indices((n_side, n_side)).reshape(2, -1).T
+    centres = (ij + 0.5) * l_mm
     first = [c.replicates[0] for c in cases]
-    scale = max([np.cbrt(np.max(np.where(r.inflated > 0, r.volume_m3, 0.0))) for r in first] + [1e-30])
-    cols = min(3, max(len(cases), 1))
+    heights = []
+    for r in first:
+        neck = r.neck_radius_m if r.neck_radius_m is not None else r.defect_radius_m
+        heights.append(np.where(r.inflated > 0, cap_height(r.volume_m3, neck), 0.0) * 1e3)
+    norm = Normalize(0.0, max([float(np.max(h)) for h in heights] + [1e-6]))
+    cols = min(4, max(len(cases), 1))
     rows = int(np.ceil(len(cases) / cols)) or 1
-    fig = plt.figure(figsize=(4.0 * cols, 4.0 * rows))
-    for idx, c in enumerate(cases):
-        ax = fig.add_subplot(rows, cols, idx + 1, projection="3d")
-        h = _height_map(c.replicates[0].volume_m3, c.replicates[0].inflated, n_side, scale)
-        theta = np.linspace(0, 2 * np.pi, h.shape[0])
-        z = np.linspace(0, 2.5, h.shape[1])
-        TH, Z = np.meshgrid(theta, z, indexing="ij")
-        r = 1.0 + 0.3 * h
-        stride = max(1, h.shape[0] // 128)         # at most ~128 x 128 facets a panel: 3D rendering is slow
-        ax.plot_surface(r * np.cos(TH), r * np.sin(TH), Z, facecolors=plt.cm.viridis(np.clip(h, 0, 1)),
-                        rstride=stride, cstride=stride, linewidth=0, antialiased=False, shade=False)
-        ax.set_box_aspect((1, 1, 1.2))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.8, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[len(cases):]:
         ax.set_axis_off()
-        ax.set_title(f"{chr(65 + idx)}: rho = {c.rho_rel:.2f} rho0, {c.T_K:.0f} K, "
-                     f"n = {c.density:.2f}/mm^2", fontsize=9)
-    fig.suptitle("Fig. 9b: simulated surfaces (one replicate each; bumps: inflated blisters), "
-                 "wrapped on a cylinder")
-    fig.tight_layout()
-    return common.save(fig, path)
+    for ax, c, r, h in zip(axes.flat, cases, first, heights):
+        neck = (r.neck_radius_m if r.neck_radius_m is not None else r.defect_radius_m) * 1e3
+        ax.add_collection(EllipseCollection(2 * r.defect_radius_m * 1e3, 2 * r.defect_radius_m * 1e3, 0.0,
+                                            units="xy", offsets=centres, offset_transform=ax.transData,
+                                            facecolors="none", edgecolors="0.75", linewidths=0.4))
+        up = r.inflated > 0
+        if np.any(up):
+            ax.add_collection(EllipseCollection(2 * neck[up], 2 * neck[up], 0.0, units="xy", offsets=centres[up],
+                                                offset_transform=ax.transData, array=h[up], cmap="viridis",
+                                                norm=norm, edgecolors="k", linewidths=0.3))
+        ax.set_xlim(0, n_side * l_mm)
+        ax.set_ylim(0, n_side * l_mm)
+        ax.set_aspect("equal")
+        ax.tick_params(labelsize=6)
+        ax.set_title(f"{c.rho_rel:g} rho0, {c.T_K:g} K: n = {c.density:.3g} /mm^2", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("mm", fontsize=7)
+    sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
+    fig.colorbar(sm, ax=axes.ravel().tolist(), label="blister height [mm]", shrink=0.8)
+    fig.suptitle(f"{title}\n(first replicate of each case, seen from above: each blister a dome over its "
+                 "neck, to scale; grey: every defect)", fontsize=9)
+    return common.save(fig, path, style)

@@ -8,6 +8,13 @@ from blistercli.store.figures import FigureStamps, file_key
 from blistercli.viz import ensemble, gel, phase, skin
 
 
+TITLES = {"alpha": "Fig. 8d: blister density and mean volume against alpha",
+          "history": "Fig. 8c: blister density during inflation (first replicate)",
+          "rho-T": "Fig. 9a: blister density against crosslink density, the experiments' statements marked",
+          "surface": "Fig. 9b: simulated surfaces"}
+FIGURES_VERSION = 2          # how the ensemble figures are drawn: a change redraws them
+
+
 def paper_figures(paper):
     """Every figure of ``paper`` (a workflows.paper.PaperRuns) into ``paper.out/figures``;
     returns their paths."""
@@ -41,14 +48,18 @@ def paper_figures(paper):
     draw(["fig5a.png", "fig6a.png", "fig6bc.png"],
          {"config": paper.phase_spec.resolved, "h5": file_key(paper.phase_path)}, draw_phase)
 
-    def draw_ensemble(folder, **kw):
-        for p in ensemble.ensemble_figures(ensemble_store.read_results(folder), figs.folder / "ensemble", **kw):
+    def draw_ensemble(key, **kw):
+        folder = paper.runs[key][1]
+        for p in ensemble.ensemble_figures(ensemble_store.read_results(folder), figs.folder / "ensemble",
+                                           titles=TITLES, description=paper.descriptions[key], **kw):
             p.replace(figs.folder / p.name.replace("ensemble-", ""))
     f8 = paper.runs["fig8"][1]
-    draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5")}, lambda: draw_ensemble(f8))
+    draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5"), "v": FIGURES_VERSION},
+         lambda: draw_ensemble("fig8"))
     f9 = paper.runs["fig9"][1]
     pred = paper.eq11
     predictions = {T: (pred["rho_rel"], pred["n"][T]) for T in pred["n"]}
-    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred["key"]},
-         lambda: draw_ensemble(f9, surface_cases=paper.surface_labels, predictions=predictions))
+    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred["key"], "v": FIGURES_VERSION},
+         lambda: draw_ensemble("fig9", surface_cases=paper.surface_labels, predictions=predictions,
+                               observations=list(paper.statements)))
     return paths

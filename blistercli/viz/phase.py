@@ -8,10 +8,11 @@ from blistercli.constants import RHO0
 from blistercli.viz import common
 
 
-def phase_figures(diagram, model, curve, stem):
-    """Fig. 5a (forcing and resisting pressure), Fig. 6a (beta map), Figs. 6b-c (V_eq) of a
+def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
+    """Fig. 5a (forcing and resisting pressure), Fig. 6a (the map), Figs. 6b-c (V_eq) of a
     phase diagram (store.phase.PhaseDiagram) and its ``model`` (a BlisterModel), as
-    ``{stem}-fig5a.png`` etc.; returns the paths."""
+    ``{stem}-fig5a.png`` etc.; returns the paths. The temperatures of Figs. 5a and 6b are
+    the diagram's boundary temperatures; ``conditions`` (with rho_rel, T_K) are marked."""
     from blistercli.physics import single_blister as sb
     plt = common.plt()
     rho_rel, T_K = diagram.rho_rel, diagram.T_K
@@ -20,19 +21,20 @@ def phase_figures(diagram, model, curve, stem):
     paths = []
 
     def save(fig, name):
-        paths.append(common.save(fig, Path(f"{stem}-{name}.png")))
+        paths.append(common.save(fig, Path(f"{stem}-{name}.png"), style))
+    temps = [float(T) for T in bT]
 
     fig, ax = plt.subplots(figsize=(6, 4))
     vs = np.linspace(1e-4, 0.999, 2000)
     J_s = float(sb.swelling_reference(model, RHO0)[0])
     vs = vs[vs < 1 - 1 / J_s]
-    for T, c in ((310.0, "tab:blue"), (320.0, "tab:red")):
+    for T, c in zip(temps[:3], ("tab:blue", "tab:red", "tab:green")):
         ax.plot(vs, sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3, c, label=f"forcing P_g, {T:g} K")
         ax.plot(vs, sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3,
                 c, ls="--", label=f"resisting P, {T:g} K")
         for v, stable in sb.equilibria(model, curve, RHO0, T):
             ax.plot(v, sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c)
-    top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, 320.0)[1])) / 1e3
+    top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, max(temps[:3]))[1])) / 1e3
     ax.set_ylim(-0.2 * top, top)
     ax.set_xlabel("reduced volume V* = V/V_g [-]")
     ax.set_ylabel("pressure [kPa]")
@@ -40,25 +42,42 @@ def phase_figures(diagram, model, curve, stem):
     ax.legend(fontsize=7)
     save(fig, "fig5a")
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6.6, 4.6))
     from matplotlib.lines import Line2D
-    m = ax.pcolormesh(T_K, rho_rel, np.clip(b, 0, 3), shading="auto", cmap="RdBu_r", vmin=0, vmax=2)
+    # coloured by the criterion that decides whether one blister inflates: gamma (beta, the
+    # paper's, is drawn as a line; docs/model.md, Sec. 6)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_gamma = np.log(np.where(np.isfinite(gamma) & (gamma > 0), gamma, np.nan))
+    m = ax.pcolormesh(T_K, rho_rel, np.clip(log_gamma, -1, 1), shading="auto", cmap="RdBu_r", vmin=-1, vmax=1)
     ax.contour(T_K, rho_rel, b, levels=[1.0], colors="k")
     with np.errstate(invalid="ignore"):
         ax.contour(T_K, rho_rel, np.where(np.isfinite(gamma), gamma, 0.0), levels=[1.0], colors="k",
                    linestyles="--")
     handles = [Line2D([], [], color="k", label="beta = 1 (the paper's criterion)"),
                Line2D([], [], color="k", ls="--", label="gamma = 1 (one blister inflates)")]
-    handles += ax.plot(bT, b_lattice, "ks", label="lattice: first blister appears")
-    fig.colorbar(m, ax=ax, label="beta = P_gc / P_c (clipped to [0, 2])")
+    inside = (b_lattice >= rho_rel[0]) & (b_lattice <= rho_rel[-1])
+    if np.any(inside):
+        handles += ax.plot(np.asarray(bT)[inside], b_lattice[inside], "ks-", ms=5, lw=0.8,
+                           label="lattice: the first blister appears below")
+    outside = [f"{T:g} K" for T, r in zip(bT, b_lattice) if not (rho_rel[0] <= r <= rho_rel[-1])]
+    if outside:
+        handles.append(Line2D([], [], ls="", label=f"lattice boundary beyond the range at {', '.join(outside)}"))
+    if conditions:
+        handles += ax.plot([c.T_K for c in conditions], [c.rho_rel for c in conditions], "o", mfc="none",
+                           mec="k", ms=7, mew=1.2, label="your conditions")
+    ax.set_xlim(T_K[0], T_K[-1])
+    ax.set_ylim(rho_rel[0], rho_rel[-1])
+    fig.colorbar(m, ax=ax, label="log gamma, one blister (> 0: it inflates; clipped to +-1)")
     ax.set_xlabel("T [K]")
     ax.set_ylabel("rho / rho0 [-]")
-    ax.set_title("Fig. 6a: phase diagram (blisters below and right of each line)")
-    ax.legend(handles=handles, fontsize=7, loc="upper left")
+    ax.set_title("Fig. 6a: phase diagram (blisters below each line),\ncoloured by the "
+                 "single-blister criterion gamma", fontsize=9)
+    ax.legend(handles=handles, fontsize=6.5, loc="upper left")
+    fig.tight_layout()
     save(fig, "fig6a")
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-    for T in (310.0, 320.0, 330.0):
+    for T in temps:
         j = int(np.argmin(np.abs(T_K - T)))
         a1.plot(rho_rel, V_eq[:, j], label=f"T = {T_K[j]:.0f} K")
     for r in (0.54, 1.0, 2.23):

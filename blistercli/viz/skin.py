@@ -5,7 +5,7 @@ import numpy as np
 from blistercli.viz import common
 
 
-def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
+def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5), style=None):
     """Fig. 3d: P-V at several fixed neck radii (dimensionless in R0), critical points marked."""
     plt = common.plt()
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -21,10 +21,10 @@ def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5)):
     ax.legend()
     n = np.linspace(0.6, 2.0, 50)
     common.inset(ax, [0.08, 0.55, 0.3, 0.35], n, curve.p_max / n, "R / R0", "P_c")
-    return common.save(fig, path)
+    return common.save(fig, path, style)
 
 
-def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3)):
+def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3), style=None):
     """Fig. 4a-b: neck radius and pressure along inflation for several g0, with profiles."""
     from blistercli.physics import delamination, fixed_neck
     plt = common.plt()
@@ -54,25 +54,26 @@ def delamination_figure(path, curve, g0_values=(0.003, 0.0091, 0.05, 0.3)):
     a2.set_title("Fig. 4b: pressure with delamination (g0 = G0/(mu H))")
     a3.set_title("Fig. 4a: blister profiles at onset")
     fig.tight_layout()
-    return common.save(fig, path)
+    return common.save(fig, path, style)
 
 
-def pv_table_figures(table, out_stem):
+def pv_table_figures(table, out_stem, style=None):
     """Standard figures of a P-V table (store.pvtable.PVTable)."""
     curve = table.master
-    paths = [pv_neck_figure(f"{out_stem}-fig3d.png", curve), delamination_figure(f"{out_stem}-fig4.png", curve)]
+    paths = [pv_neck_figure(f"{out_stem}-fig3d.png", curve, style=style),
+             delamination_figure(f"{out_stem}-fig4.png", curve, style=style)]
     if table.cases:
         plt = common.plt()
         fig, ax = plt.subplots(figsize=(6, 4))
         for i, case in enumerate(table.cases):
-            line, = ax.plot(case.V_m3 * 1e9, case.P_Pa, label=f"case_{i:03d}")
+            line, = ax.plot(case.V_m3 * 1e9, case.P_Pa, label=f"{case.inputs['rho_rel']:g} rho0, {case.inputs['T_K']:g} K")
             ax.plot(case.V_c_m3 * 1e9, case.P_c_Pa, "o", color=line.get_color())
         ax.set_xscale("log")
         ax.set_xlabel("volume [mm^3]")
         ax.set_ylabel("pressure [Pa]")
         ax.set_title("P-V of the dimensional cases (o: critical point)")
         ax.legend(fontsize=7)
-        paths.append(common.save(fig, f"{out_stem}-cases.png"))
+        paths.append(common.save(fig, f"{out_stem}-cases.png", style))
     return paths
 
 

@@ -29,7 +29,7 @@ from blistercli.store.stamps import config_hash
 from blistercli.workflows import phasediagram
 from blistercli.workflows.calibrate import calibrate, trend_checks
 from blistercli.workflows.ensemble.runner import run_ensemble
-from blistercli.workflows.ensemble.summary import alpha_fit
+from blistercli.workflows.ensemble.summary import alpha_fit, describe_run
 
 log = logging.getLogger("blistercli")
 
@@ -57,6 +57,8 @@ class PaperRuns:
     two_blisters: tuple
     surface_labels: list
     comparison_path: Path
+    statements: list = ()      # the experiments' yes/no statements, as dicts (rho_rel, T_K, blisters)
+    descriptions: dict = None  # {run: what its figures say about it}
 
 
 def _load(name):
@@ -140,8 +142,11 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
     doc = comparison(curve, pd_spec, runs, fits, pred, quick)
     write_text_atomic(out / "paper-comparison.md", doc)
+    statements = [{"rho_rel": r, "T_K": t, "blisters": b} for r, t, b in observations.statements()]
     return PaperRuns(out, curve, figure_configs, pd_spec, pd_path, runs, fits, pred, two,
-                     surface_labels(runs["fig9"][0]), out / "paper-comparison.md")
+                     surface_labels(runs["fig9"][0]), out / "paper-comparison.md", statements,
+                     {key: describe_run(spec) for key, (spec, _) in runs.items()})
+
 
 
 def surface_labels(spec):

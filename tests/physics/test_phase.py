@@ -214,3 +214,35 @@ def test_phase_diagram_bad_input(tmp_path, yaml_text, words):
     out = tmp_path / "pd.h5"
     assert_one_line_error(invoke("phase-diagram", "--config", cfg, "--out", out, cwd=tmp_path), *words)
     assert not out.exists()
+
+
+def test_the_phase_example_config_lists_every_key_with_its_default():
+    """configs/phase-example.yaml says it holds every key with its default: check both."""
+    import yaml
+    from blistercli.config.resources import shipped
+    from blistercli.config.schema import validate
+    raw = yaml.safe_load(shipped("phase-example.yaml").read_text())
+    assert set(raw) == set(phase.SCHEMA)
+    for section, f in phase.SCHEMA.items():
+        if f.kind is not dict:
+            assert raw[section] == f.default, section
+            continue
+        defaults = validate({}, f.items, section)
+        assert set(raw[section]) == set(defaults), section
+        for key, value in defaults.items():
+            shown = raw[section][key]
+            assert shown == (pytest.approx(value, rel=1e-9) if isinstance(value, float) else value), \
+                f"{section}.{key}: example {shown!r}, default {value!r}"
+    assert phase.resolve(raw).hash == phase.resolve({}).hash
+
+
+def test_phase_diagram_marks_the_users_conditions(tmp_path):
+    cfg = tmp_path / "p.yaml"
+    cfg.write_text("grid: {rho_points: 12, T_points: 10, boundary_T_K: [312, 318]}\n"
+                   "conditions: [{rho_rel: 1.2, T_K: 315}, {rho_rel: 0.8, T_K: 325}]\n")
+    proc = invoke("phase-diagram", "--config", cfg, "--out", tmp_path / "pd.h5", "--plot", cwd=tmp_path, check=True)
+    printed = proc.stdout.split()
+    assert printed[0].endswith("pd.h5") and {p.rsplit("-", 1)[-1] for p in printed[1:]} == {"fig5a.png", "fig6a.png", "fig6bc.png"}
+    from blistercli.store import phase as phase_file
+    assert phase_file.read(tmp_path / "pd.h5").config["conditions"] == [{"rho_rel": 1.2, "T_K": 315.0},
+                                                                         {"rho_rel": 0.8, "T_K": 325.0}]

@@ -2,6 +2,7 @@
 earlier results intact; a config with a repeated key is refused."""
 import errno
 import shutil
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -511,16 +512,18 @@ def test_plot_into_a_place_that_cannot_be_written_is_a_clear_error(clean_run, tm
 
 
 def test_plot_of_a_calibration_draws_its_profiles(small_fit, tmp_path):
-    """A calibration folder (or its calibration.h5) is blistercli's: plotted, not refused."""
+    """A calibration folder (or its calibration.h5) is blistercli's: plotted, not refused:
+    its profiles, and each observation beside the model."""
     import matplotlib.image
     d, _, _ = small_fit
     out = tmp_path / "cal"
     shutil.copytree(d / "out", out)
     for target in (out, out / "calibration.h5"):
-        (figure,) = invoke("plot", target, cwd=tmp_path, check=True).stdout.split()
-        assert figure.endswith("profiles.png")
-        img = matplotlib.image.imread(figure)
-        assert min(img.shape[:2]) >= 300 and np.std(img[..., :3]) > 0.02
+        figures = invoke("plot", target, cwd=tmp_path, check=True).stdout.split()
+        assert [Path(f).name for f in figures] == ["profiles.png", "observations.png"]
+        for figure in figures:
+            img = matplotlib.image.imread(figure)
+            assert min(img.shape[:2]) >= 300 and np.std(img[..., :3]) > 0.02
 
 
 def test_outputs_get_the_mode_the_umask_gives_and_no_lock_stays(tmp_path):

@@ -59,3 +59,34 @@ def test_plot_of_a_pv_table_and_bad_targets(tmp_path):
     out = invoke("plot", table, cwd=tmp_path, check=True).stdout.split()
     assert len(out) == 3
     assert_one_line_error(invoke("plot", tmp_path / "missing", cwd=tmp_path), "RUN")
+
+
+def test_a_users_run_is_plotted_for_publication(tmp_path, monkeypatch):
+    """A user's run: vector output, a title that describes the run (not the paper's figure
+    number), the ceiling, bars that stay at n >= 0, the observations overlaid, and the
+    surfaces as domes at the true spacing with a colour bar."""
+    import matplotlib
+    import yaml
+    monkeypatch.setitem(matplotlib.rcParams, "svg.fonttype", "none")       # text stays text
+    (tmp_path / "run.yaml").write_text(yaml.safe_dump({
+        "name": "mine", "replicates": 2, "lattice": {"sites": 6},
+        "grid": {"rho_rel": [0.6, 1.2], "T_K": [315.0, 325.0]}}))
+    (tmp_path / "obs.yaml").write_text(yaml.safe_dump({
+        "base": "run.yaml", "fit": {"skin.modulus_factor": [10, 500]},
+        "observations": [{"rho_rel": 0.6, "T_K": 325.0, "density_per_mm2": 0.1, "std_per_mm2": 0.02},
+                         {"rho_rel": 2.2, "T_K": 315.0, "blisters": False}]}))
+    invoke("ensemble", "run.yaml", "--out", "mine", "-q", cwd=tmp_path, check=True)
+    out = invoke("plot", "mine", "--format", "svg", "--observations", "obs.yaml", cwd=tmp_path, check=True)
+    paths = out.stdout.split()
+    assert [p.split("ensemble-")[-1] for p in paths] == ["rho-T.svg", "surface.svg"]
+    density = (tmp_path / paths[0]).read_text()
+    for words in ("6 x 6 patch at l = 2.08 mm", "2 replicates per case", "collapse skin law",
+                  "every defect inflated", "measured density", "experiment: none", "16-84 %"):
+        assert words in density, words
+    assert "Fig. 9a" not in density
+    surface = (tmp_path / paths[1]).read_text()
+    assert "blister height [mm]" in surface and "0.6 rho0, 325 K" in surface
+    png = invoke("plot", "mine", "--dpi", "80", cwd=tmp_path, check=True).stdout.split()
+    import matplotlib.image
+    low = matplotlib.image.imread(tmp_path / png[0])
+    assert low.shape[1] == round(7.0 * 80)                               # the figure's width in inches x dpi

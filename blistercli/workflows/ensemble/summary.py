@@ -132,3 +132,11 @@ def pooled(densities_per_set):
             "prediction_q84_per_mm2": float(np.quantile(d, 0.84)),
             "prediction_blistering_fraction": float(np.mean(d > 0)),
             "prediction_parameter_sets": len(densities_per_set)}
+
+
+def describe_run(spec):
+    """What a figure of an ensemble run should say about it, in one line."""
+    skin = spec.model.skin
+    law = "given E" if skin.E_Pa is not None else f"{skin.modulus_law} skin law, modulus factor {skin.modulus_factor:g}"
+    return (f"{spec.lattice.sites} x {spec.lattice.sites} patch at l = {spec.lattice.spacing_m * 1e3:.3g} mm, "
+            f"{spec.replicates} replicates per case, {law}, l/l_c = {spec.l_over_lc:g}")
