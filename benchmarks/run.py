@@ -13,6 +13,7 @@ import bench_coverage  # noqa: E402
 import bench_lattice  # noqa: E402
 import bench_master  # noqa: E402
 import bench_phase  # noqa: E402
+import bench_recovery  # noqa: E402
 import bench_replicates  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_size  # noqa: E402
@@ -24,7 +25,8 @@ SECTIONS = {"master": bench_master.bench_master, "lattice": bench_lattice.bench_
             "default": bench_replicates.bench_default, "phase": bench_phase.bench_phase,
             "scaling": bench_scaling.bench_scaling, "pipelines": bench_scaling.bench_pipelines,
             "startup": bench_startup.bench_startup, "compile": bench_startup.bench_compile,
-            "calibrate": bench_calibrate.bench_calibrate, "coverage": bench_coverage.bench_coverage}
+            "calibrate": bench_calibrate.bench_calibrate, "coverage": bench_coverage.bench_coverage,
+            "recovery": bench_recovery.bench_recovery}
 
 
 def main(argv):

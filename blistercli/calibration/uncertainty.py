@@ -151,3 +151,48 @@ def draw_sets(best_u, profiles, correlation, lo, hi, n, seed=0):
         floor = 1e-3 * (hi[j] - lo[j])                 # a point interval still spreads a little
         out[:, j] = best_u[j] + np.where(z[:, j] < 0, max(left, floor), max(right, floor)) * z[:, j]
     return np.clip(out, lo, hi)
+
+
+# the percentiles of the resampled optima that stand for each level's interval
+PERCENTILES = {"68": (16.0, 84.0), "95": (2.5, 97.5)}
+
+
+def resampled_optima(points, chi2, n=200, seed=0, window=50.0):
+    """Where the optimum moves when the replicates are resampled: the seeds' part of the
+    uncertainty, which the profile (at the fit's own seeds) leaves out.
+
+    ``points`` are (u, values) pairs: the evaluated points [search coordinates] and, per
+    condition, a tuple of per-replicate arrays (the same seeds at every point: common
+    random numbers, so replicate r is one draw of the defects everywhere). Each of ``n``
+    bootstrap draws resamples every condition's replicates with replacement, the same
+    draw at every point, and takes the point minimising ``chi2(values)``. Points more
+    than ``window`` above the best are left out (no resample brings them back). Returns
+    the (n, k) optima, or None without replicates to resample."""
+    scores = [chi2(v) for _, v in points]
+    near = [(np.asarray(u, float), v) for (u, v), c in zip(points, scores) if c <= min(scores) + window]
+    R = [len(arrays[0]) for arrays in near[0][1]]
+    if max(R) < 2:
+        return None
+    rng = np.random.default_rng(seed)
+    us = np.array([u for u, _ in near])
+    out = np.empty((n, us.shape[1]))
+    for b in range(n):
+        idx = [rng.integers(0, r, r) for r in R]
+        values = [chi2([tuple(a[i] for a in arrays) for arrays, i in zip(v, idx)]) for _, v in near]
+        out[b] = us[int(np.argmin(values))]
+    return out
+
+
+def widened(intervals, best_u, optima, lo, hi):
+    """``intervals`` ({level: (lo, hi, open_lo, open_hi)} of one key, search coordinates)
+    with the resampled optima's spread (a 1-d array) added in quadrature on each side: the
+    observations' part and the seeds' part are independent. An end that reaches the bound
+    is open."""
+    out = {}
+    for level, (a, b, open_lo, open_hi) in intervals.items():
+        p_lo, p_hi = np.percentile(optima, PERCENTILES[level])
+        left = np.hypot(best_u - a, max(0.0, best_u - p_lo))
+        right = np.hypot(b - best_u, max(0.0, p_hi - best_u))
+        a2, b2 = max(lo, best_u - left), min(hi, best_u + right)
+        out[level] = (float(a2), float(b2), bool(open_lo or a2 <= lo), bool(open_hi or b2 >= hi))
+    return out

@@ -88,9 +88,12 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
 
 
 def _density_figure(plt, rhot, cap, ceiling, predictions, observations, title, path, style):
-    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    fig, ax = plt.subplots(figsize=(7.0, 5.6))
     temps = sorted({c.T_K for c in rhot} | {o["T_K"] for o in observations})
     colours = {T: f"C{i}" for i, T in enumerate(temps)}
+    # statements at one rho but several T would hide one another at n = 0: spread them
+    span = max(c.rho_rel for c in rhot) - min(c.rho_rel for c in rhot) or 1.0
+    shift = {T: 0.012 * span * (i - (len(temps) - 1) / 2) for i, T in enumerate(temps)}
     for T in sorted({c.T_K for c in rhot}):
         cs = sorted((c for c in rhot if c.T_K == T), key=lambda c: c.rho_rel)
         rho = [c.rho_rel for c in cs]
@@ -111,14 +114,14 @@ def _density_figure(plt, rhot, cap, ceiling, predictions, observations, title, p
             said.add("density")
         else:
             kind = "blisters" if o["blisters"] else "none"
-            ax.plot(o["rho_rel"], 0.0, "^" if o["blisters"] else "x", color=col, ms=9, mew=2,
+            ax.plot(o["rho_rel"] + shift[o["T_K"]], 0.0, "^" if o["blisters"] else "x", color=col, ms=8, mew=2,
                     clip_on=False, zorder=5, label=None if kind in said else f"experiment: {kind} (at n = 0)")
             said.add(kind)
     ax.set_xlabel("crosslink density rho / rho0 [-]")
     ax.set_ylabel("n [1/mm^2]")
     ax.set_ylim(bottom=-0.02 * cap, top=1.08 * cap)
     ax.set_title(title + "\n(bars: 16-84 % of the replicates; shaded: to the later read point)", fontsize=9)
-    ax.legend(fontsize=6.5, loc="upper right", ncol=2)
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, frameon=False)
     fig.tight_layout()
     return common.save(fig, path, style)
 

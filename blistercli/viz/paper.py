@@ -12,7 +12,7 @@ TITLES = {"alpha": "Fig. 8d: blister density and mean volume against alpha",
           "history": "Fig. 8c: blister density during inflation (first replicate)",
           "rho-T": "Fig. 9a: blister density against crosslink density, the experiments' statements marked",
           "surface": "Fig. 9b: simulated surfaces"}
-FIGURES_VERSION = 2          # how the ensemble figures are drawn: a change redraws them
+FIGURES_VERSION = 4          # how the ensemble figures are drawn: a change redraws them
 
 
 def paper_figures(paper):

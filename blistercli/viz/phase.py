@@ -42,7 +42,7 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
     ax.legend(fontsize=7)
     save(fig, "fig5a")
 
-    fig, ax = plt.subplots(figsize=(6.6, 4.6))
+    fig, ax = plt.subplots(figsize=(6.6, 5.4))
     from matplotlib.lines import Line2D
     # coloured by the criterion that decides whether one blister inflates: gamma (beta, the
     # paper's, is drawn as a line; docs/model.md, Sec. 6)
@@ -72,7 +72,8 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
     ax.set_ylabel("rho / rho0 [-]")
     ax.set_title("Fig. 6a: phase diagram (blisters below each line),\ncoloured by the "
                  "single-blister criterion gamma", fontsize=9)
-    ax.legend(handles=handles, fontsize=6.5, loc="upper left")
+    ax.legend(handles=handles, fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+              frameon=False)
     fig.tight_layout()
     save(fig, "fig6a")
 

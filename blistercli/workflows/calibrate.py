@@ -39,7 +39,8 @@ import numpy as np
 
 from blistercli import __version__
 from blistercli.calibration.search import minimise
-from blistercli.calibration.uncertainty import draw_sets, profile, weighted_correlation
+from blistercli.calibration.uncertainty import (draw_sets, profile, resampled_optima, weighted_correlation,
+                                                widened)
 from blistercli.config.ensemble import check_n_jobs
 from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
                                             value_at)
@@ -191,7 +192,9 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
         elapsed = time.perf_counter() - started
         points = [(np.log(t[0]), t[1]) for t in trace]
-        uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi)
+        chi2 = lambda v: objective(v, observations, conditions, trends, spec.full_density_per_mm2)[0]  # noqa: E731
+        optima = (resampled_optima([(np.log(t[0]), t[4]) for t in trace], chi2) if profiles else None)
+        uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima)
         cfg = dict(spec.resolved, name="calibrated")
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
@@ -209,10 +212,12 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     return result
 
 
-def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, samples=8):
-    """Intervals [config units] per key and level, whether the data constrain each key, the
+def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima=None, samples=8):
+    """Intervals [config units] per key and level (the profile's, widened by the resampled
+    optima's spread), the profile's own, whether the data constrain each key, the
     correlations, the profiles, and parameter sets drawn for predictions."""
-    out = {"intervals": {}, "constrained": {}, "profiles": {}, "correlation": None, "samples": None}
+    out = {"intervals": {}, "profile_intervals": {}, "constrained": {}, "profiles": {}, "correlation": None,
+           "samples": None}
     for key, prof in zip(keys, profiles):
         j = keys.index(key)
 
@@ -220,8 +225,13 @@ def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, samples=8):
             full = np.zeros(len(keys))
             full[j] = u
             return float(to_x(full)[j])
-        out["intervals"][key] = {level: (value(a), value(b), open_lo, open_hi)
-                                 for level, (a, b, open_lo, open_hi) in prof.intervals.items()}
+
+        def shown(intervals):
+            return {level: (value(a), value(b), open_lo, open_hi) for level, (a, b, open_lo, open_hi) in intervals.items()}
+        out["profile_intervals"][key] = shown(prof.intervals)
+        if optima is not None:
+            prof.intervals = widened(prof.intervals, best_u[j], optima[:, j], lo[j], hi[j])
+        out["intervals"][key] = shown(prof.intervals)
         out["constrained"][key] = prof.constrained("95")
         out["profiles"][key] = prof
     out["correlation"] = weighted_correlation(points)
@@ -291,10 +301,13 @@ def report(result, source):
              f"peak (later: {spec.read.late_stall_fraction:g}).", "",
              "## Fitted values", "",
              f"Search: {result['search']}. Intervals: where each key's profile likelihood stays within "
-             "Delta chi^2 = 1 (68 %) and 3.84 (95 %) of its minimum; '>' or '<' marks an end that "
-             "reaches the bound (the data do not bound the key on that side).", "",
-             "| key | best | 68 % interval | 95 % interval | constrained by the data | bounds |",
-             "|---|---:|---|---|---|---|"]
+             "Delta chi^2 = 1 (68 %) and 3.84 (95 %) of its minimum (the observations' spread, at the "
+             "fit's seeds), widened in quadrature by how far the optimum moves when each condition's "
+             "replicates are resampled (the seeds' spread: 16-84 % and 2.5-97.5 % of 200 bootstrap "
+             "optima); '>' or '<' marks an end that reaches the bound (the data do not bound the key "
+             "on that side).", "",
+             "| key | best | 68 % interval | 95 % interval | 95 %, profile only | constrained by the data | bounds |",
+             "|---|---:|---|---|---|---|---|"]
 
     def shown(iv):
         a, b, open_lo, open_hi = iv
@@ -307,8 +320,9 @@ def report(result, source):
         if said == "**no**":
             a, b = ivs["68"][:2]
             unconstrained.append(f"`{key}`: anything in {a:.4g} - {b:.4g} is equally good (Delta chi^2 < 1)")
+        own = result.get("profile_intervals", {}).get(key)
         lines.append(f"| `{key}` | {value:.4g} | {shown(ivs['68']) if ivs else '-'} | {shown(ivs['95']) if ivs else '-'} "
-                     f"| {said} | [{lo:g}, {hi:g}] |")
+                     f"| {shown(own['95']) if own else '-'} | {said} | [{lo:g}, {hi:g}] |")
     corr = result.get("correlation")
     if corr is not None:
         keys = list(result["fit"])

@@ -138,17 +138,15 @@ CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58
 
 @pytest.mark.slow
 def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
-    """The audit's case: densities the tool made at skin.modulus_factor = 200, l/l_c = 0.4
-    (another seed, twice the replicates), fitted from (15, 2.5). The 5 x 5 grid returned
-    (11.1, 0.01). Now the modulus factor (which the data pin: where blisters start) comes
-    within 10 % and l/l_c's truth lies inside its 95 % interval. Not asserted, because it
-    does not hold: the modulus factor's interval is one step of the objective wide, set by
-    the fit's own seeds (common random numbers), and misses 200 by that step; l/l_c, which
-    these eight conditions bound only loosely, is not within 10 %."""
-    truth, truth_keys = (200.0, 0.4), ("skin.modulus_factor", "site.l_over_lc")
+    """Densities the tool made at skin.modulus_factor = 100, l/l_c = 0.2 (the default
+    collapse law; another seed, twice the replicates), fitted from (15, 2.5): each key
+    within 10 % of its truth and inside its 95 % interval, both constrained. A second
+    truth, and where it falls short, is in docs/benchmarks.md ("Recovering known
+    parameters")."""
+    truth, truth_keys = (100.0, 0.2), ("skin.modulus_factor", "site.l_over_lc")
     base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}}
     spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]),
-                               ["skin.modulus_factor", "site.l_over_lc"], truth, CONDITIONS_2D)
+                               list(truth_keys), truth, CONDITIONS_2D)
     values = cal.evaluate(spec, curve, serial_map)
     full = spec.full_density_per_mm2
     obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
@@ -159,16 +157,17 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
         "fit": {"skin.modulus_factor": [10.0, 1000.0], "site.l_over_lc": [0.01, 3.0]}}))
     result = cal.calibrate(tmp_path / "obs.yaml", tmp_path / "out", mapper=serial_map, curve=curve,
                            start=np.array([15.0, 2.5]), max_evaluations=40)
-    assert result["fit"]["skin.modulus_factor"] == pytest.approx(truth[0], rel=0.1)
-    a, b, _, _ = result["intervals"]["site.l_over_lc"]["95"]
-    assert a <= truth[1] <= b
-    for key in truth_keys:
+    for key, value in zip(truth_keys, truth):
+        assert result["fit"][key] == pytest.approx(value, rel=0.1), key
+        a, b, _, _ = result["intervals"][key]["95"]
+        assert a <= value <= b, key
         a, b, _, _ = result["intervals"][key]["68"]
         assert a <= result["fit"][key] <= b, key                       # the best inside its own
-    assert result["constrained"]["skin.modulus_factor"] == "yes"
-    assert result["constrained"]["site.l_over_lc"] in ("yes", "one side")
+        assert result["constrained"][key] == "yes", key
+        own = result["profile_intervals"][key]["95"]                   # the resampling only widens
+        assert own[0] >= result["intervals"][key]["95"][0] and own[1] <= result["intervals"][key]["95"][1]
     report = (tmp_path / "out" / "report.md").read_text()
-    assert "68 % interval" in report and "Correlation" in report
+    assert "68 % interval" in report and "Correlation" in report and "profile only" in report
 
 
 @pytest.mark.slow
@@ -186,3 +185,23 @@ def test_a_calibration_on_dask_gives_joblibs_numbers(tmp_path):
         with h5py.File(tmp_path / backend / "calibration.h5") as f:
             reports.append((f.attrs["fitted"], f["objective"][()].tolist()))
     assert reports[0] == reports[1]
+
+
+def test_resampling_the_replicates_widens_an_interval_the_seeds_pin():
+    """A staircase objective: at the fit's own seeds chi^2 jumps where one replicate starts
+    to blister, so the profile's interval is one step wide. Resampling the replicates moves
+    that step; the reported interval takes the spread in, the profile's is kept beside it."""
+    from blistercli.calibration.uncertainty import resampled_optima, widened
+    u = np.linspace(0.0, 1.0, 41)
+    thresholds = np.array([0.3, 0.45, 0.5, 0.7])                  # where each replicate blisters
+    points = [(np.array([x]), [(np.array((x > thresholds).astype(float)),)]) for x in u]
+    target = 0.5                                                  # the data: half the replicates
+    chi2 = lambda v: float((v[0][0].mean() - target) ** 2 / 0.01)  # noqa: E731
+    optima = resampled_optima(points, chi2, n=300, seed=1)
+    assert optima.shape == (300, 1) and np.ptp(optima) > 0.1
+    narrow = {"68": (0.47, 0.5, False, False), "95": (0.46, 0.5, False, False)}
+    wide = widened(narrow, 0.48, optima[:, 0], 0.0, 1.0)
+    for level in ("68", "95"):
+        assert wide[level][0] <= narrow[level][0] and wide[level][1] >= narrow[level][1]
+    assert wide["95"][1] - wide["95"][0] > 2 * (narrow["95"][1] - narrow["95"][0])
+    assert wide["95"][0] <= wide["68"][0] and wide["95"][1] >= wide["68"][1]
