@@ -1,7 +1,9 @@
 """Section coverage: do the calibration's prediction intervals cover held-out data at
 their nominal rate?
 
-Synthetic truth: skin.modulus_factor = 200, site.l_over_lc = 0.4 on a 6 x 6 lattice.
+Synthetic truth: skin.modulus_factor = 100, site.l_over_lc = 0.2 (the default collapse
+law) on a 6 x 6 lattice, where the held-out conditions sit below the cap (at the cap or at
+zero every interval is a point, and coverage says nothing).
 Each draw makes its own data (8 replicates at the truth, its own seeds) at six fitted and
 two held-out conditions, fits the six from a far start (its own fit seeds), draws 40
 parameter sets from the fit's intervals and correlation (calibration.uncertainty.draw_sets),
@@ -17,7 +19,7 @@ import numpy as np
 
 from blistercli.store import curves
 
-TRUTH = (200.0, 0.4)
+TRUTH = (100.0, 0.2)
 KEYS = ("skin.modulus_factor", "site.l_over_lc")
 FIT = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.58, 320.0), (1.0, 330.0), (2.23, 330.0)]
 HELD_OUT = [(1.0, 320.0), (1.58, 330.0)]

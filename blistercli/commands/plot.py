@@ -67,8 +67,9 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         if observations_path:
             from blistercli.config.observations import load_observations
             observations = load_observations(observations_path)[2]
-        return ensemble.ensemble_figures(results, stem, observations=observations,
-                                         description=describe_run(resolve(results.config)), style=style)
+        spec = resolve(results.config)
+        return ensemble.ensemble_figures(results, stem, observations=observations, description=describe_run(spec),
+                                         specimen_m=spec.specimen_m, style=style)
     stem = stem or path.with_suffix("")
     check_writable(stem, "--out")
     if kind == "pv-table":

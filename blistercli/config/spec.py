@@ -62,6 +62,8 @@ class RunSpec:
         Prescribed-influx cases (eq. 8) [-].
     alpha_reference : Condition
         The skin state that sets P_c and g0 for the alpha cases.
+    specimen_m : tuple
+        The specimen's (diameter, length) [m]: figures draw the patch on it.
     resolved : dict
         The resolved config, as config.yaml and the outputs record it.
     hash : str
@@ -80,6 +82,7 @@ class RunSpec:
     cases: tuple
     alphas: tuple
     alpha_reference: Condition
+    specimen_m: tuple
     resolved: dict = field(repr=False, compare=False)
     hash: str = ""
 
@@ -134,4 +137,6 @@ def run_spec(resolved, hash_):
         lattice=lattice(resolved["lattice"]), integrator=integrator(resolved["integrator"]),
         read=read_points(resolved["read"]), cases=tuple(condition(c) for c in resolved["cases"]),
         alphas=tuple(float(a) for a in resolved["alpha"]),
-        alpha_reference=condition(resolved["alpha_reference"]), resolved=resolved, hash=hash_)
+        alpha_reference=condition(resolved["alpha_reference"]),
+        specimen_m=(resolved["specimen"]["diameter_m"], resolved["specimen"]["length_m"]), resolved=resolved,
+        hash=hash_)

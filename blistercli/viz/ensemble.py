@@ -24,7 +24,7 @@ def _band(c):
 
 
 def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, observations=(),
-                     description="", titles=None, style=None):
+                     description="", titles=None, specimen_m=None, style=None):
     """Standard figures of an ensemble run: n against alpha, n(V*), n against rho and T
     and the surfaces, as ``{out_stem}-alpha.png`` etc. (``titles``: {figure: title} to
     use instead, as ``blister paper`` names the paper's figures; the file names follow
@@ -32,7 +32,8 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
 
     ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11) are drawn dashed; ``observations``
     are dicts with rho_rel, T_K and either density_per_mm2 (with std_per_mm2) or
-    blisters (bool)."""
+    blisters (bool); ``specimen_m`` (diameter, length) [m] draws the patch on the
+    specimen's unrolled surface, to scale."""
     plt = common.plt()
     titles = titles or {}
     names = {"alpha": "fig8d", "history": "fig8c", "rho-T": "fig9a", "surface": "fig9b"} if titles else \
@@ -83,7 +84,8 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
         chosen = surface_cases or [c.label for c in rhot]
         paths.append(surface_figure([c for c in rhot if c.label in chosen], results.sites, results.spacing_m,
                                     f"{out_stem}-{names['surface']}", order=chosen,
-                                    title=titles.get("surface", "Simulated surfaces") + sub, style=style))
+                                    title=titles.get("surface", "Simulated surfaces") + sub,
+                                    specimen_m=specimen_m, style=style))
     return paths
 
 
@@ -135,7 +137,28 @@ def cap_height(volume, a):
     return np.cbrt(q + d) + np.cbrt(q - d)
 
 
-def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated surfaces", style=None):
+def _specimen_panel(ax, specimen_m, patch_mm):
+    """The specimen's side surface unrolled (circumference x length), to scale, with one
+    patch drawn on it: where the simulated surfaces sit."""
+    from matplotlib.patches import Rectangle
+    d, L = (x * 1e3 for x in specimen_m)
+    width = np.pi * d
+    ax.set_axis_on()
+    ax.add_patch(Rectangle((0, 0), width, L, fc="0.93", ec="k", lw=0.8))
+    ax.add_patch(Rectangle((0, 0), min(patch_mm, width), min(patch_mm, L), fc="tab:blue", alpha=0.5, ec="tab:blue"))
+    ax.set_xlim(-0.05 * width, 1.05 * width)
+    ax.set_ylim(-0.05 * L, 1.05 * L)
+    ax.set_aspect("equal")
+    ax.tick_params(labelsize=6)
+    ax.set_xlabel("around [mm]", fontsize=7)
+    ax.set_ylabel("along [mm]", fontsize=7)
+    share = patch_mm**2 / (width * L)
+    ax.set_title(f"the specimen, {d:g} x {L:g} mm, unrolled; blue: one\n{patch_mm:.3g} mm patch"
+                 + (f", {share:.2g} x this surface (drawn clipped)" if patch_mm > min(width, L) else ""), fontsize=7)
+
+
+def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated surfaces", specimen_m=None,
+                   style=None):
     """One replicate's surface per case, seen from above: the periodic patch of N x N
     defects at the true spacing [mm], each blister a dome over its neck (its real radius),
     coloured by its height, every defect outlined; one colour bar for all panels."""
@@ -155,10 +178,13 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
         heights.append(np.where(r.inflated > 0, cap_height(r.volume_m3, neck), 0.0) * 1e3)
     norm = Normalize(0.0, max([float(np.max(h)) for h in heights] + [1e-6]))
     cols = min(4, max(len(cases), 1))
-    rows = int(np.ceil(len(cases) / cols)) or 1
+    panels = len(cases) + (1 if specimen_m and specimen_m[0] else 0)
+    rows = int(np.ceil(panels / cols)) or 1
     fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.8, 3.4 * rows), squeeze=False)
     for ax in axes.flat[len(cases):]:
         ax.set_axis_off()
+    if panels > len(cases):
+        _specimen_panel(axes.flat[len(cases)], specimen_m, n_side * l_mm)
     for ax, c, r, h in zip(axes.flat, cases, first, heights):
         neck = (r.neck_radius_m if r.neck_radius_m is not None else r.defect_radius_m) * 1e3
         ax.add_collection(EllipseCollection(2 * r.defect_radius_m * 1e3, 2 * r.defect_radius_m * 1e3, 0.0,
@@ -174,7 +200,7 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
         ax.set_title(f"{c.rho_rel:g} rho0, {c.T_K:g} K: n = {c.density:.3g} /mm^2", fontsize=8)
-    for ax in axes[-1]:
+    for ax in axes.flat[:len(cases)]:
         ax.set_xlabel("mm", fontsize=7)
     sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
     fig.colorbar(sm, ax=axes.ravel().tolist(), label="blister height [mm]", shrink=0.8)

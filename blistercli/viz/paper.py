@@ -12,7 +12,7 @@ TITLES = {"alpha": "Fig. 8d: blister density and mean volume against alpha",
           "history": "Fig. 8c: blister density during inflation (first replicate)",
           "rho-T": "Fig. 9a: blister density against crosslink density, the experiments' statements marked",
           "surface": "Fig. 9b: simulated surfaces"}
-FIGURES_VERSION = 4          # how the ensemble figures are drawn: a change redraws them
+FIGURES_VERSION = 6          # how the ensemble figures are drawn: a change redraws them
 
 
 def paper_figures(paper):
@@ -49,9 +49,10 @@ def paper_figures(paper):
          {"config": paper.phase_spec.resolved, "h5": file_key(paper.phase_path)}, draw_phase)
 
     def draw_ensemble(key, **kw):
-        folder = paper.runs[key][1]
+        spec, folder = paper.runs[key]
         for p in ensemble.ensemble_figures(ensemble_store.read_results(folder), figs.folder / "ensemble",
-                                           titles=TITLES, description=paper.descriptions[key], **kw):
+                                           titles=TITLES, description=paper.descriptions[key],
+                                           specimen_m=spec.specimen_m, **kw):
             p.replace(figs.folder / p.name.replace("ensemble-", ""))
     f8 = paper.runs["fig8"][1]
     draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5"), "v": FIGURES_VERSION},

@@ -23,9 +23,10 @@ design with the start point, then local refinement, saying whether it converged)
 uncertainty is each key's profile likelihood (calibration.uncertainty: 68 % and 95 %
 intervals at Delta chi^2 = 1 and 3.84, a key whose profile stays flat to a bound
 reported as not constrained, correlations from the likelihood-weighted evaluations).
-The intervals are conditional on the fit's seeds: with common random numbers a step of
-the objective (a condition's replicates starting to blister) sits where these seeds put
-it, and where another seed set would put it is not in the interval (docs/model.md).
+The profile is conditional on the fit's seeds: with common random numbers a step of the
+objective (a condition's replicates starting to blister) sits where these seeds put it;
+so each interval is widened in quadrature by how far the optimum moves over resamples of
+the replicates (calibration.uncertainty.resampled_optima; docs/model.md).
 Evaluations are kept in ``DIR/evaluations/`` as they finish, so an interrupted fit
 resumes where it stopped.
 """

@@ -305,7 +305,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
         f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits['constant', P]['fit']['skin.modulus_factor']:.1f} | {fits['constant', C]['fit']['skin.modulus_factor']:.1f} |",
         f"| ... worst margin, statements missed | {fits['constant', P]['worst_margin']:.3f}, {_missed(fits['constant', P])} | {fits['constant', C]['worst_margin']:.3f}, {_missed(fits['constant', C])} |",
-        f"| ... 95 % intervals (profile likelihood, conditional on the fit's seeds) | {_intervals(fits['constant', P])} | {_intervals(fits['constant', C])} |",
+        f"| ... 95 % intervals (profile likelihood, widened by the seeds' spread) | {_intervals(fits['constant', P])} | {_intervals(fits['constant', C])} |",
         "",
         "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
         "beta2 T)/(1 - beta0), grows as (T - T0) with T0 = -beta1/beta2 fixed by the gel alone "
