@@ -51,8 +51,9 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, 
     try:
         if samples:
             from blistercli.workflows.ensemble.predict import run_prediction
+            from blistercli.store.calibration import read_comparison
             rows = run_prediction(load, fitted, [{k: v for k, v in s.items() if k not in settings} for s in samples],
-                                  folder, **run_kw)
+                                  folder, observations=read_comparison(calibration_dir)[0], **run_kw)
         else:
             rows = run_ensemble(spec, folder, **run_kw)
     except KeyboardInterrupt:

@@ -63,7 +63,7 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         results = _read(folder, ensemble_store.read_results, "ensemble results.h5")
         from blistercli.config.ensemble import resolve
         from blistercli.workflows.ensemble.summary import describe_run
-        observations = []
+        observations = list(results.observations)          # a prediction's calibration
         if observations_path:
             from blistercli.config.observations import load_observations
             observations = load_observations(observations_path)[2]

@@ -171,6 +171,7 @@ class EnsembleResults:
     sites: int
     spacing_m: float
     config: dict
+    observations: list = ()  # a prediction's: what its calibration was fitted to
 
     @property
     def area_mm2(self):
@@ -455,6 +456,7 @@ def read_results(folder):
     cases = []
     with h5py.File(Path(folder) / "results.h5", "r") as f:
         config = json.loads(f.attrs["inputs"])
+        observations = json.loads(f.attrs["observations"]) if "observations" in f.attrs else []
         for label, g in f["cases"].items():
             vol, inflated, radius = g["volume"][()], g["inflated"][()], g["defect_radius"][()]
             neck = g["neck_radius"][()]
@@ -464,7 +466,8 @@ def read_results(folder):
             cases.append(CaseResults(label, str(g.attrs["kind"]), *(float(g.attrs[k]) for k in
                                      ("rho_rel", "T_K", "alpha", "V_c_m3", "P_c_Pa")), _row_of(g.attrs), reps))
     lattice = config.get("lattice", {})
-    return EnsembleResults(cases, int(lattice.get("sites", 0)), float(lattice.get("spacing_m", 0.0)), config)
+    return EnsembleResults(cases, int(lattice.get("sites", 0)), float(lattice.get("spacing_m", 0.0)), config,
+                           observations)
 
 
 def part_start_times(folder):

@@ -127,6 +127,9 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
                              for s in sets])
     assert row["prediction_q50_per_mm2"] == pytest.approx(np.median(pooled))
     assert row["prediction_q16_per_mm2"] <= row["prediction_q50_per_mm2"] <= row["prediction_q84_per_mm2"]
+    # the prediction records what its calibration was fitted to, and its figures draw it
+    assert [(o["rho_rel"], o["T_K"]) for o in read_results(tmp_path / "p").observations] == \
+        [(o["rho_rel"], o["T_K"]) for o in result["observations"]]
     again = invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", cwd=tmp_path, check=True)
     assert again.stderr.count("up to date") == len(sets) + 1
     assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")

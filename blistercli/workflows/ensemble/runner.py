@@ -224,23 +224,25 @@ def warn_if_defects_overlap(spec):
 
 
 def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=None,
-                 backend="joblib", scheduler=None, mapper=None, extra=None):
+                 backend="joblib", scheduler=None, mapper=None, extra=None, observations=None):
     """Run every missing replicate of ``spec`` (a :class:`RunSpec`) into ``folder``, then
     write results.h5 and summary.csv; returns the per-case summary rows.
 
     Holds the folder's lock, so two runs never mix files. ``backend``: "joblib"
     (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
     ``mapper`` replaces both. ``extra``: {case label: {column: value}} for the summary rows
-    (a prediction's pooled columns).
+    (a prediction's pooled columns); ``observations``: what a calibration was fitted to,
+    recorded in results.h5 for its figures.
     """
     folder = store.EnsembleFolder(folder)
     folder.check_writable()
     n_jobs = spec.n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     with folder.lock():
-        return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra or {})
+        return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra or {},
+                           observations)
 
 
-def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra):
+def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra, observations=None):
     from blistercli.store import curves
     folder.prepare(spec.resolved, force)
     curve = curve or curves.master_curve()
@@ -309,4 +311,10 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
             if any(p is None for p in parts):
                 raise RuntimeError(f"replicate of {s.label} missing after the run")
             yield s, dict(summary.summarise(spec.lattice, s, parts), **extra.get(s.label, {})), parts
-    return folder.write_results(spec.resolved, spec.seed, case_records(), attrs=summary.fit_attrs)
+    def attrs(rows):
+        out = summary.fit_attrs(rows)
+        if observations:
+            import json
+            out["observations"] = json.dumps(observations)
+        return out
+    return folder.write_results(spec.resolved, spec.seed, case_records(), attrs=attrs)
