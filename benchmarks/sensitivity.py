@@ -45,9 +45,9 @@ def main():
     full = base.full_density_per_mm2
     lines = ["# Sensitivity of n(rho) to the defect spread and to l/l_c", "",
              f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, the default "
-             f"lattice ({base.lattice.sites} x {base.lattice.sites} sites over the "
-             f"specimen's surface), {REPLICATES} seeded replicates per cell, every other setting the "
-             "calibrated default. Blister density n [1/mm^2] at the read point (mean, with the seed "
+             f"lattice ({base.lattice.sites} x {base.lattice.sites} patch at l = "
+             f"{base.lattice.spacing_m * 1e3:.3g} mm), {REPLICATES} seeded replicates per cell, every other "
+             f"setting the calibrated default ({base.model.skin.modulus_law} skin law). Blister density n [1/mm^2] at the read point (mean, with the seed "
              f"standard deviation) and, in brackets, at the later read point; every site inflated is "
              f"{full:.3f} /mm^2. The default is l/l_c = {sections.CALIBRATED[sections.DEFAULT_MODULUS_LAW]['l_over_lc']:g}, spread 0.1.", "",
              "| defect spread | l/l_c | " + " | ".join(f"rho = {r:g} rho0" for r in RHOS) + " |",

@@ -1,5 +1,5 @@
-# The README's default run: a small alpha sweep (Fig. 8d) on the default lattice, 20 x 20
-# defects over the specimen's surface, each fed by the specimen's gel under it.
+# The README's default run: a small alpha sweep (Fig. 8d) on the default lattice, a 20 x 20
+# patch of defects at the default spacing, each fed by the specimen's gel under it.
 name: default
 seed: 12345
 replicates: 8

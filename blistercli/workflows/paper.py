@@ -329,7 +329,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         f"| Sec. 4 (model) | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | |",
         f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {spec9.l_over_lc:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
         "", "## Fig. 9a: blister density at the twelve conditions [1/mm^2]", "",
-        f"On the default lattice ({lat9.sites} x {lat9.sites} sites over the specimen's surface, l = "
+        f"On the default lattice ({lat9.sites} x {lat9.sites} patch at the default spacing, l = "
         f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {spec9.model.gel_volume_m3 * 1e9:.2f} mm^3, "
         f"{spec9.replicates} seeded replicates): the lattice (paper chi) read when the gel stalls "
         f"(influx below {spec9.read.stall_fraction:g} of its peak, after any plateau) and later "

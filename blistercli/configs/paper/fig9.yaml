@@ -1,5 +1,5 @@
 # Fig. 9a-b: blister density against crosslink density at three temperatures (eq. 9), at
-# the experiments' 12 conditions, on the default lattice (20 x 20 over the specimen's surface).
+# the experiments' 12 conditions, on the default lattice (a 20 x 20 patch at the default spacing).
 name: paper-fig9
 seed: 9
 replicates: 6
