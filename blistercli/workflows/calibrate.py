@@ -330,6 +330,12 @@ def report(result, source):
         pairs = [f"`{keys[i]}` ~ `{keys[j]}`: {corr[i, j]:+.2f}" for i in range(len(keys)) for j in range(i + 1, len(keys))]
         lines += ["", "Correlation (of the log values, likelihood-weighted over the evaluations): "
                   + "; ".join(pairs) + "."]
+    full = spec.full_density_per_mm2
+    measured = [o["density_per_mm2"] for o in result["observations"] if o["density_per_mm2"] is not None]
+    if measured and min(measured) >= 0.95 * full:
+        lines += ["", f"**Every measured density is at the cap** (every defect inflated, {full:.3g} /mm^2): "
+                  "they say only that all defects blister, so they bound the keys from one side at most, "
+                  "and the intervals are not to be trusted beyond that."]
     if unconstrained:
         lines += ["", "Not constrained: " + "; ".join(unconstrained) + ". The best value of such a key "
                   "is one of many equally good ones: predictions carry the whole range (`blister ensemble "

@@ -208,3 +208,12 @@ def test_resampling_the_replicates_widens_an_interval_the_seeds_pin():
         assert wide[level][0] <= narrow[level][0] and wide[level][1] >= narrow[level][1]
     assert wide["95"][1] - wide["95"][0] > 2 * (narrow["95"][1] - narrow["95"][0])
     assert wide["95"][0] <= wide["68"][0] and wide["95"][1] >= wide["68"][1]
+
+
+def test_a_report_says_when_every_measured_density_is_at_the_cap(synthetic):
+    d, result = synthetic
+    full = result["spec"].full_density_per_mm2
+    at_cap = dict(result, observations=[dict(o, density_per_mm2=full) if o["density_per_mm2"] is not None else o
+                                        for o in result["observations"]])
+    assert "Every measured density is at the cap" in cal.report(at_cap, "x.yaml")
+    assert "Every measured density is at the cap" not in cal.report(result, "x.yaml")
