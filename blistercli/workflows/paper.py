@@ -312,7 +312,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
         "(for the paper's chi, near the temperature where chi = 1/2), so blisters at 1.58 rho0 and "
         "310 K with none at 2.23 rho0 and 330 K would need the ratio above to be below "
         f"{ratio_needed:.2f}. The calibration's reports: `runs/paper/calibrate-*/report.md`.",
-        *_laws_section(curve, lattice, statements, bounds, runs, fits),
+        *_laws_section(curve, lattice, statements, bounds, runs, fits, quick),
         "", "## The lattice (Sec. 4, Fig. 8), under the paper's convention", "",
         f"{lat8.sites} x {lat8.sites} sites on a 5 cm square (l = {lat8.spacing_m * 1e3:.2f} mm), each "
         f"fed by the specimen's gel under it (V_g = {spec8.model.gel_volume_m3 * 1e9:.2f} mm^3); "
@@ -363,8 +363,9 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
     return "\n".join(line for line in lines if line is not None)
 
 
-def _laws_section(curve, lattice, statements, bounds, runs, fits):
-    """The paper's constant modulus law beside the collapse law, on the same statements."""
+def _laws_section(curve, lattice, statements, bounds, runs, fits, quick=False):
+    """The paper's constant modulus law beside the collapse law, on the same statements
+    (``quick``: without the scan over the collapse exponent)."""
     laws = ("constant", "collapse")
     rows = {}
     for law in laws:
@@ -386,8 +387,8 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits):
     delta = c["chi2"] - k["chi2"]
     # which exponents of the collapse law can meet the statements (the criterion's best factor)
     collapse_model = runs["fig9collapse"][0].model
-    exponents = []
-    for nu, label in ((1.0 / 3.0, "1/3 (affine)"), (2.0, "2"), (2.25, "9/4"), (2.5, "5/2"), (3.0, "3")):
+    exponents = ["not computed (--quick)"] if quick else []
+    for nu, label in () if quick else ((1.0 / 3.0, "1/3 (affine)"), (2.0, "2"), (2.25, "9/4"), (2.5, "5/2"), (3.0, "3")):
         _, m, _ = quasistatic.best_compromise(collapse_model.with_values({"skin.collapse_exponent": nu}),
                                               curve, lattice, statements, bounds)
         exponents.append(f"{label}: {int(np.sum(m > 0))} ({m.min():+.3f})")
