@@ -67,9 +67,14 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         if observations_path:
             from blistercli.config.observations import load_observations
             observations = load_observations(observations_path)[2]
-        spec = resolve(results.config)
-        return ensemble.ensemble_figures(results, stem, observations=observations, description=describe_run(spec),
-                                         specimen_m=spec.specimen_m, style=style)
+        try:
+            spec = resolve(results.config)
+            description, specimen = describe_run(spec), spec.specimen_m
+        except InputError:                    # a run of an earlier layout: its figures, undescribed
+            log.warning("%s was made by an earlier version; its figures do not describe the run", folder)
+            description, specimen = "", None
+        return ensemble.ensemble_figures(results, stem, observations=observations, description=description,
+                                         specimen_m=specimen, style=style)
     stem = stem or path.with_suffix("")
     check_writable(stem, "--out")
     if kind == "pv-table":

@@ -90,3 +90,21 @@ def test_a_users_run_is_plotted_for_publication(tmp_path, monkeypatch):
     import matplotlib.image
     low = matplotlib.image.imread(tmp_path / png[0])
     assert low.shape[1] == round(7.0 * 80)                               # the figure's width in inches x dpi
+
+
+def test_a_run_of_an_earlier_layout_is_still_plotted(tmp_path):
+    """A results.h5 whose config names a key that has moved (0.7's lattice.domain) is
+    drawn, with a warning that its figures do not describe the run."""
+    import json
+
+    import h5py
+    import yaml
+    (tmp_path / "run.yaml").write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 4},
+                                                       "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
+    invoke("ensemble", "run.yaml", "--out", "old", "-q", cwd=tmp_path, check=True)
+    with h5py.File(tmp_path / "old/results.h5", "r+") as f:
+        cfg = json.loads(f.attrs["inputs"])
+        cfg["lattice"]["domain"] = "specimen"
+        f.attrs["inputs"] = json.dumps(cfg)
+    out = invoke("plot", "old", cwd=tmp_path, check=True)
+    assert len(out.stdout.split()) == 2 and "earlier version" in out.stderr
