@@ -44,11 +44,6 @@ def margins(model, curve, lattice, observations, criterion="lattice"):
     return np.where(want, lb, -lb)
 
 
-def _value(model, key):
-    section, _, name = key.partition(".")
-    return getattr(model if section == "site" else getattr(model, section), name)
-
-
 def best_compromise(model, curve, lattice, observations, bounds, criterion="lattice", budget=None):
     """Fit the parameters of ``bounds`` ({dotted key: (low, high)}, log-scale) to maximise
     the worst margin.
@@ -69,7 +64,7 @@ def best_compromise(model, curve, lattice, observations, bounds, criterion="latt
         m = margins(make(u), curve, lattice, observations, criterion)
         return -np.min(m) if np.all(np.isfinite(m)) else 1e3
 
-    start = np.clip(np.log([_value(model, k) for k in fit]), lo, hi)      # the model's own values, first
+    start = np.clip(np.log([model.value(k) for k in fit]), lo, hi)      # the model's own values, first
     found = minimise(cost, lo, hi, start=start, budget=budget or 400 * len(fit), design=16 * len(fit),
                      xatol=1e-5, fatol=1e-7)
     if not found.converged:

@@ -49,6 +49,11 @@ class BlisterModel:
                            for section in ("gel", "skin", "site"))
         return replace(self, gel=replace(self.gel, **gel), skin=replace(self.skin, **skin), **site)
 
+    def value(self, key):
+        """The value of a dotted parameter, as :meth:`with_values` names it."""
+        section, _, name = key.partition(".")
+        return getattr(self if section == "site" else getattr(self, section), name)
+
 
 def swelling_reference(model, rho):
     """J_s [-] per crosslink density ``rho`` [mol/m^3] (vectorised)."""

@@ -24,11 +24,11 @@ def _band(c):
 
 
 def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, observations=(),
-                     description="", titles=None, specimen_m=None, style=None):
+                     description="", titles=None, names=None, specimen_m=None, style=None):
     """Standard figures of an ensemble run: n against alpha, n(V*), n against rho and T
-    and the surfaces, as ``{out_stem}-alpha.png`` etc. (``titles``: {figure: title} to
-    use instead, as ``blister paper`` names the paper's figures; the file names follow
-    them: fig8d, fig8c, fig9a, fig9b).
+    and the surfaces, as ``{out_stem}-alpha.png``, ``-history``, ``-rho-T``, ``-surface``
+    (``titles`` and ``names``: {figure: title or file name} to use instead, as ``blister
+    paper`` gives the paper's figure numbers).
 
     ``predictions`` ({T: (rho_rel, n)}, e.g. eq. 11) are drawn dashed; ``observations``
     are dicts with rho_rel, T_K and either density_per_mm2 (with std_per_mm2) or
@@ -36,15 +36,11 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
     specimen's unrolled surface, to scale."""
     plt = common.plt()
     titles = titles or {}
-    names = {"alpha": "fig8d", "history": "fig8c", "rho-T": "fig9a", "surface": "fig9b"} if titles else \
-        {k: k for k in ("alpha", "history", "rho-T", "surface")}
+    names = dict({k: k for k in ("alpha", "history", "rho-T", "surface")}, **(names or {}))
     cases, area = results.cases, results.area_mm2
     cap = 1.0 / (results.spacing_m * 1e3) ** 2
     sub = f"\n{description}" if description else ""
     paths = []
-
-    def ceiling(ax):
-        ax.axhline(cap, color="0.4", ls=":", lw=1, label=f"every defect inflated (1/l^2 = {cap:.3g} /mm^2)")
 
     alpha = sorted((c for c in cases if c.kind == "alpha"), key=lambda c: c.alpha)
     if alpha:
@@ -52,7 +48,7 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
         a = np.array([c.alpha for c in alpha])
         n, lo, hi = np.array([_band(c) for c in alpha]).T
         ax.errorbar(a, n, yerr=[n - lo, hi - n], fmt="o-", capsize=3, label="blister density n (bars: 16-84 %)")
-        ceiling(ax)
+        _ceiling(ax, cap)
         ax.set_xlabel("alpha = q_G l / (kappa P_c) [-]")
         ax.set_ylabel("n [1/mm^2]")
         ax.set_ylim(bottom=0)
@@ -69,7 +65,7 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
         for c in alpha[:: max(1, len(alpha) // 4)]:
             h = c.replicates[0].history
             ax.plot(h.V_star, h.n_inflated / area, label=f"alpha = {c.alpha:g}")
-        ceiling(ax)
+        _ceiling(ax, cap)
         ax.set_xlabel("V* (the fraction of the gel's water injected) [-]")
         ax.set_ylabel("n [1/mm^2]")
         ax.set_title(titles.get("history", "Blister density during inflation (first replicate)") + sub, fontsize=9)
@@ -78,7 +74,7 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
         paths.append(common.save(fig, f"{out_stem}-{names['history']}", style))
     rhot = [c for c in cases if c.kind == "rho-T"]
     if rhot:
-        paths.append(_density_figure(plt, rhot, cap, ceiling, predictions, observations,
+        paths.append(_density_figure(plt, rhot, cap, predictions, observations,
                                      titles.get("rho-T", "Blister density against crosslink density") + sub,
                                      f"{out_stem}-{names['rho-T']}", style))
         chosen = surface_cases or [c.label for c in rhot]
@@ -89,7 +85,11 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
     return paths
 
 
-def _density_figure(plt, rhot, cap, ceiling, predictions, observations, title, path, style):
+def _ceiling(ax, cap):
+    ax.axhline(cap, color="0.4", ls=":", lw=1, label=f"every defect inflated (1/l^2 = {cap:.3g} /mm^2)")
+
+
+def _density_figure(plt, rhot, cap, predictions, observations, title, path, style):
     fig, ax = plt.subplots(figsize=(7.0, 5.6))
     temps = sorted({c.T_K for c in rhot} | {o["T_K"] for o in observations})
     colours = {T: f"C{i}" for i, T in enumerate(temps)}
@@ -105,7 +105,7 @@ def _density_figure(plt, rhot, cap, ceiling, predictions, observations, title, p
         ax.fill_between(rho, n, [c.summary["density_late_mean_per_mm2"] for c in cs], color=col, alpha=0.15, lw=0)
         if predictions and T in predictions:
             ax.plot(*predictions[T], "--", color=col, lw=1, label=f"T = {T:g} K, eq. 11 (scaling estimate)")
-    ceiling(ax)
+    _ceiling(ax, cap)
     said = set()
     for o in observations:
         col = colours[o["T_K"]]

@@ -1,5 +1,8 @@
 """The paper's figures (``blister paper``) from what workflows.paper computed; each is
-redrawn only when its inputs changed (store.figures)."""
+redrawn only when its inputs, or the code that draws it, changed (store.figures)."""
+import hashlib
+from pathlib import Path
+
 from blistercli.constants import RHO0
 from blistercli.physics.gel import CHI_MODELS
 from blistercli.store import ensemble as ensemble_store
@@ -12,7 +15,15 @@ TITLES = {"alpha": "Fig. 8d: blister density and mean volume against alpha",
           "history": "Fig. 8c: blister density during inflation (first replicate)",
           "rho-T": "Fig. 9a: blister density against crosslink density, the experiments' statements marked",
           "surface": "Fig. 9b: simulated surfaces"}
-FIGURES_VERSION = 6          # how the ensemble figures are drawn: a change redraws them
+NAMES = {"alpha": "fig8d", "history": "fig8c", "rho-T": "fig9a", "surface": "fig9b"}
+
+
+def _drawing_code_key():
+    """A hash of the figure modules' sources: an edit to how a figure is drawn redraws it."""
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def paper_figures(paper):
@@ -21,7 +32,10 @@ def paper_figures(paper):
     figs = FigureStamps(paper.out / "figures")
     paths = []
 
+    drawn_by = _drawing_code_key()
+
     def draw(names, inputs, fn):
+        inputs = dict(inputs, drawn_by=drawn_by)
         targets = [figs.folder / n for n in names]
         if not figs.current(names, inputs):
             fn()
@@ -51,16 +65,16 @@ def paper_figures(paper):
     def draw_ensemble(key, **kw):
         spec, folder = paper.runs[key]
         for p in ensemble.ensemble_figures(ensemble_store.read_results(folder), figs.folder / "ensemble",
-                                           titles=TITLES, description=paper.descriptions[key],
+                                           titles=TITLES, names=NAMES, description=paper.descriptions[key],
                                            specimen_m=spec.specimen_m, **kw):
             p.replace(figs.folder / p.name.replace("ensemble-", ""))
     f8 = paper.runs["fig8"][1]
-    draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5"), "v": FIGURES_VERSION},
+    draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5")},
          lambda: draw_ensemble("fig8"))
     f9 = paper.runs["fig9"][1]
     pred = paper.eq11
     predictions = {T: (pred["rho_rel"], pred["n"][T]) for T in pred["n"]}
-    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred["key"], "v": FIGURES_VERSION},
+    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred["key"]},
          lambda: draw_ensemble("fig9", surface_cases=paper.surface_labels, predictions=predictions,
                                observations=list(paper.statements)))
     return paths

@@ -108,3 +108,14 @@ def test_a_run_of_an_earlier_layout_is_still_plotted(tmp_path):
         f.attrs["inputs"] = json.dumps(cfg)
     out = invoke("plot", "old", cwd=tmp_path, check=True)
     assert len(out.stdout.split()) == 2 and "earlier version" in out.stderr
+
+
+def test_a_domes_height_gives_back_its_volume():
+    """viz.ensemble.cap_height solves pi h (3 a^2 + h^2)/6 = V: shallow, hemispherical
+    and tall caps come back to their volumes, and no volume gives no height."""
+    import numpy as np
+    from blistercli.viz.ensemble import cap_height
+    a = np.array([1.0, 1.0, 1.0, 2.0])
+    h = np.array([0.05, 1.0, 4.0, 0.0])
+    V = np.pi * h * (3 * a**2 + h**2) / 6
+    np.testing.assert_allclose(cap_height(V, a), h, rtol=1e-9, atol=1e-12)

@@ -64,6 +64,7 @@ class AlphaFit(NamedTuple):
     exponent: float
     exponent_se: float
     power_chi2_per_dof: float
+    saturation: float           # cases with a larger inflated fraction were left out
 
 
 def alpha_fit(rows, saturation=0.8, alpha_max=None):
@@ -98,13 +99,13 @@ def alpha_fit(rows, saturation=0.8, alpha_max=None):
             fit = np.exp(X @ coef)
             power = float(np.sum(((n - fit) / se) ** 2) / (len(a) - 2))
             p_se = float(np.sqrt(cov[1, 1] * max(power, 1.0)))
-    return AlphaFit(S, R2, len(pts), float(a.min()), float(a.max()), line, p, p_se, power)
+    return AlphaFit(S, R2, len(pts), float(a.min()), float(a.max()), line, p, p_se, power, saturation)
 
 
 def describe_alpha_fit(fit):
     """One sentence: S over its range, and the power law beside it."""
     text = (f"n = S alpha over alpha {fit.alpha_min:g}-{fit.alpha_max:g} ({fit.cases} cases with at most "
-            f"80 % of sites inflated): S = {fit.S_per_mm2:.4g} /mm^2, R^2 = {fit.R2:.3f}")
+            f"{100 * fit.saturation:.0f} % of sites inflated): S = {fit.S_per_mm2:.4g} /mm^2, R^2 = {fit.R2:.3f}")
     if np.isfinite(fit.line_chi2_per_dof):
         text += f", chi^2/dof = {fit.line_chi2_per_dof:.3g} against the seeds' standard errors"
     if np.isfinite(fit.exponent):
