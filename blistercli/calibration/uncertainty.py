@@ -36,15 +36,19 @@ class Profile:
 # the profile walks out from the optimum by these multiples of its first step, each side
 OFFSETS = (1, 2, 3, 5, 8, 13, 21, 34)
 STOP = LEVELS["95"] + 2.0          # past this (twice running) the walk on that side ends
+BISECTIONS = 2                     # of a 95 % crossing bracketed by more than one step
 
 
-def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=6):
+def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=4):
     """The profile of key ``j`` of ``f`` on [lo[j], hi[j]]: from the optimum outward, both
-    ways, at OFFSETS x ``step`` x the range (fine near the optimum, coarse far out), each
-    point minimising over the other keys from the previous point's conditional optimum in
-    a narrow bracket (the ridge moves little between neighbours). A side ends at the bound,
-    or when the profile has been above the 95 % level by more than 2 twice running."""
-    from scipy.optimize import minimize, minimize_scalar
+    ways, at OFFSETS x ``step`` x the range (fine near the optimum, coarse far out). Each
+    point minimises over the other key from where the ridge is heading (the last two
+    conditional optima, extrapolated) with ``inner_budget`` evaluations: the guess, a step
+    either side and their parabola's vertex (Nelder-Mead for more than one other key). A side ends at the bound, or when the profile has been above the
+    95 % level by more than 2 twice running; a 95 % crossing bracketed by more than one
+    step is then bisected BISECTIONS times, so that the interval's ends are not those of
+    the walk's coarse grid."""
+    from scipy.optimize import minimize
     best_u = np.asarray(best_u, float)
     rest = [k for k in range(best_u.size) if k != j]
     span = hi - lo
@@ -55,32 +59,65 @@ def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=6):
         u[rest] = np.clip(v, lo[rest], hi[rest])
         return float(f(u))
 
-    def conditional(x, from_v):
+    def conditional(x, guess, spread=0.0):
+        guess = np.clip(np.asarray(guess, float), lo[rest], hi[rest])
+        here = at(x, guess)
         if not rest:
-            return at(x, from_v), from_v
-        here = at(x, from_v)
-        if len(rest) == 1:
-            k = rest[0]
-            width = 5 * step * span[k]
-            res = minimize_scalar(lambda v: at(x, [v]), bounds=(max(lo[k], from_v[0] - width),
-                                                                 min(hi[k], from_v[0] + width)),
-                                  method="bounded", options={"maxiter": inner_budget, "xatol": step * span[k]})
-            return (res.fun, np.array([res.x])) if res.fun < here else (here, from_v)
-        res = minimize(lambda v: at(x, v), from_v, method="Nelder-Mead", bounds=list(zip(lo[rest], hi[rest])),
-                       options={"maxfev": inner_budget * len(rest), "xatol": step, "fatol": 1e-3})
-        return (float(res.fun), np.asarray(res.x)) if res.fun < here else (here, from_v)
+            return here, guess
+        if len(rest) > 1:
+            res = minimize(lambda v: at(x, v), guess, method="Nelder-Mead", bounds=list(zip(lo[rest], hi[rest])),
+                           options={"maxfev": inner_budget * len(rest), "xatol": step, "fatol": 1e-3})
+            return (float(res.fun), np.asarray(res.x)) if res.fun < here else (here, guess)
+        # one other key: the guess and a step either side, then the vertex of their parabola
+        # (exact where chi^2 is quadratic), or, where they are not convex (a staircase's
+        # flat or step), two steps onward from the better side
+        k, g = rest[0], guess[0]
+        d = max(2 * step * span[k], abs(spread))
+        tried = {g: here}
+        ends = [float(np.clip(g + s * d, lo[k], hi[k])) for s in (-1.0, 1.0)]
+        for w in ends:
+            if w not in tried:
+                tried[w] = at(x, [w])
+        e_lo, e_hi = tried[ends[0]], tried[ends[1]]
+        curvature = e_lo - 2 * here + e_hi
+        w = g - d * (e_hi - e_lo) / (2 * curvature) if curvature > 0 else g + (2 * d if e_hi < e_lo else -2 * d)
+        w = float(np.clip(w, max(lo[k], g - 8 * d), min(hi[k], g + 8 * d)))
+        if w not in tried and inner_budget > 3:
+            tried[w] = at(x, [w])
+        v = min(tried, key=tried.get)
+        return tried[v], np.array([v])
 
     centre = at(best_u[j], best_u[rest])
     points = {best_u[j]: (centre, best_u[rest].copy())}
+    level = centre + LEVELS["95"]
     for sign in (-1.0, 1.0):
-        v, above = best_u[rest].copy(), 0
+        trail = [(best_u[j], best_u[rest].copy())]
+        above = 0
         end = lo[j] if sign < 0 else hi[j]
         for k in OFFSETS + (np.inf,):                # the last step goes to the bound
             x = float(np.clip(best_u[j] + sign * k * step * span[j], lo[j], hi[j])) if np.isfinite(k) else end
-            value, v = conditional(x, v)
+            if len(trail) > 1:                       # where the ridge is heading
+                (x0, v0), (x1, v1) = trail[-2], trail[-1]
+                guess = v1 + (v1 - v0) * (x - x1) / (x1 - x0) if x1 != x0 else v1
+            else:
+                guess = trail[-1][1]
+            value, v = conditional(x, guess, float(np.max(np.abs(guess - trail[-1][1]))) if rest else 0.0)
             points[x] = (value, v.copy())
+            trail.append((x, v.copy()))
             above = above + 1 if value > centre + STOP else 0
             if above == 2 or x in (lo[j], hi[j]):
+                break
+        # bisect the first bracket of the 95 % level on this side
+        side = sorted((x for x in points if sign * (x - best_u[j]) >= 0), key=lambda x: sign * (x - best_u[j]))
+        for a, b in zip(side, side[1:]):
+            if points[a][0] <= level < points[b][0]:
+                for _ in range(BISECTIONS):
+                    if abs(b - a) <= 1.01 * step * span[j]:
+                        break
+                    m = 0.5 * (a + b)
+                    value, v = conditional(m, 0.5 * (points[a][1] + points[b][1]))
+                    points[m] = (value, v.copy())
+                    a, b = (m, b) if value <= level else (a, m)
                 break
     grid = np.array(sorted(points))
     values = np.array([points[x][0] for x in grid])
@@ -89,23 +126,26 @@ def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=6):
 
 
 def interval(grid, values, level):
-    """(lo, hi, open_lo, open_hi) where ``values`` stay within ``level`` of their minimum,
-    by linear interpolation at the crossings; open: no crossing before the grid's end."""
+    """(lo, hi, open_lo, open_hi) where ``values`` stay within ``level`` of their minimum;
+    open: no crossing before the grid's end. A crossing is interpolated linearly in
+    sqrt(values - minimum), which is linear in the key where chi^2 is quadratic (so
+    exact for a Gaussian likelihood, and monotone between any two points)."""
     i = int(np.argmin(values))
-    floor = values[i] + level
+    root = np.sqrt(np.maximum(values - values[i], 0.0))
+    edge = np.sqrt(level)
+
+    def crossing(k_in, k_out):
+        a, b = root[k_in], root[k_out]
+        return grid[k_in] + (grid[k_out] - grid[k_in]) * (edge - a) / (b - a)
     lo_x, open_lo = grid[0], True
     for k in range(i, 0, -1):
-        if values[k - 1] > floor:
-            a, b = values[k - 1], values[k]
-            lo_x = grid[k] - (grid[k] - grid[k - 1]) * (floor - b) / (a - b) if a != b else grid[k - 1]
-            open_lo = False
+        if root[k - 1] > edge:
+            lo_x, open_lo = crossing(k, k - 1), False
             break
     hi_x, open_hi = grid[-1], True
     for k in range(i, grid.size - 1):
-        if values[k + 1] > floor:
-            a, b = values[k], values[k + 1]
-            hi_x = grid[k] + (grid[k + 1] - grid[k]) * (floor - a) / (b - a) if a != b else grid[k + 1]
-            open_hi = False
+        if root[k + 1] > edge:
+            hi_x, open_hi = crossing(k, k + 1), False
             break
     return float(lo_x), float(hi_x), open_lo, open_hi
 

@@ -1,0 +1,38 @@
+"""The profile likelihood against a case with a known answer: a correlated Gaussian."""
+import numpy as np
+import pytest
+
+from blistercli.calibration.uncertainty import LEVELS, interval, profile
+
+
+@pytest.mark.parametrize("correlation, sd", [(0.0, (0.05, 0.3)), (0.9, (0.05, 0.3)), (-0.95, (0.2, 0.02))])
+def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
+    """chi^2 = (u - mu)' C^-1 (u - mu): key j's profile is (u_j - mu_j)^2 / C_jj, so its
+    intervals are mu_j +- sqrt(level C_jj) whatever the correlation (the ridge the inner
+    minimisation follows moves by up to 10 units of the other key per unit of this one)."""
+    mu = np.array([0.3, -1.0])
+    cov = np.array([[sd[0] ** 2, correlation * sd[0] * sd[1]], [correlation * sd[0] * sd[1], sd[1] ** 2]])
+    precision = np.linalg.inv(cov)
+    calls = []
+
+    def chi2(u):
+        calls.append(1)
+        d = np.asarray(u) - mu
+        return float(d @ precision @ d)
+    lo, hi = np.array([-2.0, -3.0]), np.array([2.0, 1.0])
+    for j in range(2):
+        prof = profile(chi2, mu, lo, hi, j)
+        for name, level in LEVELS.items():
+            a, b, open_lo, open_hi = prof.intervals[name]
+            half = np.sqrt(level * cov[j, j])
+            assert (a, b) == pytest.approx((mu[j] - half, mu[j] + half), rel=1e-3, abs=1e-3 * half)
+            assert not (open_lo or open_hi)
+        assert prof.constrained() == "yes"
+    assert len(calls) <= 130                      # both profiles: about 4 evaluations a point
+
+
+def test_an_interval_reaching_a_bound_is_open_and_a_flat_profile_unconstrained():
+    grid = np.linspace(0.0, 1.0, 11)
+    a, b, open_lo, open_hi = interval(grid, (grid - 0.9) ** 2 / 0.01, 1.0)
+    assert b == 1.0 and open_hi and not open_lo and a == pytest.approx(0.8)
+    assert interval(grid, np.zeros_like(grid), 3.84)[2:] == (True, True)
