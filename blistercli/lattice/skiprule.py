@@ -9,7 +9,7 @@ import numpy as np
 
 from blistercli.constants import RHO0
 from blistercli.errors import ConvergenceError
-from blistercli.physics.lattice_criterion import RisingBranch
+from blistercli.physics.lattice_criterion import rising_branch
 
 
 def gel_pressure_profile(setup, samples=4001):
@@ -35,7 +35,7 @@ def can_inflate(setup, curve, radii, levels=128):
         return True
     v_star, p_g = gel_pressure_profile(setup)
     highest_so_far = np.maximum.accumulate(p_g)                  # max of p_G over [0, V*]
-    branch = RisingBranch(curve, setup.v_c)
+    branch = rising_branch(curve, setup.v_c)
     r = np.sort(radii)                    # sorted: np.interp's searches then predict well (3x)
     m = np.linspace(0.0, 1.0 / r[-1], levels + 1)[1:-1, None]    # the levels, one per row
     held = branch.held(m, r, setup.v_c, setup.p_c)               # v_I(m) [V_c]
@@ -57,7 +57,7 @@ def resting_state(setup, curve, radii, levels=128):
     replicates that :func:`can_inflate` answers without integrating.
     """
     from blistercli.physics.roots import brentq
-    branch = RisingBranch(curve, setup.v_c)
+    branch = rising_branch(curve, setup.v_c)
     r = np.sort(radii)                    # sorted for the sums: np.interp's searches predict well
 
     def excess(p):                                               # p_G(V*(p)) - p, p scalar or (k,)

@@ -46,6 +46,25 @@ class RisingBranch:
         return self.volume(p * radii * p_c) * radii**3 / v_c
 
 
+_BRANCHES = {}
+_BRANCHES_KEPT = 64
+
+
+def rising_branch(curve, x_end):
+    """``RisingBranch(curve, x_end)``, built once per curve and end: every replicate of a
+    case shares its branch, and building one (4000 points of the curve) costs more than
+    a small lattice's integration. The entry holds its curve, so the key's id stays its."""
+    key = (id(curve), float(x_end))
+    hit = _BRANCHES.get(key)
+    if hit is not None and hit[0] is curve:
+        return hit[1]
+    if len(_BRANCHES) >= _BRANCHES_KEPT:
+        _BRANCHES.pop(next(iter(_BRANCHES)))             # the oldest
+    branch = RisingBranch(curve, x_end)
+    _BRANCHES[key] = (curve, branch)
+    return branch
+
+
 def largest_defect(quantile, n_sites, spread):
     """r_max [-] with P(max of n_sites radii Normal(1, spread) < r_max) = quantile."""
     from scipy.stats import norm
@@ -71,12 +90,11 @@ def lattice_inflation_ratio(model, curve, rho, T, radii, samples=200):
     R0, H = model.skin.R0_m, model.skin.H_m
     x_c = V_c / R0**3                                 # the rising branch ends here (V/R^3)
     p_hat_c = P_c * R0 / (mu * H)                     # and its pressure (P R0/(mu H))
-    r = np.asarray(radii, float)
+    r = np.sort(np.asarray(radii, float))     # sorted: np.interp's searches then predict well
     u = np.linspace(0.0, 1.0, samples + 1)[1:]
     out = np.empty(rho.size)
-    branches = {}
     for j in range(rho.size):
-        branch = branches.get(x_c[j]) or branches.setdefault(x_c[j], RisingBranch(curve, x_c[j]))
+        branch = rising_branch(curve, x_c[j])
         p = u[:, None] / r.max()                                              # common P, in P_c
         held = branch.held(p, r, x_c[j], p_hat_c[j])                          # V_I in V_c
         v_star = np.mean(held, axis=1) * V_c[j] / model.gel_volume_m3

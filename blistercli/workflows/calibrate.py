@@ -61,27 +61,33 @@ REPROFILE_GAIN = 0.5
 
 # ---------------------------------------------------------------------------- one evaluation
 
-def _condition_task(setup, lattice, integrator, read, curve, model, seed, c, replicates):
+def _condition_task(setup, lattice, integrator, read, curve, model, seed, c, replicates, margins=True):
     """Replicates of one condition: counts per mm^2 at both read points, and each
-    replicate's log gamma_L with its own radii."""
+    replicate's log gamma_L with its own radii (NaN unless ``margins``: only a yes/no
+    statement reads it)."""
     from blistercli.physics.lattice_criterion import lattice_inflation_ratio
     dens, late, margin = [], [], []
     for r in range(replicates):
         out = replicate.run_replicate(setup, lattice, integrator, read, curve, replicate.seed_for(seed, c, r))
         dens.append(out.inflated.sum() / lattice.area_mm2)
         late.append(out.inflated_late.sum() / lattice.area_mm2)
+        if not margins:
+            margin.append(math.nan)
+            continue
         with np.errstate(divide="ignore", invalid="ignore"):
             g = float(lattice_inflation_ratio(model, curve, setup.rho_rel * RHO0, setup.T_K, out.radii))
         margin.append(math.log(g) if g > 0 else -5.0)
     return c, np.array(dens), np.array(late), np.array(margin)
 
 
-def evaluate(spec, curve, mapper):
+def evaluate(spec, curve, mapper, margins=None):
     """Per condition of ``spec`` (its cases): (densities, late densities, log gamma_L
-    margins), one entry per replicate."""
+    margins), one entry per replicate; ``margins`` (a flag per condition, default all)
+    says where the margins are wanted, NaN elsewhere."""
     setups = case_setups(spec, curve)
-    args = [(s, spec.lattice, spec.integrator, spec.read, curve, spec.model, spec.seed, c, spec.replicates)
-            for c, s in enumerate(setups)]
+    margins = [True] * len(setups) if margins is None else list(margins)
+    args = [(s, spec.lattice, spec.integrator, spec.read, curve, spec.model, spec.seed, c, spec.replicates,
+             margins[c]) for c, s in enumerate(setups)]
     out = {}
     for c, dens, late, margin in mapper(_condition_task, args):
         out[c] = (dens, late, margin)
@@ -143,6 +149,9 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     hi = np.log([fit[k][1] for k in keys])
     u0 = np.log(start if start is not None else _start(base, keys, conditions, curve, lo, hi))
     bounds_x = np.array([fit[k] for k in keys], float)
+    # the margins (a quasi-static criterion per replicate) are read by yes/no statements only
+    stated = [any(o["density_per_mm2"] is None and (o["rho_rel"], o["T_K"]) == c for o in observations)
+              for c in conditions]
 
     def to_x(u):
         """Search coordinates to values, inside the bounds as given: exp(log(b)) can round
@@ -165,7 +174,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             spec = run_at(base, keys, x, conditions)
             values = cache.get(x)
             if values is None:
-                values = evaluate(spec, curve, mapper)
+                values = evaluate(spec, curve, mapper, stated)
                 cache.put(x, values)
             total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
             trace.append((x, total, terms, worst, values))
@@ -189,7 +198,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                 bar.close()
         x_best = to_x(best_u)
         spec = run_at(base, keys, x_best, conditions)
-        values = cache.get(x_best) or evaluate(spec, curve, mapper)
+        values = cache.get(x_best) or evaluate(spec, curve, mapper, stated)
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
         elapsed = time.perf_counter() - started
         points = [(np.log(t[0]), t[1]) for t in trace]
@@ -355,7 +364,8 @@ def report(result, source):
             unmet.append(f"{o['rho_rel']:g} rho0, {o['T_K']:g} K ({seen})")
         sd = dens.std(ddof=1) if len(dens) > 1 else 0.0
         lines.append(f"| {o['rho_rel']:g} | {o['T_K']:g} | {seen} | {dens.mean():.4g} +- {sd:.2g} | "
-                     f"{late.mean():.4g} | {int(np.sum(dens > 0))} of {len(dens)} | {np.median(margin):.3f} | "
+                     f"{late.mean():.4g} | {int(np.sum(dens > 0))} of {len(dens)} | "
+                     f"{'-' if np.all(np.isnan(margin)) else format(np.median(margin), '.3f')} | "
                      f"{term:.3g} | {'yes' if met else '**no**'} |")
     lines += ["", "Met: a density within two standard deviations (the observation's and the seed "
               "mean's, combined); a yes/no statement in every replicate. A trend: strictly "
