@@ -149,6 +149,7 @@ def run_at(base, fit_keys, x, conditions):
             raw[section] = {}
         raw[section][name] = float(value)
     raw["cases"] = [{"rho_rel": r, "T_K": T} for r, T in conditions]
+    raw.pop("grid", None)                  # the base's own conditions are not observed ones
     raw["alpha"] = []
     return ensemble_config.resolve(raw)
 

@@ -217,3 +217,8 @@ def test_a_report_says_when_every_measured_density_is_at_the_cap(synthetic):
                                         for o in result["observations"]])
     assert "Every measured density is at the cap" in cal.report(at_cap, "x.yaml")
     assert "Every measured density is at the cap" not in cal.report(result, "x.yaml")
+
+
+def test_a_base_with_a_grid_is_evaluated_at_the_observed_conditions_only():
+    spec = observations.run_at({"grid": {"rho_rel": [0.6, 1.0], "T_K": [312.0, 322.0]}}, [], [], [(1.0, 320.0)])
+    assert [(c.rho_rel, c.T_K) for c in spec.cases] == [(1.0, 320.0)]
