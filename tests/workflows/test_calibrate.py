@@ -139,36 +139,55 @@ CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58
                  (1.58, 330.0), (2.23, 330.0)]
 
 
+def synthetic_observations(spec, values):
+    """Observed densities from the tool's own replicates: their mean, with a 10 % measurement
+    error and their seed standard error in quadrature as the std (at least 2 % of the cap).
+    The seed part is what the data's own replicates scatter by: without it a condition
+    where half of them blister would claim a precision its data do not have."""
+    full = spec.full_density_per_mm2
+    return [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
+             "std_per_mm2": max(float(np.hypot(0.1 * v[0].mean(), v[0].std(ddof=1) / np.sqrt(v[0].size))),
+                                0.02 * full)}
+            for (r, T), v in zip(CONDITIONS_2D, values)]
+
+
 @pytest.mark.slow
-def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve):
-    """Densities the tool made at skin.modulus_factor = 100, l/l_c = 0.2 (the default
-    collapse law; another seed, twice the replicates), fitted from (15, 2.5): each key
-    within 10 % of its truth and inside its 95 % interval, both constrained. A second
-    truth, and where it falls short, is in docs/benchmarks.md ("Recovering known
-    parameters")."""
-    truth, truth_keys = (100.0, 0.2), ("skin.modulus_factor", "site.l_over_lc")
+@pytest.mark.parametrize("truth", [(100.0, 0.2), (200.0, 0.4)])
+def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
+    """Densities the tool made at a truth (the default collapse law; another seed, twice
+    the replicates), fitted from (15, 2.5): the truth inside each key's 95 % interval; a key
+    the tool calls constrained within 10 % of its truth, its best inside its 68 %; a key
+    constrained on one side only open up to its bound. At (200, 0.4) only two of the eight
+    conditions blister, one in half of its replicates: the modulus factor is pinned, and
+    l/l_c is bounded from below only (docs/benchmarks.md, "Recovering known parameters",
+    has more truths)."""
+    truth_keys = ("skin.modulus_factor", "site.l_over_lc")
     base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}}
     spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]),
                                list(truth_keys), truth, CONDITIONS_2D)
-    values = cal.evaluate(spec, curve, serial_map)
-    full = spec.full_density_per_mm2
-    obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
-            "std_per_mm2": max(0.1 * float(v[0].mean()), 0.02 * full)} for (r, T), v in zip(CONDITIONS_2D, values)]
+    obs = synthetic_observations(spec, cal.evaluate(spec, curve, serial_map))
     (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
     (tmp_path / "obs.yaml").write_text(yaml.safe_dump({
         "base": "base.yaml", "observations": obs,
         "fit": {"skin.modulus_factor": [10.0, 1000.0], "site.l_over_lc": [0.01, 3.0]}}))
     result = cal.calibrate(tmp_path / "obs.yaml", tmp_path / "out", mapper=serial_map, curve=curve,
                            start=np.array([15.0, 2.5]), max_evaluations=40)
+    said = {}
     for key, value in zip(truth_keys, truth):
-        assert result["fit"][key] == pytest.approx(value, rel=0.1), key
-        a, b, _, _ = result["intervals"][key]["95"]
+        a, b, open_lo, open_hi = result["intervals"][key]["95"]
         assert a <= value <= b, key
-        a, b, _, _ = result["intervals"][key]["68"]
-        assert a <= result["fit"][key] <= b, key                       # the best inside its own
-        assert result["constrained"][key] == "yes", key
+        said[key] = result["constrained"][key]
+        if said[key] == "yes":
+            assert result["fit"][key] == pytest.approx(value, rel=0.1), key
+            a, b, _, _ = result["intervals"][key]["68"]
+            assert a <= result["fit"][key] <= b, key                   # the best inside its own
+        else:
+            assert said[key] == "one side", key
+            assert (b if open_hi else a) == pytest.approx(result["bounds"][key][1 if open_hi else 0]), key
         own = result["profile_intervals"][key]["95"]                   # the resampling only widens
         assert own[0] >= result["intervals"][key]["95"][0] and own[1] <= result["intervals"][key]["95"][1]
+    assert said == ({"skin.modulus_factor": "yes", "site.l_over_lc": "yes"} if truth == (100.0, 0.2) else
+                    {"skin.modulus_factor": "yes", "site.l_over_lc": "one side"})
     report = (tmp_path / "out" / "report.md").read_text()
     assert "68 % interval" in report and "Correlation" in report and "profile only" in report
 
