@@ -4,8 +4,9 @@ their nominal rate?
 Synthetic truth: skin.modulus_factor = 100, site.l_over_lc = 0.2 (the default collapse
 law) on a 6 x 6 lattice, where the held-out conditions sit below the cap (at the cap or at
 zero every interval is a point, and coverage says nothing).
-Each draw makes its own data (8 replicates at the truth, its own seeds) at six fitted and
-two held-out conditions, fits the six from a far start (its own fit seeds), draws 40
+Each draw makes its own data (8 replicates at the truth, its own seeds; observed with their
+seed standard error and a 10 % error, calibration.synthetic) at six fitted and two
+held-out conditions, fits the six from a far start (its own fit seeds), draws 40
 parameter sets from the fit's intervals and correlation (calibration.uncertainty.draw_sets),
 and predicts each held-out
 condition's 8-replicate mean under each set (own seeds): the 95 % prediction interval is
@@ -37,6 +38,7 @@ def bench_coverage(lines, draws=10):
 
     import yaml
 
+    from blistercli.calibration.synthetic import observed_densities
     from blistercli.calibration.uncertainty import draw_sets
     from blistercli.config import observations as obs
     from blistercli.workflows import calibrate as cal
@@ -49,16 +51,16 @@ def bench_coverage(lines, draws=10):
             base = {"seed": seed, "replicates": REPLICATES, "n_jobs": 1, "lattice": lattice,
                     "cases": [], "alpha": []}
             return obs.run_at(base, list(KEYS), x, conditions)
-        data = dict(zip(FIT + HELD_OUT, _means(at(TRUTH, 500 + d, FIT + HELD_OUT), curve, serial_map)))
-        full = at(TRUTH, 0, FIT).full_density_per_mm2
+        truth = at(TRUTH, 500 + d, FIT + HELD_OUT)
+        values = cal.evaluate(truth, curve, serial_map)
+        data = {c: float(v[0].mean()) for c, v in zip(FIT + HELD_OUT, values)}
         with tempfile.TemporaryDirectory() as tmp:
             tmp = Path(tmp)
             (tmp / "base.yaml").write_text(yaml.safe_dump({"seed": 11 + 100 * d, "replicates": 4, "n_jobs": 1,
                                                            "lattice": lattice}))
             (tmp / "obs.yaml").write_text(yaml.safe_dump({
                 "base": "base.yaml", "fit": {KEYS[0]: [10.0, 1000.0], KEYS[1]: [0.01, 3.0]},
-                "observations": [{"rho_rel": r, "T_K": T, "density_per_mm2": data[r, T],
-                                  "std_per_mm2": max(0.1 * data[r, T], 0.02 * full)} for r, T in FIT]}))
+                "observations": observed_densities(FIT, values[:len(FIT)], truth.full_density_per_mm2)}))
             fit = cal.calibrate(tmp / "obs.yaml", tmp / "out", mapper=serial_map, curve=curve,
                                 start=np.array([15.0, 2.5]), max_evaluations=40)
         lo, hi = np.log([10.0, 0.01]), np.log([1000.0, 3.0])

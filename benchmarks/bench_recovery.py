@@ -2,11 +2,13 @@
 tool made with other seeds, at two truths (the default collapse law).
 
 Each truth: 8 replicates at the truth (seed 99) at eight conditions, observed with a 10 %
-standard deviation (at least 2 % of the cap); fitted with 4 replicates (seed 11) on a
+measurement error and their own seed standard error in quadrature (at least 2 % of the
+cap; calibration.synthetic); fitted with 4 replicates (seed 11) on a
 6 x 6 patch from (15, 2.5), 40 search evaluations plus the profiles. A key is recovered
 when its best value is within 10 % of the truth and the truth lies inside its 95 %
-interval (the profile's, widened by the resampled optima's spread). tests/workflows/
-test_calibrate.py asserts the first truth.
+interval (the profile's, widened by the resampled optima's spread); a key the fit calls
+constrained on one side only, when the truth lies inside its interval, which reaches the
+bound. tests/workflows/test_calibrate.py asserts the first two truths.
 """
 import tempfile
 import time
@@ -14,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-TRUTHS = ((100.0, 0.2), (200.0, 0.4))
+TRUTHS = ((100.0, 0.2), (200.0, 0.4), (60.0, 0.1))
 KEYS = ("skin.modulus_factor", "site.l_over_lc")
 CONDITIONS = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58, 320.0), (1.0, 330.0),
               (1.58, 330.0), (2.23, 330.0)]
@@ -23,6 +25,7 @@ CONDITIONS = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58, 3
 def bench_recovery(lines):
     import yaml
 
+    from blistercli.calibration.synthetic import observed_densities
     from blistercli.config import observations
     from blistercli.store import curves
     from blistercli.workflows import calibrate as cal
@@ -34,9 +37,7 @@ def bench_recovery(lines):
         spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]), list(KEYS), truth,
                                    CONDITIONS)
         values = cal.evaluate(spec, curve, serial_map)
-        full = spec.full_density_per_mm2
-        obs = [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
-                "std_per_mm2": max(0.1 * float(v[0].mean()), 0.02 * full)} for (r, T), v in zip(CONDITIONS, values)]
+        obs = observed_densities(CONDITIONS, values, spec.full_density_per_mm2)
         with tempfile.TemporaryDirectory() as tmp:
             tmp = Path(tmp)
             (tmp / "base.yaml").write_text(yaml.safe_dump(base))
@@ -51,15 +52,20 @@ def bench_recovery(lines):
             a, b, open_lo, open_hi = fit["intervals"][key]["95"]
             pa, pb, _, _ = fit["profile_intervals"][key]["95"]
             best = fit["fit"][key]
+            said = fit["constrained"][key]
+            inside = a <= value <= b
+            recovered = inside and (abs(best / value - 1) <= 0.1 if said == "yes" else said == "one side")
             rows.append(f"| {truth[0]:g}, {truth[1]:g} | `{key}` | {value:g} | {best:.4g} | {100 * (best / value - 1):+.1f} % | "
                         f"{'<' if open_lo else ''}{a:.4g} - {b:.4g}{'>' if open_hi else ''} | {pa:.4g} - {pb:.4g} | "
-                        f"{'yes' if abs(best / value - 1) <= 0.1 and a <= value <= b else '**no**'} | "
+                        f"{said} | {'yes' if recovered else '**no**'} | "
                         f"{fit['evaluations']} | {seconds:.0f} |")
     lines += ["## Recovering known parameters", "",
               "Two-parameter fits from a far start (15, 2.5) on densities the tool made at each truth "
               "with other seeds (benchmarks/bench_recovery.py; 6 x 6 patch, 4 fit replicates, 8 "
-              "conditions). Recovered: within 10 % and inside the 95 % interval. The profile-only "
+              "conditions). Recovered: inside the 95 % interval, and, for a key the fit calls "
+              "constrained, within 10 %; a key constrained on one side only has no best value to "
+              "compare (its interval reaches the bound). The profile-only "
               "interval (at the fit's own seeds) is shown beside the reported one, which adds the "
               "spread of the optimum over resampled replicates.", "",
-              "| truth | key | true | fitted | off by | 95 % interval | 95 %, profile only | recovered | evaluations | time [s] |",
-              "|---|---|---:|---:|---:|---|---|---|---:|---:|"] + rows + [""]
+              "| truth | key | true | fitted | off by | 95 % interval | 95 %, profile only | constrained | recovered | evaluations | time [s] |",
+              "|---|---|---:|---:|---:|---|---|---|---|---:|---:|"] + rows + [""]

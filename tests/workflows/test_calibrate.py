@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import yaml
 
+from blistercli.calibration.synthetic import observed_densities
 from blistercli.config import observations
 from blistercli.config.ensemble import resolve_dict
 from blistercli.config.resources import shipped
@@ -139,23 +140,11 @@ CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58
                  (1.58, 330.0), (2.23, 330.0)]
 
 
-def synthetic_observations(spec, values):
-    """Observed densities from the tool's own replicates: their mean, with a 10 % measurement
-    error and their seed standard error in quadrature as the std (at least 2 % of the cap).
-    The seed part is what the data's own replicates scatter by: without it a condition
-    where half of them blister would claim a precision its data do not have."""
-    full = spec.full_density_per_mm2
-    return [{"rho_rel": r, "T_K": T, "density_per_mm2": float(v[0].mean()),
-             "std_per_mm2": max(float(np.hypot(0.1 * v[0].mean(), v[0].std(ddof=1) / np.sqrt(v[0].size))),
-                                0.02 * full)}
-            for (r, T), v in zip(CONDITIONS_2D, values)]
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("truth", [(100.0, 0.2), (200.0, 0.4)])
 def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     """Densities the tool made at a truth (the default collapse law; another seed, twice
-    the replicates), fitted from (15, 2.5): the truth inside each key's 95 % interval; a key
+    the replicates; their std holds their seed standard error), fitted from (15, 2.5): the truth inside each key's 95 % interval; a key
     the tool calls constrained within 10 % of its truth, its best inside its 68 %; a key
     constrained on one side only open up to its bound. At (200, 0.4) only two of the eight
     conditions blister, one in half of its replicates: the modulus factor is pinned, and
@@ -165,7 +154,7 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}}
     spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]),
                                list(truth_keys), truth, CONDITIONS_2D)
-    obs = synthetic_observations(spec, cal.evaluate(spec, curve, serial_map))
+    obs = observed_densities(CONDITIONS_2D, cal.evaluate(spec, curve, serial_map), spec.full_density_per_mm2)
     (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
     (tmp_path / "obs.yaml").write_text(yaml.safe_dump({
         "base": "base.yaml", "observations": obs,
