@@ -123,6 +123,8 @@ def write_trace(path, inputs, result):
                              "parameter sets drawn from the intervals and the correlation: what predictions run")
         f.attrs["converged"] = bool(result.get("converged", False))
         f.attrs["search"] = result.get("search", "")
+        if result.get("optimum_checked") is not None:       # the profiles found no better point
+            f.attrs["optimum_checked"] = bool(result["optimum_checked"])
         f.attrs["fit_keys"] = json.dumps(keys)
         f.attrs["conditions"] = json.dumps(result["conditions"])
         f.attrs["fitted"] = json.dumps(result["fit"])

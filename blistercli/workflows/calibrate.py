@@ -183,14 +183,15 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             return total
         try:
             found = minimise(f, lo, hi, start=np.clip(u0, lo, hi), budget=budget)
-            best_u, best_value, profiles = found.u, found.value, []
+            best_u, best_value, profiles, checked = found.u, found.value, [], None
             # a profile walks the ridge and may find a clearly better point than the search:
             # then the profiles start again from it (twice at most), so that the intervals
-            # are those of the best point
+            # are those of the best point; profiles that find none check the optimum
             for _ in range(3 if intervals else 0):
                 profiles = [profile(f, best_u, lo, hi, j) for j in range(len(keys))]
                 seen_u, seen = min(((np.log(t[0]), t[1]) for t in trace), key=lambda t: t[1])
-                if seen >= best_value - REPROFILE_GAIN:
+                checked = bool(seen >= best_value - REPROFILE_GAIN)
+                if checked:
                     break
                 best_u, best_value = seen_u, seen
         finally:
@@ -211,7 +212,8 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                   "worst_margin": worst, "values": values, "config": cfg, "spec": spec, "trace": trace,
                   "evaluations": len(trace), "seconds": elapsed, "bounds": fit,
                   "observations": observations, "trends": trends, "conditions": conditions,
-                  "converged": found.converged, "search": found.message, **uncertainty}
+                  "converged": found.converged, "search": found.message, "optimum_checked": checked,
+                  **uncertainty}
         import yaml
         write_text_atomic(out / "calibrated.yaml",
                           f"# Written by blister calibrate from {Path(obs_path).name}: the base config with the\n"
@@ -300,6 +302,18 @@ def trend_checks(result):
     return out
 
 
+def _checked(checked):
+    """What the profiles say of the search's optimum."""
+    if checked is None:
+        return ""
+    if checked:
+        return (f" The profiles, walking out from the optimum along each key, found no point "
+                f"better by more than {REPROFILE_GAIN:g} in chi^2: it is the best point within that.")
+    return (f" **The profiles kept finding points better by more than {REPROFILE_GAIN:g} in chi^2** "
+            "(three restarts): the optimum and its intervals are not settled; widen the bounds "
+            "or raise the budget.")
+
+
 def report(result, source):
     spec = result["spec"]
     lines = [f"# Calibration report: {source}", "",
@@ -310,7 +324,7 @@ def report(result, source):
              f"are per mm^2, read when the gel's influx falls below {spec.read.stall_fraction:g} of its "
              f"peak (later: {spec.read.late_stall_fraction:g}).", "",
              "## Fitted values", "",
-             f"Search: {result['search']}. Intervals: where each key's profile likelihood stays within "
+             f"Search: {result['search']}.{_checked(result.get('optimum_checked'))} Intervals: where each key's profile likelihood stays within "
              "Delta chi^2 = 1 (68 %) and 3.84 (95 %) of its minimum (the observations' spread, at the "
              "fit's seeds), widened in quadrature by how far the optimum moves when each condition's "
              "replicates are resampled (the seeds' spread: 16-84 % and 2.5-97.5 % of 200 bootstrap "

@@ -38,8 +38,9 @@ def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
     _, result = synthetic
     assert result["fit"]["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
     assert all(result["met"])
-    from blistercli.calibration.uncertainty import OFFSETS
-    assert result["evaluations"] <= 30 + 2 * (len(OFFSETS) + 1) + 1     # the search's budget and the profile's walk
+    from blistercli.calibration.uncertainty import BISECTIONS, OFFSETS
+    # the search's budget, and the profile's walk and bisections on each side
+    assert result["evaluations"] <= 30 + 2 * (len(OFFSETS) + 1 + BISECTIONS) + 1
     a, b, open_lo, open_hi = result["intervals"]["site.l_over_lc"]["95"]
     assert a <= TRUTH <= b and not (open_lo and open_hi)
 
@@ -59,6 +60,8 @@ def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_pa
         assert f["objective"].attrs["units"] and f.attrs["input_hash"]
         # the fit is the point the profiles are centred on: no evaluation beats it by REPROFILE_GAIN
         assert result["objective"] - cal.REPROFILE_GAIN <= np.min(f["objective"][()]) <= result["objective"]
+        assert f.attrs["optimum_checked"] == result["optimum_checked"] is True
+    assert "found no point better by more than" in report
 
 
 def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
