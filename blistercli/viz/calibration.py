@@ -14,7 +14,8 @@ def profile_figure(profiles, fitted, path, title="calibration", style=None):
     for ax, key in zip(axes[0], keys):
         x, d_chi2, intervals, constrained = profiles[key]
         order = np.argsort(x)
-        ax.plot(x[order], d_chi2[order], "o-", color="k", ms=3, lw=1)
+        ax.plot(*_interpolant(x[order], d_chi2[order]), "-", color="k", lw=1)
+        ax.plot(x[order], d_chi2[order], "o", color="k", ms=3)
         for level, value, shade in (("68", 1.0, 0.25), ("95", 3.84, 0.12)):
             ax.axhline(value, color="tab:blue", lw=0.8, ls="--")
             lo, hi = intervals[level]
@@ -30,6 +31,17 @@ def profile_figure(profiles, fitted, path, title="calibration", style=None):
     fig.suptitle(f"{title}: profile likelihoods (levels 1 and 3.84: 68 % and 95 %)", fontsize=10)
     fig.tight_layout()
     return common.save(fig, path, style)
+
+
+def _interpolant(x, d_chi2, per_segment=24):
+    """The profile between its points as the intervals read it (calibration.uncertainty.
+    interval): linear in sqrt(Delta chi^2) against log x."""
+    root = np.sqrt(np.maximum(d_chi2, 0.0))
+    t = np.linspace(0.0, 1.0, per_segment)[:-1]
+    log_x = np.log(x)
+    xs = np.concatenate([np.exp(a + t * (b - a)) for a, b in zip(log_x, log_x[1:])] + [x[-1:]])
+    ys = np.concatenate([(a + t * (b - a)) ** 2 for a, b in zip(root, root[1:])] + [d_chi2[-1:]])
+    return xs, ys
 
 
 def observations_figure(observations, conditions, model_density, path, title="calibration", style=None):
