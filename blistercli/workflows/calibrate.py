@@ -197,6 +197,11 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         finally:
             if bar:
                 bar.close()
+        if not found.converged and checked is None:
+            log.warning("calibrate: %s, and no profile checked the optimum (intervals off)", found.message)
+        if checked is False:
+            log.warning("calibrate: the profiles kept finding better points (three restarts); the optimum "
+                        "and its intervals are not settled: widen the bounds or raise the budget")
         x_best = to_x(best_u)
         spec = run_at(base, keys, x_best, conditions)
         values = cache.get(x_best) or evaluate(spec, curve, mapper, stated)
