@@ -25,6 +25,7 @@ KEYS = ("skin.modulus_factor", "site.l_over_lc")
 FIT = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.58, 320.0), (1.0, 330.0), (2.23, 330.0)]
 HELD_OUT = [(1.0, 320.0), (1.58, 330.0)]
 SETS, REPLICATES = 40, 8
+LEVELS = {"68": (16.0, 84.0), "95": (2.5, 97.5)}     # nominal level: its quantiles [%]
 
 
 def _means(spec, curve, mapper):
@@ -33,7 +34,7 @@ def _means(spec, curve, mapper):
     return [float(v[0].mean()) for v in cal.evaluate(spec, curve, mapper)]
 
 
-def bench_coverage(lines, draws=10):
+def bench_coverage(lines, draws=20):
     import tempfile
 
     import yaml
@@ -45,7 +46,7 @@ def bench_coverage(lines, draws=10):
     from blistercli.workflows.ensemble.runner import serial_map
     curve = curves.master_curve()
     lattice = {"sites": 6, "spacing_m": 2e-3}
-    covered, widths, started = [], [], time.perf_counter()
+    covered, widths, started = {k: [] for k in LEVELS}, {k: [] for k in LEVELS}, time.perf_counter()
     for d in range(draws):
         def at(x, seed, conditions):
             base = {"seed": seed, "replicates": REPLICATES, "n_jobs": 1, "lattice": lattice,
@@ -54,6 +55,7 @@ def bench_coverage(lines, draws=10):
         truth = at(TRUTH, 500 + d, FIT + HELD_OUT)
         values = cal.evaluate(truth, curve, serial_map)
         data = {c: float(v[0].mean()) for c, v in zip(FIT + HELD_OUT, values)}
+        full = truth.full_density_per_mm2
         with tempfile.TemporaryDirectory() as tmp:
             tmp = Path(tmp)
             (tmp / "base.yaml").write_text(yaml.safe_dump({"seed": 11 + 100 * d, "replicates": 4, "n_jobs": 1,
@@ -69,19 +71,26 @@ def bench_coverage(lines, draws=10):
         predicted = np.array([_means(at(x, 9000 + 50 * d + k, HELD_OUT), curve, serial_map)
                               for k, x in enumerate(sets)])          # [set, held-out condition]
         for j, cond in enumerate(HELD_OUT):
-            lo, hi = np.quantile(predicted[:, j], [0.025, 0.975])
-            covered.append(lo <= data[cond] <= hi)
-            widths.append(hi - lo)
-    n = len(covered)
-    rate = float(np.mean(covered))
-    se = float(np.sqrt(rate * (1 - rate) / n)) if 0 < rate < 1 else float(np.sqrt(0.95 * 0.05 / n))
+            for level, (a, b) in LEVELS.items():
+                lo, hi = np.quantile(predicted[:, j], [a / 100, b / 100])
+                covered[level].append(lo <= data[cond] <= hi)
+                widths[level].append(hi - lo)
+    seconds = time.perf_counter() - started
     lines += ["## Coverage of the prediction intervals", "",
               f"{draws} draws of synthetic data at skin.modulus_factor = {TRUTH[0]:g}, site.l_over_lc = "
               f"{TRUTH[1]:g} (6 x 6 sites, {REPLICATES} replicates per observation, each draw its own data "
               f"and fit seeds); fitted on {len(FIT)} conditions from a far start, predicted at "
               f"{len(HELD_OUT)} held-out ones from {SETS} parameter sets drawn from the fit, each "
-              "predicting an 8-replicate mean with its own seeds (benchmarks/bench_coverage.py).", "",
+              "predicting an 8-replicate mean with its own seeds (benchmarks/bench_coverage.py). "
+              "Both levels come from the same predictions; the cap (every defect inflated) is "
+              f"{full:.3g} /mm^2.", "",
               "| nominal | held-out cases | covered | coverage | mean width [1/mm^2] | time [s] |",
-              "|---:|---:|---:|---:|---:|---:|",
-              f"| 95 % | {n} | {int(np.sum(covered))} | {rate:.2f} +- {se:.2f} | {np.mean(widths):.4f} | "
-              f"{time.perf_counter() - started:.0f} |", ""]
+              "|---:|---:|---:|---:|---:|---:|"]
+    for level, (a, b) in LEVELS.items():
+        n, rate = len(covered[level]), float(np.mean(covered[level]))
+        nominal = (b - a) / 100
+        se = float(np.sqrt(nominal * (1 - nominal) / n))        # the binomial spread at the nominal rate
+        lines.append(f"| {level} % | {n} | {int(np.sum(covered[level]))} | {rate:.2f} (nominal +- {se:.2f}) | "
+                     f"{np.mean(widths[level]):.4f} | {seconds:.0f} |")
+    lines += [""]
+
