@@ -125,6 +125,14 @@ def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=4):
     return Profile(grid, values, others, {name: interval(grid, values, level) for name, level in LEVELS.items()})
 
 
+def most_evaluations(n_keys, inner_budget=4):
+    """The most evaluations :func:`profile` makes for one of ``n_keys`` keys: the centre,
+    and on each side the walk (OFFSETS and the bound) and the bisections, each point
+    minimising over the other keys (Nelder-Mead's budget for more than one)."""
+    per_point = 1 if n_keys == 1 else inner_budget * (1 if n_keys == 2 else n_keys - 1)
+    return 1 + 2 * (len(OFFSETS) + 1 + BISECTIONS) * per_point
+
+
 def interval(grid, values, level):
     """(lo, hi, open_lo, open_hi) where ``values`` stay within ``level`` of their minimum;
     open: no crossing before the grid's end. A crossing is interpolated linearly in

@@ -40,8 +40,8 @@ import numpy as np
 
 from blistercli import __version__
 from blistercli.calibration.search import minimise
-from blistercli.calibration.uncertainty import (draw_sets, profile, resampled_optima, weighted_correlation,
-                                                widened)
+from blistercli.calibration.uncertainty import (draw_sets, most_evaluations, profile, resampled_optima,
+                                                weighted_correlation, widened)
 from blistercli.config.ensemble import check_n_jobs
 from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
                                             value_at)
@@ -166,7 +166,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         cache = calibration_store.Evaluations(out, inputs_hash)
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=budget, unit="evaluation", desc="calibrate", leave=False)
+            bar = tqdm(total=budget, unit="evaluation", desc="calibrate: search", leave=False)
         started = time.perf_counter()
 
         def f(u):
@@ -188,6 +188,10 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             # then the profiles start again from it (twice at most), so that the intervals
             # are those of the best point; profiles that find none check the optimum
             for _ in range(3 if intervals else 0):
+                if bar:                                # the profiles' share, at most
+                    bar.set_description("calibrate: profiles")
+                    bar.total = bar.n + len(keys) * most_evaluations(len(keys))
+                    bar.refresh()
                 profiles = [profile(f, best_u, lo, hi, j) for j in range(len(keys))]
                 seen_u, seen = min(((np.log(t[0]), t[1]) for t in trace), key=lambda t: t[1])
                 checked = bool(seen >= best_value - REPROFILE_GAIN)
@@ -196,6 +200,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                 best_u, best_value = seen_u, seen
         finally:
             if bar:
+                bar.total = bar.n
                 bar.close()
         if not found.converged and checked is None:
             log.warning("calibrate: %s, and no profile checked the optimum (intervals off)", found.message)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from blistercli.calibration.uncertainty import LEVELS, interval, profile
+from blistercli.calibration.uncertainty import LEVELS, interval, most_evaluations, profile
 
 
 @pytest.mark.parametrize("correlation, sd", [(0.0, (0.05, 0.3)), (0.9, (0.05, 0.3)), (-0.95, (0.2, 0.02))])
@@ -29,6 +29,7 @@ def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
             assert not (open_lo or open_hi)
         assert prof.constrained() == "yes"
     assert len(calls) <= 130                      # both profiles: about 4 evaluations a point
+    assert len(calls) <= 2 * most_evaluations(2)  # within what the progress bar expects
 
 
 def test_an_interval_reaching_a_bound_is_open_and_a_flat_profile_unconstrained():

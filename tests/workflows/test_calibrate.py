@@ -38,9 +38,8 @@ def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
     _, result = synthetic
     assert result["fit"]["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
     assert all(result["met"])
-    from blistercli.calibration.uncertainty import BISECTIONS, OFFSETS
-    # the search's budget, and the profile's walk and bisections on each side
-    assert result["evaluations"] <= 30 + 2 * (len(OFFSETS) + 1 + BISECTIONS) + 1
+    from blistercli.calibration.uncertainty import most_evaluations
+    assert result["evaluations"] <= 30 + most_evaluations(1)      # the search's budget and the profile's
     a, b, open_lo, open_hi = result["intervals"]["site.l_over_lc"]["95"]
     assert a <= TRUTH <= b and not (open_lo and open_hi)
 
