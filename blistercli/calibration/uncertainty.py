@@ -213,22 +213,22 @@ def resampled_optima(points, chi2, n=200, seed=0, window=50.0):
     condition, a tuple of per-replicate arrays (the same seeds at every point: common
     random numbers, so replicate r is one draw of the defects everywhere). Each of ``n``
     bootstrap draws resamples every condition's replicates with replacement, the same
-    draw at every point, and takes the point minimising ``chi2(values)``. Points more
-    than ``window`` above the best are left out (no resample brings them back). Returns
-    the (n, k) optima, or None without replicates to resample."""
-    scores = [chi2(v) for _, v in points]
+    draw at every point, and takes the point minimising ``chi2(values)``; ``chi2`` gets
+    the ``n`` draws at once (arrays of shape (n, replicates)) and returns their ``n``
+    values. Points more than ``window`` above the best are left out (no resample brings
+    them back). Returns the (n, k) optima, or None without replicates to resample."""
+    scores = [float(np.ravel(chi2(v))[0]) for _, v in points]
     near = [(np.asarray(u, float), v) for (u, v), c in zip(points, scores) if c <= min(scores) + window]
     R = [len(arrays[0]) for arrays in near[0][1]]
     if max(R) < 2:
         return None
     rng = np.random.default_rng(seed)
+    draws = [rng.integers(0, r, (n, r)) for r in R]           # per condition: (draw, replicate)
     us = np.array([u for u, _ in near])
-    out = np.empty((n, us.shape[1]))
-    for b in range(n):
-        idx = [rng.integers(0, r, r) for r in R]
-        values = [chi2([tuple(a[i] for a in arrays) for arrays, i in zip(v, idx)]) for _, v in near]
-        out[b] = us[int(np.argmin(values))]
-    return out
+    resampled = np.empty((len(near), n))
+    for p, (_, v) in enumerate(near):
+        resampled[p] = chi2([tuple(np.asarray(a)[i] for a in arrays) for arrays, i in zip(v, draws)])
+    return us[np.argmin(resampled, axis=0)]
 
 
 def widened(intervals, best_u, optima, lo, hi):

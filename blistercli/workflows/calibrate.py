@@ -101,30 +101,40 @@ def objective(values, observations, conditions, trends=(), full=1.0):
     """(total, per-observation and per-trend terms, worst yes/no margin) from
     :func:`evaluate`'s values. ``full``: the density with every site inflated [1/mm^2],
     the scale of a trend's term: ((TREND_STEP full - step)/(TREND_STEP full))^2 for each
-    step of a trend smaller than TREND_STEP full (a fall that ends at zero counts)."""
-    terms, worst = [], math.inf
+    step of a trend smaller than TREND_STEP full (a fall that ends at zero counts).
+
+    The replicates are the last axis of each array; leading axes (a batch of resamples of
+    them, calibration.uncertainty.resampled_optima) carry through to the total and the
+    worst margin, and the terms get one more axis in front."""
+    terms, worst = [], np.inf
     for o in observations:
         dens, _, margin = values[conditions.index((o["rho_rel"], o["T_K"]))]
+        R = dens.shape[-1]
         if o["density_per_mm2"] is not None:
-            sigma2 = o["std_per_mm2"] ** 2 + dens.var(ddof=1) / len(dens) if len(dens) > 1 else o["std_per_mm2"] ** 2
-            terms.append((dens.mean() - o["density_per_mm2"]) ** 2 / sigma2)
+            sigma2 = o["std_per_mm2"] ** 2 + dens.var(axis=-1, ddof=1) / R if R > 1 else o["std_per_mm2"] ** 2
+            terms.append((dens.mean(axis=-1) - o["density_per_mm2"]) ** 2 / sigma2)
         else:
             s = 1.0 if o["blisters"] else -1.0
-            m = float(np.median(margin))
-            agree = np.mean((dens > 0) == o["blisters"])
-            terms.append((max(0.0, MARGIN - s * m) / MARGIN) ** 2 + (1.0 - agree))
-            worst = min(worst, s * m)
-    n = {c: float(v[0].mean()) for c, v in zip(conditions, values)}
+            m = np.median(margin, axis=-1)
+            agree = np.mean((dens > 0) == o["blisters"], axis=-1)
+            terms.append((np.maximum(0.0, MARGIN - s * m) / MARGIN) ** 2 + (1.0 - agree))
+            worst = np.minimum(worst, s * m)
+    n = {c: v[0].mean(axis=-1) for c, v in zip(conditions, values)}
     for t in trends:
         term = 0.0
         for low, high in trend_pairs(t, conditions):
-            step = n[high] - n[low]
-            if not (n[high] == n[low] == 0.0 and t["density"] == "falls_with_rho"):
-                term += max(0.0, (TREND_STEP * full - step) / (TREND_STEP * full)) ** 2
+            short = np.maximum(0.0, (TREND_STEP * full - (n[high] - n[low])) / (TREND_STEP * full)) ** 2
+            if t["density"] == "falls_with_rho":                      # both at zero: no step wanted
+                short = np.where((n[high] == 0.0) & (n[low] == 0.0), 0.0, short)
+            term = term + short
         terms.append(term)
+    terms = np.array(np.broadcast_arrays(*terms), float) if terms else np.zeros(0)
     # a small reward for the worst margin picks the middle of a range where every term is 0
-    total = float(np.sum(terms)) - (1e-3 * max(min(worst, 5.0), -5.0) if math.isfinite(worst) else 0.0)
-    return total, np.array(terms), worst
+    reward = np.where(np.isfinite(worst), 1e-3 * np.clip(worst, -5.0, 5.0), 0.0)
+    total = terms.sum(axis=0) - reward
+    if np.ndim(total) == 0:
+        return float(total), terms, float(worst)
+    return total, terms, worst
 
 
 # ---------------------------------------------------------------------------- the search

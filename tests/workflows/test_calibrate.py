@@ -209,7 +209,7 @@ def test_resampling_the_replicates_widens_an_interval_the_seeds_pin():
     thresholds = np.array([0.3, 0.45, 0.5, 0.7])                  # where each replicate blisters
     points = [(np.array([x]), [(np.array((x > thresholds).astype(float)),)]) for x in u]
     target = 0.5                                                  # the data: half the replicates
-    chi2 = lambda v: float((v[0][0].mean() - target) ** 2 / 0.01)  # noqa: E731
+    chi2 = lambda v: (v[0][0].mean(axis=-1) - target) ** 2 / 0.01  # noqa: E731  (batched resamples)
     optima = resampled_optima(points, chi2, n=300, seed=1)
     assert optima.shape == (300, 1) and np.ptp(optima) > 0.1
     narrow = {"68": (0.47, 0.5, False, False), "95": (0.46, 0.5, False, False)}
@@ -232,3 +232,18 @@ def test_a_report_says_when_every_measured_density_is_at_the_cap(synthetic):
 def test_a_base_with_a_grid_is_evaluated_at_the_observed_conditions_only():
     spec = observations.run_at({"grid": {"rho_rel": [0.6, 1.0], "T_K": [312.0, 322.0]}}, [], [], [(1.0, 320.0)])
     assert [(c.rho_rel, c.T_K) for c in spec.cases] == [(1.0, 320.0)]
+
+
+def test_the_objective_of_a_batch_of_resamples_is_that_of_each(synthetic):
+    """resampled_optima scores every bootstrap draw at once: the batched objective must be
+    the objective of each draw (observations, a statement and a trend)."""
+    _, result = synthetic
+    rng = np.random.default_rng(0)
+    args = (result["observations"], result["conditions"], result["trends"], result["spec"].full_density_per_mm2)
+    draws = [rng.integers(0, len(v[0]), (7, len(v[0]))) for v in result["values"]]
+    batch = [tuple(a[i] for a in v) for v, i in zip(result["values"], draws)]
+    total, terms, worst = cal.objective(batch, *args)
+    for b in range(7):
+        one = cal.objective([tuple(a[b] for a in v) for v in batch], *args)
+        assert total[b] == pytest.approx(one[0], abs=1e-12) and worst[b] == one[2]
+        assert terms[:, b] == pytest.approx(one[1], abs=1e-12)
