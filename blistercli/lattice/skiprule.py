@@ -5,6 +5,8 @@ eqs. 7 and 9), and it comes to rest where every site is at the gel's pressure
 and eq. 1; docs/model.md states the argument. ``setup`` is the case's
 :class:`blistercli.ensemble.cases.CaseSetup`.
 """
+import functools
+
 import numpy as np
 
 from blistercli.constants import RHO0
@@ -12,8 +14,10 @@ from blistercli.errors import ConvergenceError
 from blistercli.physics.lattice_criterion import rising_branch
 
 
+@functools.lru_cache(maxsize=64)
 def gel_pressure_profile(setup, samples=4001):
-    """(V*, p_G) from the swollen to the dry state; p_G in units of the case's P_c."""
+    """(V*, p_G) from the swollen to the dry state; p_G in units of the case's P_c. Kept
+    per case (its replicates share it); the arrays are read, never written."""
     J = np.linspace(setup.J_s, 1.0 + 1e-9 * setup.J_s, samples)[:-1]
     P = setup.gel.pressure(J, setup.T_K, setup.rho_rel * RHO0)
     return 1.0 - J / setup.J_s, P / setup.P_c_Pa
