@@ -13,6 +13,8 @@ is > 1 iff quasi-static filling takes the largest defect through its peak
 (tests check it against the integrated lattice). :class:`RisingBranch` is the
 inversion V_I(P) that this criterion and the lattice's skip rule share.
 """
+import functools
+
 import numpy as np
 
 # Largest of N^2 radii: its median decides "blisters appear" (some replicate
@@ -71,11 +73,16 @@ def largest_defect(quantile, n_sites, spread):
     return 1.0 + spread * norm.ppf(quantile ** (1.0 / n_sites))
 
 
+@functools.lru_cache(maxsize=256)
 def representative_radii(quantile, n_sites, spread, points=64):
-    """Mid-quantile radii of Normal(1, spread) plus the largest of ``n_sites`` at ``quantile`` [-]."""
+    """Mid-quantile radii of Normal(1, spread) plus the largest of ``n_sites`` at ``quantile``
+    [-]; read-only and kept (a fit asks for the same few sets at every evaluation, and
+    scipy's ppf costs more than the criterion they feed)."""
     from scipy.stats import norm
     r = 1.0 + spread * norm.ppf((np.arange(points) + 0.5) / points)
-    return np.append(r, largest_defect(quantile, n_sites, spread))
+    out = np.append(r, largest_defect(quantile, n_sites, spread))
+    out.flags.writeable = False
+    return out
 
 
 def lattice_inflation_ratio(model, curve, rho, T, radii, samples=200):

@@ -212,7 +212,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             if bar:
                 bar.total = bar.n
                 bar.close()
-        if not found.converged and checked is None:
+        if not found.converged and checked is None and max_evaluations is None:   # (a capped budget is asked for)
             log.warning("calibrate: %s, and no profile checked the optimum (intervals off)", found.message)
         if checked is False:
             log.warning("calibrate: the profiles kept finding better points (three restarts); the optimum "
