@@ -128,8 +128,12 @@ def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=4):
 def most_evaluations(n_keys, inner_budget=4):
     """The most evaluations :func:`profile` makes for one of ``n_keys`` keys: the centre,
     and on each side the walk (OFFSETS and the bound) and the bisections, each point
-    minimising over the other keys (Nelder-Mead's budget for more than one)."""
-    per_point = 1 if n_keys == 1 else inner_budget * (1 if n_keys == 2 else n_keys - 1)
+    minimising over the other keys (for more than one: the guess, then Nelder-Mead's
+    budget, which it may pass by a simplex's size)."""
+    if n_keys <= 2:
+        per_point = 1 if n_keys == 1 else inner_budget
+    else:
+        per_point = 1 + (inner_budget + 1) * (n_keys - 1)
     return 1 + 2 * (len(OFFSETS) + 1 + BISECTIONS) * per_point
 
 

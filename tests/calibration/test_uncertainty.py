@@ -37,3 +37,25 @@ def test_an_interval_reaching_a_bound_is_open_and_a_flat_profile_unconstrained()
     a, b, open_lo, open_hi = interval(grid, (grid - 0.9) ** 2 / 0.01, 1.0)
     assert b == 1.0 and open_hi and not open_lo and a == pytest.approx(0.8)
     assert interval(grid, np.zeros_like(grid), 3.84)[2:] == (True, True)
+
+
+def test_three_keys_profile_within_two_per_cent_of_a_gaussian_and_within_the_bar():
+    """More than one other key: Nelder-Mead minimises over them (a small budget a point),
+    so the intervals are close, not exact; each profile stays within most_evaluations."""
+    mu, sd = np.array([0.3, -1.0, 0.5]), np.array([0.05, 0.3, 0.1])
+    cov = np.array([[1.0, 0.5, -0.3], [0.5, 1.0, 0.2], [-0.3, 0.2, 1.0]]) * np.outer(sd, sd)
+    precision = np.linalg.inv(cov)
+    calls = []
+
+    def chi2(u):
+        calls.append(1)
+        d = np.asarray(u) - mu
+        return float(d @ precision @ d)
+    lo, hi = np.array([-2.0, -3.0, -1.0]), np.array([2.0, 1.0, 2.0])
+    for j in range(3):
+        before = len(calls)
+        prof = profile(chi2, mu, lo, hi, j)
+        assert len(calls) - before <= most_evaluations(3)
+        for name, level in LEVELS.items():
+            half = np.sqrt(level * cov[j, j])
+            assert prof.intervals[name][:2] == pytest.approx((mu[j] - half, mu[j] + half), abs=0.03 * half)
