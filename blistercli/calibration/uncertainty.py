@@ -44,10 +44,11 @@ def profile(f, best_u, lo, hi, j, step=0.01, inner_budget=4):
     ways, at OFFSETS x ``step`` x the range (fine near the optimum, coarse far out). Each
     point minimises over the other key from where the ridge is heading (the last two
     conditional optima, extrapolated) with ``inner_budget`` evaluations: the guess, a step
-    either side and their parabola's vertex (Nelder-Mead for more than one other key). A side ends at the bound, or when the profile has been above the
-    95 % level by more than 2 twice running; a 95 % crossing bracketed by more than one
-    step is then bisected BISECTIONS times, so that the interval's ends are not those of
-    the walk's coarse grid."""
+    either side and their parabola's vertex (Nelder-Mead for more than one other key). A
+    side ends at the bound, or when the profile has been above the 95 % level by more
+    than 2 twice running; a 95 % crossing bracketed by more than one step is then
+    bisected BISECTIONS times, so that the interval's ends are not those of the walk's
+    coarse grid."""
     from scipy.optimize import minimize
     best_u = np.asarray(best_u, float)
     rest = [k for k in range(best_u.size) if k != j]
