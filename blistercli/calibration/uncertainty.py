@@ -222,7 +222,7 @@ def resampled_optima(points, chi2, n=200, seed=0, window=50.0):
     the ``n`` draws at once (arrays of shape (n, replicates)) and returns their ``n``
     values. Points more than ``window`` above the best are left out (no resample brings
     them back). Returns the (n, k) optima, or None without replicates to resample."""
-    scores = [float(np.ravel(chi2(v))[0]) for _, v in points]
+    scores = [float(chi2(v)) for _, v in points]
     near = [(np.asarray(u, float), v) for (u, v), c in zip(points, scores) if c <= min(scores) + window]
     R = [len(arrays[0]) for arrays in near[0][1]]
     if max(R) < 2:

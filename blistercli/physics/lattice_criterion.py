@@ -48,23 +48,12 @@ class RisingBranch:
         return self.volume(p * radii * p_c) * radii**3 / v_c
 
 
-_BRANCHES = {}
-_BRANCHES_KEPT = 64
-
-
+@functools.lru_cache(maxsize=64)
 def rising_branch(curve, x_end):
     """``RisingBranch(curve, x_end)``, built once per curve and end: every replicate of a
     case shares its branch, and building one (4000 points of the curve) costs more than
-    a small lattice's integration. The entry holds its curve, so the key's id stays its."""
-    key = (id(curve), float(x_end))
-    hit = _BRANCHES.get(key)
-    if hit is not None and hit[0] is curve:
-        return hit[1]
-    if len(_BRANCHES) >= _BRANCHES_KEPT:
-        _BRANCHES.pop(next(iter(_BRANCHES)))             # the oldest
-    branch = RisingBranch(curve, x_end)
-    _BRANCHES[key] = (curve, branch)
-    return branch
+    a small lattice's integration."""
+    return RisingBranch(curve, x_end)
 
 
 def largest_defect(quantile, n_sites, spread):

@@ -64,9 +64,10 @@ def default_volumes(v_min=V_MIN, v_knee=V_KNEE, v_max=V_MAX, per_decade=POINTS_P
     return np.concatenate([lo, np.geomspace(v_knee, v_max, n2)[1:]])
 
 
-@dataclass
+@dataclass(eq=False)
 class MasterCurve:
-    """Fixed-neck P-V curve in dimensionless form (R = neck radius).
+    """Fixed-neck P-V curve in dimensionless form (R = neck radius). Compared and hashed
+    by identity (its arrays have no truth value), so per-curve results can be cached.
 
     Attributes are arrays over the samples: ``v`` = V/R^3, ``p`` = P R/(mu H),
     ``dp_dv`` (exact, from the branch tangent), ``g`` = G/(mu H),

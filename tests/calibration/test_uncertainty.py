@@ -5,13 +5,8 @@ import pytest
 from blistercli.calibration.uncertainty import LEVELS, interval, most_evaluations, profile
 
 
-@pytest.mark.parametrize("correlation, sd", [(0.0, (0.05, 0.3)), (0.9, (0.05, 0.3)), (-0.95, (0.2, 0.02))])
-def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
-    """chi^2 = (u - mu)' C^-1 (u - mu): key j's profile is (u_j - mu_j)^2 / C_jj, so its
-    intervals are mu_j +- sqrt(level C_jj) whatever the correlation (the ridge the inner
-    minimisation follows moves by up to 10 units of the other key per unit of this one)."""
-    mu = np.array([0.3, -1.0])
-    cov = np.array([[sd[0] ** 2, correlation * sd[0] * sd[1]], [correlation * sd[0] * sd[1], sd[1] ** 2]])
+def gaussian_chi2(mu, cov):
+    """(chi^2 = (u - mu)' C^-1 (u - mu), the list its calls are counted in)."""
     precision = np.linalg.inv(cov)
     calls = []
 
@@ -19,6 +14,17 @@ def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
         calls.append(1)
         d = np.asarray(u) - mu
         return float(d @ precision @ d)
+    return chi2, calls
+
+
+@pytest.mark.parametrize("correlation, sd", [(0.0, (0.05, 0.3)), (0.9, (0.05, 0.3)), (-0.95, (0.2, 0.02))])
+def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
+    """chi^2 = (u - mu)' C^-1 (u - mu): key j's profile is (u_j - mu_j)^2 / C_jj, so its
+    intervals are mu_j +- sqrt(level C_jj) whatever the correlation (the ridge the inner
+    minimisation follows moves by up to 10 units of the other key per unit of this one)."""
+    mu = np.array([0.3, -1.0])
+    cov = np.array([[sd[0] ** 2, correlation * sd[0] * sd[1]], [correlation * sd[0] * sd[1], sd[1] ** 2]])
+    chi2, calls = gaussian_chi2(mu, cov)
     lo, hi = np.array([-2.0, -3.0]), np.array([2.0, 1.0])
     for j in range(2):
         prof = profile(chi2, mu, lo, hi, j)
@@ -44,13 +50,7 @@ def test_three_keys_profile_within_two_per_cent_of_a_gaussian_and_within_the_bar
     so the intervals are close, not exact; each profile stays within most_evaluations."""
     mu, sd = np.array([0.3, -1.0, 0.5]), np.array([0.05, 0.3, 0.1])
     cov = np.array([[1.0, 0.5, -0.3], [0.5, 1.0, 0.2], [-0.3, 0.2, 1.0]]) * np.outer(sd, sd)
-    precision = np.linalg.inv(cov)
-    calls = []
-
-    def chi2(u):
-        calls.append(1)
-        d = np.asarray(u) - mu
-        return float(d @ precision @ d)
+    chi2, calls = gaussian_chi2(mu, cov)
     lo, hi = np.array([-2.0, -3.0, -1.0]), np.array([2.0, 1.0, 2.0])
     for j in range(3):
         before = len(calls)
