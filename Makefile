@@ -45,7 +45,7 @@ bench: $(BENCH_STAMP)
 sensitivity: $(STAMP)
 	$(PIN) $(BIN)/python benchmarks/sensitivity.py
 
-## combinations: skin material x modulus law x chi model within physical bounds, to docs/skin-combinations.md
+## combinations: print the table of skins within physical bounds (docs/paper-comparison.md has it)
 combinations: $(STAMP)
 	$(PIN) $(BIN)/python benchmarks/combinations.py
 

@@ -75,3 +75,13 @@ def ensemble_run(folder, cfg):
     path.write_text(yaml.safe_dump(cfg))
     invoke("ensemble", path, "--out", folder / "out", "-q", cwd=folder, check=True)
     return path, folder / "out", ensemble_store.read_summary(folder / "out")
+
+
+def neo_hookean(raw, law="collapse"):
+    """``raw`` on the paper's neo-Hookean skin under its calibration, read when the gel
+    stalls (0.9's model, one config away from the physical default): the model the
+    regression tests of its results pin. Keys ``raw`` names itself are kept."""
+    raw = dict(raw)
+    raw["skin"] = {"material": "neo-hookean", "modulus_law": law, **(raw.get("skin") or {})}
+    raw["read"] = {"at": "stall", **(raw.get("read") or {})}
+    return raw

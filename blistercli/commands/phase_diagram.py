@@ -5,7 +5,7 @@ import click
 
 from blistercli.commands.options import verbosity
 from blistercli.physics.gel import CHI_MODELS
-from blistercli.physics.skin import MODULUS_LAWS
+from blistercli.physics.skin import MATERIALS, MODULUS_LAWS
 
 log = logging.getLogger("blistercli")
 
@@ -16,18 +16,21 @@ log = logging.getLogger("blistercli")
               help="YAML with grid, skin, gel and lattice sections.")
 @click.option("--chi-model", type=click.Choice(list(CHI_MODELS)), help="gel.chi_model.")
 @click.option("--modulus-law", type=click.Choice(MODULUS_LAWS), help="skin.modulus_law.")
+@click.option("--material", type=click.Choice(MATERIALS), help="skin.material.")
+@click.option("--extensibility", type=float, help="skin.extensibility: Gent's J_m.")
 @click.option("--rho-points", type=int, help="grid.rho_points.")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
 @click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
 @click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
-def command(out, config_path, chi_model, modulus_law, rho_points, T_points, plot, force):
+def command(out, config_path, chi_model, modulus_law, material, extensibility, rho_points, T_points, plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
     from blistercli.config import phase as config
     from blistercli.config.schema import load_yaml
     from blistercli.workflows import phasediagram
     raw = load_yaml(config_path, "--config") if config_path else {}
     for section, key, value in (("gel", "chi_model", chi_model), ("skin", "modulus_law", modulus_law),
+                                ("skin", "material", material), ("skin", "extensibility", extensibility),
                                 ("grid", "rho_points", rho_points),
                                 ("grid", "T_points", T_points)):
         if value is not None:

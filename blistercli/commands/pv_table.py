@@ -2,7 +2,7 @@
 import click
 
 from blistercli.commands.options import verbosity
-from blistercli.physics.skin import MODULUS_LAWS
+from blistercli.physics.skin import MATERIALS, MODULUS_LAWS
 
 
 def _many(name, help, *aliases):
@@ -23,12 +23,15 @@ def _many(name, help, *aliases):
 @_many("--E-Pa", "skin.E_Pa: a fixed Young's modulus [Pa]", "E_Pa")
 @click.option("--modulus-law", "modulus_law", multiple=True, type=click.Choice(MODULUS_LAWS),
               help="skin.modulus_law: constant (the paper's) or collapse (repeatable)")
+@click.option("--material", type=click.Choice(MATERIALS),
+              help="skin.material: the strain energy of every case's skin (one curve per table)")
+@click.option("--extensibility", type=float, help="skin.extensibility: Gent's J_m (gent only)")
 @click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
 @click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
 @click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
 def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, modulus_law,
-            nodes, v_max, force):
+            material, extensibility, nodes, v_max, force):
     """Write the P-V master curve and dimensional cases to HDF5.
 
     Repeated options form the cartesian product of cases; skin values not given
@@ -41,6 +44,11 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
     for key, value in (("nodes", nodes), ("v_max", v_max)):
         if value is not None:
             raw[key] = value
+    for key, value in (("material", material), ("extensibility", extensibility)):
+        if value is not None:
+            raw.setdefault("skin", {})
+            if isinstance(raw["skin"], dict):     # else validation names the section
+                raw["skin"][key] = value
     skin = dict(R0_m=R0_m, H_m=H_m, G0_J_per_m2=G0_J_per_m2, modulus_factor=modulus_factor, E_Pa=E_Pa,
                 modulus_law=modulus_law)
     if rho_rel or T_K or any(skin.values()):

@@ -39,7 +39,7 @@ READ = {
     "late_stall_fraction": Field(float, default=LATE_STALL_FRACTION, low=1e-10, high=0.5, unit="1",
                                  help="rho-T: where the gel's drive is over (default 100x tighter); the "
                                       "run then goes on until the count settles (the end state)"),
-    "at": Field(str, default="stall", choices=READ_AT,
+    "at": Field(str, default="end", choices=READ_AT,
                 help="rho-T: which count the density columns give: end (the settled end state: the "
                      "count no longer changes) or stall (when the gel stalls, as the experiments photographed)"),
     "settle_tolerance": Field(float, default=SETTLE_TOLERANCE, low=1e-8, high=0.5, unit="1",

@@ -31,11 +31,13 @@ CALIBRATED = {("neo-hookean", "constant"): {"modulus_factor": 121.0, "l_over_lc"
               ("neo-hookean", "collapse"): {"modulus_factor": 87.0, "l_over_lc": 0.1},
               ("gent", "constant"): {"modulus_factor": 1.0, "l_over_lc": 0.79},
               ("gent", "collapse"): {"modulus_factor": 1.0, "l_over_lc": 0.79}}
-# The defaults: the neo-Hookean skin under the collapse law, read when the gel stalls. The physical skin (docs/model.md, "The Gent skin") is `skin.material: gent`:
-# moduli in a polymer's range, stretches below its lock, a count that settles; with the
-# paper's own E and l/l_c it meets 9 of the 12 statements (docs/skin-combinations.md).
-DEFAULT_MODULUS_LAW = "collapse"
-DEFAULT_MATERIAL = "neo-hookean"
+# The defaults: the physical skin (docs/model.md, "The Gent skin"): Gent's at rubber's J_m,
+# the paper's own E = 3 rho R T and l/l_c, nothing fitted; moduli in a polymer's range,
+# stretches below the lock, a count that settles. It meets no fewer of the statements than
+# any skin within physical bounds (docs/paper-comparison.md). The paper's neo-Hookean skin,
+# with its calibrations out of that range, is `skin.material: neo-hookean`.
+DEFAULT_MODULUS_LAW = "constant"
+DEFAULT_MATERIAL = "gent"
 
 
 def calibration_of(skin):

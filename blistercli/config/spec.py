@@ -43,7 +43,7 @@ class ReadPoints:
     stall_fraction: float
     late_stall_fraction: float
     water_fraction: float
-    at: str = "stall"
+    at: str = "end"
     settle_tolerance: float = 1e-3
     settle_max_tau: float = 1e5
 

@@ -25,10 +25,10 @@ skin:                    # defaults: the calibration of docs/model.md
   modulus_factor: null   # skin E = modulus_factor x 3 rho R T of the case (x the law's factor);
                          # null: the calibration of the modulus law (docs/paper-comparison.md)
   E_Pa: null             # skin modulus [Pa]; overrides modulus_factor and modulus_law when given
-  modulus_law: collapse  # constant: E = modulus_factor 3 rho R T (the paper's); collapse: that
+  modulus_law: constant  # constant: E = modulus_factor 3 rho R T (the paper's); collapse: that
                          # x (phi_eq(T)/phi_eq(310 K))^collapse_exponent (docs/model.md)
   collapse_exponent: 2.25  # nu of the collapse law (9/4: semidilute scaling)
-  material: neo-hookean    # the strain energy: neo-hookean (the paper's) or gent (locks at I1 - 3 = J_m)
+  material: gent           # the strain energy: gent (locks at I1 - 3 = J_m; the default) or neo-hookean (the paper's)
   extensibility: 97.2      # Gent's J_m (gent only; rubber, Gent 1996); a pressure maximum needs J_m > 70.7
 gel:
   chi_model: paper       # paper (chi0 + chi1 T, Sec. 2.1) or cai-suo (chi(T, phi), Cai & Suo 2011)
@@ -49,7 +49,7 @@ integrator:
 read:                    # when a count is read (docs/model.md, "Reading the count")
   stall_fraction: 0.01   # rho-T: when the gel's influx falls below this x its peak (the gel stalls)
   late_stall_fraction: 1.0e-4   # rho-T: the drive is over; the run then settles
-  at: stall              # rho-T: which count the density columns give: end (settled) or stall
+  at: end                # rho-T: which count the density columns give: end (settled) or stall
   settle_tolerance: 0.001  # rho-T: settled: over a doubling of time, count unchanged, volumes moved < this x the water
   settle_max_tau: 100000.0  # rho-T: settling stops at this time [tau = l V_c/(kappa P_c)]
   water_fraction: 1.0    # alpha: read and stop once this x the water each site's gel holds is injected

@@ -17,9 +17,9 @@ skin:                      # defaults: the calibration of the modulus law (docs/
   G0_J_per_m2: .inf        # adhesion energy [J/m^2]; .inf: never delaminates (paper: 0.05)
   modulus_factor: null     # E = modulus_factor x 3 rho R T (x the law's factor); null: the law's calibration
   E_Pa: null               # a fixed skin modulus [Pa]; overrides modulus_factor and modulus_law
-  modulus_law: collapse    # constant (the paper's) or collapse (stiffens as the gel collapses)
+  modulus_law: constant    # constant (the paper's) or collapse (stiffens as the gel collapses)
   collapse_exponent: 2.25  # nu of the collapse law (9/4: semidilute scaling)
-  material: neo-hookean    # the strain energy: neo-hookean (the paper's) or gent (locks at I1 - 3 = J_m)
+  material: gent           # the strain energy: gent (locks at I1 - 3 = J_m; the default) or neo-hookean (the paper's)
   extensibility: 97.2      # Gent's J_m (gent only; rubber, Gent 1996); a pressure maximum needs J_m > 70.7
 gel:
   chi_model: paper         # paper (chi0 + chi1 T) or cai-suo (chi(T, phi))

@@ -26,7 +26,7 @@ from blistercli.store import curves
 from blistercli.store import ensemble as ensemble_store
 from blistercli.store.atomic import write_text_atomic
 from blistercli.store.stamps import config_hash
-from blistercli.workflows import phasediagram
+from blistercli.workflows import combinations, phasediagram
 from blistercli.workflows.calibrate import calibrate, trend_checks
 from blistercli.workflows.ensemble.runner import run_ensemble
 from blistercli.workflows.ensemble.summary import alpha_fit, describe_run
@@ -139,8 +139,12 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
                                    max_evaluations=4 if quick else None, force=True,   # the paper's own folders
                                    intervals=not quick)
 
+    # every skin within physical bounds, and the default (the paper's folders are its own)
+    size = dict(sites=6, replicates=2, factors=9) if quick else {}
+    skins = combinations.table_lines(combinations.scan(out / "combinations", n_jobs=n_jobs, **size),
+                                     **{k: v for k, v in size.items() if k != "factors"})
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
-    doc = comparison(curve, pd_spec, runs, fits, pred, quick)
+    doc = comparison(curve, pd_spec, runs, fits, pred, quick, skins)
     write_text_atomic(out / "paper-comparison.md", doc)
     statements = [{"rho_rel": r, "T_K": t, "blisters": b} for r, t, b in observations.statements()]
     return PaperRuns(out, curve, figure_configs, pd_spec, pd_path, runs, fits, pred, two,
@@ -220,7 +224,7 @@ def _density_at(folder, x):
     return out
 
 
-def comparison(curve, pd_spec, runs, fits, pred, quick=False):
+def comparison(curve, pd_spec, runs, fits, pred, quick=False, skins=()):
     lattice, model = pd_spec.lattice, pd_spec.model
     statements = observations.statements()
     bounds = {"skin.modulus_factor": observations.fit_bounds()["skin.modulus_factor"]}
@@ -266,9 +270,10 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
     lines = [
         "# The paper's quoted numbers against blistercli", "",
         "Written by `blister paper` (`make paper`)" + (" with --quick (small lattices, few seeds)" if quick else "")
-        + ". Defaults: the calibration of docs/model.md; T_ref = 293 K, eq. 1 as printed "
+        + ". The paper's model: its neo-Hookean skin with the calibration of docs/model.md (the tool's "
+        "default skin is the last section's); T_ref = 293 K, eq. 1 as printed "
         "(E = 3 rho R T), one as-prepared J_s for every rho, no delamination. Columns: the paper's "
-        "first-order chi (`paper`, the calibrated default) and Cai & Suo's chi(T, phi) (`cai-suo`, "
+        "first-order chi (`paper`, the default) and Cai & Suo's chi(T, phi) (`cai-suo`, "
         "everything else unchanged). The experiments' statements (Sec. 2.1) are "
         "`configs/observations/paper-experiment.yaml`; the paper's model results are labelled as such.", "",
         "## Gel, skin and one blister", "",
@@ -360,6 +365,7 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False):
               "V* at 300 K (inconsistent with the quoted chi0, chi1); every experimental statement "
               "at once (above); where eq. 11 and the lattice differ, the lattice is the model's "
               "answer and eq. 11 its scaling estimate.", ""]
+    lines += list(skins) + ([""] if skins else [])
     return "\n".join(line for line in lines if line is not None)
 
 
@@ -417,13 +423,16 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits, quick=False):
         f"| ... minimum chi^2 | {c['chi2']:.4g} | {k['chi2']:.4g} |",
         f"| the collapse exponent nu: statements met by the criterion at its best factor, of {n} (worst margin) | | {'; '.join(exponents)} |",
         f"| defect coverage pi R0^2/l^2; densities that blister, as a fraction of the cap 1/l^2 = {cap:.3f} /mm^2 | {coverage:.2f} | {coverage:.2f}; {min(fractions):.2f} - {max(fractions):.2f} |", "",
-        f"Comparison: both laws fit the same two keys (the collapse exponent is fixed at the "
-        f"semidilute 9/4, not fitted), so the likelihood-ratio statistic and the difference of "
-        f"Akaike's criterion are one number, Delta chi^2 = chi^2(constant) - chi^2(collapse) = "
-        f"{delta:.3g} in favour of {'collapse' if delta > 0 else 'constant'}. The yes/no terms "
-        "are a convention (a term of 1 at the criterion's boundary), so read it as a ranking, "
-        "not a p-value. Predictions use the collapse law by default (README); `blister paper` "
-        "reproduces the paper's figures with the constant law."]
+        f"Comparison: the collapse law's exponent counts as a parameter. The two keys fitted "
+        f"are the same, but nu = 9/4 was kept from a scan of five exponents (the row above: "
+        f"three of them miss a statement), so the collapse law has 3 parameters to the constant "
+        f"law's 2. Delta chi^2 = chi^2(constant) - chi^2(collapse) = {delta:.3g}; Akaike's "
+        f"criterion, 2 per parameter, gives Delta AIC = {delta - 2.0:.3g} in favour of "
+        f"{'collapse' if delta - 2.0 > 0 else 'constant'}. The yes/no terms are a convention "
+        "(a term of 1 at the criterion's boundary), so read it as a ranking, not a p-value. "
+        "Both laws here are the neo-Hookean skin's, calibrated to moduli above a polymer "
+        "skin's range (the next section); the default is the physical skin of that section, "
+        "and `blister paper` reproduces the paper's figures with the constant law."]
     return lines
 
 

@@ -27,8 +27,10 @@ def test_layout_units_and_stamp(table):
             assert ds.attrs["units"] is not None and ds.attrs["description"]
         v = m["v"][()]
         assert np.all(np.diff(v) > 0) and v[0] < 0.01 and v[-1] >= 8
-        assert m.attrs["p_max"] == pytest.approx(1.87917347, rel=1e-8)
-        assert m.attrs["v_at_max"] == pytest.approx(2.79667235, rel=1e-8)
+        # the default skin, Gent's at J_m = 97.2 (gent-skin measurements: 1.9725 at 3.498)
+        assert m.attrs["p_max"] == pytest.approx(1.97250536, rel=1e-8)
+        assert m.attrs["v_at_max"] == pytest.approx(3.49788611, rel=1e-8)
+        assert m.attrs["p_min"] == pytest.approx(1.89184266, rel=1e-8)
         cases = f["cases"]
         assert len(cases) == 2
         for c in cases.values():
@@ -36,6 +38,14 @@ def test_layout_units_and_stamp(table):
                 assert c[name].attrs["units"]
             assert c.attrs["P_c_Pa"] > 0 and c.attrs["V_d_m3"] > 0
             assert np.all(np.diff(c["neck_radius_m"][()]) >= 0)
+
+
+def test_the_papers_neo_hookean_skin_is_one_option_away(tmp_path):
+    out = tmp_path / "nh.h5"
+    invoke("pv-table", "--out", out, "--material", "neo-hookean", cwd=tmp_path, check=True)
+    with h5py.File(out) as f:
+        assert f["master"].attrs["p_max"] == pytest.approx(1.87917347, rel=1e-8)
+        assert f["master"].attrs["v_at_max"] == pytest.approx(2.79667235, rel=1e-8)
 
 
 def test_rerun_with_same_inputs_is_cached(table):

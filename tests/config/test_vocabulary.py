@@ -16,13 +16,15 @@ from helpers import invoke, run
 
 
 @pytest.mark.parametrize("law", ["constant", "collapse"])
-def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, curve, law):
-    """(rho0, 320 K) under each modulus law: pv-table's P_c, the phase diagram's and the
-    ensemble's are one number, to round-off."""
+def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, law):
+    """(rho0, 320 K) under each modulus law, on the default skin: pv-table's P_c, the phase
+    diagram's and the ensemble's are one number, to round-off."""
+    from blistercli.store import curves
     invoke("pv-table", "--rho-rel", "1", "--T-K", "320", "--modulus-law", law, "--out", tmp_path / "t.h5",
            cwd=tmp_path, check=True)
     table = pvtable.read(tmp_path / "t.h5").cases[0].P_c_Pa
     model = phase.resolve({"skin": {"modulus_law": law}}).model
+    curve = curves.master_curve(model.skin.curve_inputs())
     diagram = float(model.skin.critical(curve, RHO0, 320.0)[1])
     cfg = tmp_path / "e.yaml"
     cfg.write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3}, "skin": {"modulus_law": law},
@@ -30,7 +32,7 @@ def test_the_three_commands_give_one_case_the_same_critical_pressure(tmp_path, c
     invoke("ensemble", cfg, "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
     ensemble = ensemble_store.read_results(tmp_path / "e").case("rho1.00_T320K").P_c_Pa
     assert table == pytest.approx(diagram, rel=1e-14) and ensemble == pytest.approx(diagram, rel=1e-14)
-    # and the shared skin is the calibrated one, not the paper's E = 3 rho R T (P_c ~ E)
+    # and the shared skin is the law's null factor's, under the law (P_c ~ E)
     paper_skin = float(model.with_values({"skin.modulus_factor": 1.0, "skin.modulus_law": "constant"})
                        .skin.critical(curve, RHO0, 320.0)[1])
     factor = model.skin.modulus_factor * (1.0 if law == "constant" else _phi_ratio(320.0) ** 2.25)

@@ -94,6 +94,28 @@ def test_a_gent_lattice_settles_and_a_later_read_holds_its_count():
     assert abs(int(np.sum(more.v > model.critical_volume())) - int(out.inflated_late.sum())) <= 1
 
 
+@pytest.mark.parametrize("jm, both_inflated", [(np.inf, False), (97.2, True)])
+def test_on_the_rising_branch_a_blister_stops_draining_its_neighbour(jm, both_inflated):
+    """Fig. 7's pair (radii 1 and 1.04 R0, strong interaction, alpha = 0.02), filled with
+    8 V_c a site and then left 1e4 tau: the neo-Hookean larger blister drains the smaller
+    below its critical volume; the Gent pair, past the curve's minimum, keeps both."""
+    from blistercli import lattice
+    from blistercli.physics import master
+    from blistercli.store import curves
+    curve = curves.master_curve(master.master_inputs(extensibility=jm))
+    model = lattice.SiteModel(curve, curve.v_at_max, curve.p_max, np.inf, np.array([1.0, 1.04]))
+    K = lattice.pair_matrix()
+    filled = lattice.integrate(model, K, lattice.Feed(alpha=0.02), method="tr-bdf2", rtol=1e-6,
+                               t_end=8.0 / 0.02, v0=np.zeros(2)).v
+    rest = lattice.integrate(model, K, lattice.Feed(alpha=0.0), method="tr-bdf2", rtol=1e-6,
+                             t_end=1e4, v0=filled).v
+    assert rest.sum() == pytest.approx(16.0, rel=1e-6)                   # no water lost
+    inflated = rest > model.critical_volume()
+    assert bool(inflated.all()) is both_inflated and inflated[1]
+    if both_inflated:                                                     # and they stay
+        assert np.abs(rest - filled).max() < 0.2
+
+
 def test_a_neo_hookean_lattice_drains_and_says_it_has_not_settled():
     _, _, _, out = _replicate("neo-hookean")
     assert out.inflated_late.sum() <= 2 < out.stall_count
@@ -101,27 +123,34 @@ def test_a_neo_hookean_lattice_drains_and_says_it_has_not_settled():
 
 def test_every_case_reports_its_magnitudes_and_a_run_warns_outside_their_ranges(tmp_path):
     """E, P_c, the gel's drive, the largest pole stretch, blister radius and dome coverage per
-    case; the neo-Hookean calibration's E (tens of MPa) and stretches are out of range."""
+    case; the default skin's lie in range and draw no warning, the neo-Hookean calibration's E
+    (tens of MPa) and stretches do."""
     import logging
 
     from blistercli.store import ensemble as ensemble_store
     from blistercli.workflows.ensemble.runner import run_ensemble, serial_map
     from blistercli.config.ensemble import resolve
-    spec = resolve({"name": "m", "replicates": 2, "lattice": {"sites": 6}, "alpha": [],
-                    "cases": [{"rho_rel": 1.0, "T_K": 320}]})
-    records = []
-    handler = logging.Handler()
-    handler.emit = records.append
-    logging.getLogger("blistercli").addHandler(handler)
-    try:
-        run_ensemble(spec, tmp_path / "o", mapper=serial_map)
-    finally:
-        logging.getLogger("blistercli").removeHandler(handler)
-    (row,) = ensemble_store.read_summary(tmp_path / "o")
+    def run(out, skin):
+        spec = resolve({"name": "m", "replicates": 2, "lattice": {"sites": 6}, "alpha": [], "skin": skin,
+                        "cases": [{"rho_rel": 1.0, "T_K": 320}]})
+        records = []
+        handler = logging.Handler()
+        handler.emit = records.append
+        logging.getLogger("blistercli").addHandler(handler)
+        try:
+            run_ensemble(spec, out, mapper=serial_map)
+        finally:
+            logging.getLogger("blistercli").removeHandler(handler)
+        (row,) = ensemble_store.read_summary(out)
+        return row, [r.getMessage() for r in records if r.levelno == logging.WARNING]
+
+    row, said = run(tmp_path / "default", {})
     for key in ("E_Pa", "P_c_Pa", "gel_pressure_Pa", "largest_pole_stretch", "largest_blister_radius_m",
                 "dome_coverage", "density_stall_mean_per_mm2", "settled_fraction"):
         assert row[key] is not None and np.isfinite(row[key]), key
+    assert 1e3 < row["E_Pa"] < 1e7 and row["largest_pole_stretch"] < row["stretch_limit"]
+    assert not any("outside its physical range" in m or "pole stretch passes" in m for m in said), said
+    row, said = run(tmp_path / "nh", {"material": "neo-hookean", "modulus_law": "collapse"})
     assert row["E_Pa"] > 1e7 and row["largest_pole_stretch"] > row["stretch_limit"]
-    said = [r.getMessage() for r in records if r.levelno == logging.WARNING]
     assert any("Young's modulus E outside its physical range" in m and "rho1.00_T320K" in m for m in said)
     assert any("pole stretch passes" in m for m in said)

@@ -10,11 +10,12 @@ from blistercli.physics import criteria, gel, lattice_criterion
 from blistercli.physics import single_blister as sb
 from helpers import assert_one_line_error, invoke
 
-# the paper's model: the constant modulus law with its calibration (most of this module)
-_DEFAULTS = phase.resolve({"skin": {"modulus_law": "constant"}})
+# the paper's model: its neo-Hookean skin under the constant modulus law, with that law's
+# calibration (most of this module); the physical default skin is tested in test_gent.py
+_DEFAULTS = phase.resolve({"skin": {"material": "neo-hookean", "modulus_law": "constant"}})
 DEFAULT = _DEFAULTS.model
 LATTICE = _DEFAULTS.lattice
-COLLAPSE = phase.resolve({"skin": {"modulus_law": "collapse"}}).model
+COLLAPSE = phase.resolve({"skin": {"material": "neo-hookean", "modulus_law": "collapse"}}).model
 
 
 STATEMENTS = observations.statements()          # the experiments' yes/no statements (Sec. 2.1)
@@ -183,7 +184,7 @@ def test_the_best_compromise_is_found_from_any_start(curve):
 def test_phase_diagram_command(tmp_path):
     out = tmp_path / "pd.h5"
     invoke("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot",
-           "--modulus-law", "constant", cwd=tmp_path, check=True)
+           "--modulus-law", "constant", "--material", "neo-hookean", cwd=tmp_path, check=True)
     from blistercli.store import phase as phase_file
     d = phase_file.read(out)
     assert d.beta.shape == (20, 16) and d.V_eq_star.shape == (20, 16)

@@ -9,7 +9,13 @@ import yaml
 from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
 from blistercli.errors import InputError
-from helpers import assert_one_line_error, invoke, run_case
+from helpers import assert_one_line_error, invoke, neo_hookean, run_case
+
+
+def _nh(raw):
+    """A spec on the neo-Hookean skin, to run on the session's neo-Hookean ``curve``."""
+    return config.resolve(neo_hookean(raw))
+
 
 # a sparse patch (each site on the gel of a 6 x 6 lattice over the specimen): quick runs with blisters
 SMALL = {"name": "t", "seed": 7, "replicates": 3, "lattice": {"sites": 6, "spacing_m": 6.93e-3},
@@ -131,7 +137,7 @@ def test_bad_config_is_one_line_exit_2(tmp_path, text, words):
 
 
 def test_case_that_cannot_inflate_is_answered_without_integrating(curve):
-    cfg = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+    cfg = _nh({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 4},
                                    "skin": {"E_Pa": 1e11, "G0_J_per_m2": float("inf")}})  # stiff, never peels
     (setup,) = ensemble.case_setups(cfg, curve)
@@ -146,7 +152,7 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
     integration run anyway: it approaches that state as the stall criterion tightens."""
     for rho_rel, T in ((1.0, 310.0), (2.0, 320.0)):
         # the paper's law on a sparse lattice (each site on much gel): the skip rule proves n = 0
-        cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}], "skin": {"modulus_law": "constant"},
+        cfg = _nh({"cases": [{"rho_rel": rho_rel, "T_K": T}], "skin": {"modulus_law": "constant"},
                               "lattice": {"sites": 10, "spacing_m": 4.1568e-3},
                               "read": {"late_stall_fraction": stall_fraction}})
         (setup,) = ensemble.case_setups(cfg, curve)
@@ -160,7 +166,7 @@ def test_skipped_replicates_store_the_state_the_integration_comes_to_rest_in(cur
 
 
 def test_rho_T_case_stops_when_the_gel_stalls_and_conserves_water(curve):
-    cfg = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
+    cfg = _nh({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "replicates": 1,
                                    "lattice": {"sites": 5}, "skin": {"modulus_factor": 1.0}})
     (setup,) = ensemble.case_setups(cfg, curve)
     out = run_case(cfg, setup, curve, np.random.SeedSequence(2))
@@ -193,8 +199,8 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
 def test_reference_swelling_choice_reaches_the_cases(curve):
     """rho0: one as-prepared J_s for every case (the default); per-rho: each gel's own."""
     cases = [{"rho_rel": 0.54, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]
-    one = ensemble.case_setups(config.resolve({"cases": cases}), curve)
-    own = ensemble.case_setups(config.resolve({"cases": cases,
+    one = ensemble.case_setups(_nh({"cases": cases}), curve)
+    own = ensemble.case_setups(_nh({"cases": cases,
                                                         "gel": {"reference_swelling": "per-rho"}}), curve)
     assert one[0].J_s == one[1].J_s
     assert own[0].J_s > one[0].J_s > own[1].J_s        # looser networks swell more

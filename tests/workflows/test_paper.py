@@ -24,6 +24,13 @@ def test_paper_quick_writes_every_figure_and_the_table(tmp_path):
     dens = [line.split("|")[1:-1] for line in doc.splitlines() if line.startswith("| 1 | 320 |")]
     assert len(dens) == 1
     assert dens[0][3].strip().startswith(f"{summary[1.0, 320.0]['density_mean_per_mm2']:.3f} +- ")
+    # the physical skins' table: the default's row, its statements counted from its own run
+    default = [line for line in doc.splitlines() if line.startswith("| default: gent, constant, paper chi |")]
+    assert len(default) == 1
+    runs = {(r["rho_rel"], r["T_K"]): r for r in read_summary(tmp_path / "paper" / "combinations" / "default")}
+    from blistercli.config.observations import statements
+    met = sum((runs[r, t]["blistering_fraction"] > 0.5) == b for r, t, b in statements())
+    assert default[0].split("|")[4].strip() == f"{met} of 12"
     # nothing changed: the second run redraws nothing (figure stamps) and is fast
     mtimes = {p: p.stat().st_mtime_ns for p in figs.glob("*.png")}
     invoke("-q", "paper", "--quick", "--out", tmp_path / "paper", cwd=tmp_path, check=True)
@@ -80,7 +87,8 @@ def test_a_users_run_is_plotted_for_publication(tmp_path, monkeypatch):
     paths = out.stdout.split()
     assert [p.split("ensemble-")[-1] for p in paths] == ["rho-T.svg", "surface.svg"]
     density = (tmp_path / paths[0]).read_text()
-    for words in ("6 x 6 patch at l = 2.08 mm", "2 replicates per case", "collapse skin law",
+    for words in ("6 x 6 patch at l = 2.08 mm", "2 replicates per case",
+                  "gent skin (J_m = 97.2), constant skin law",
                   "every defect inflated", "measured density", "experiment: none", "16-84 %"):
         assert words in density, words
     assert "Fig. 9a" not in density

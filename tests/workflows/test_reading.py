@@ -9,14 +9,14 @@ from blistercli.store import ensemble as ensemble_store
 from blistercli.config.resources import shipped, shipped_configs
 from blistercli.config.schema import load_yaml
 from blistercli.physics import scaling
-from helpers import invoke, run_case
+from helpers import invoke, neo_hookean, run_case
 
 
 
 @pytest.fixture(scope="module")
 def rho_T(curve):
-    cfg = config.resolve({"lattice": {"sites": 10}, "replicates": 1,
-                                   "cases": [{"rho_rel": 1.0, "T_K": 320.0}]})
+    cfg = config.resolve(neo_hookean({"lattice": {"sites": 10}, "replicates": 1,
+                                       "cases": [{"rho_rel": 1.0, "T_K": 320.0}]}))
     (setup,) = ensemble.case_setups(cfg, curve)
     return cfg, setup, run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, 0, 0))
 
@@ -25,7 +25,8 @@ def test_the_read_point_comes_first_and_the_run_stops_at_the_end_state(rho_T):
     cfg, setup, out = rho_T
     h = out.history
     assert not out.skipped and 0 < out.read_t < out.late_t == out.t == pytest.approx(h.t[-1])
-    assert out.read_t == out.stall_t                       # read.at: stall, the default
+    assert out.read_t == out.stall_t                       # read.at: stall, as 0.9 read
+    assert config.resolve({"alpha": [1.0]}).read.at == "end"   # the default: the settled state
     # the count at the read point is the history's count at that time
     i = int(np.searchsorted(h.t, out.read_t))
     assert out.inflated.sum() == h.n_inflated[i] == out.stall_count and out.inflated_late.sum() == h.n_inflated[-1]

@@ -5,11 +5,17 @@ import pytest
 from blistercli.config import ensemble as config
 from blistercli.workflows import ensemble
 from blistercli.constants import RHO0
-from helpers import run_case
+from helpers import neo_hookean, run_case
+
+
+# The neo-Hookean model's results, on the fixture's neo-Hookean curve; the default Gent
+# skin's are in tests/physics/test_gent.py.
+def _resolve(raw):
+    return config.resolve(neo_hookean(raw))
 
 
 def _densities(cfg_raw, curve, reps):
-    cfg = config.resolve(dict(cfg_raw, replicates=reps))
+    cfg = _resolve(dict(cfg_raw, replicates=reps))
     out = []
     for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
         parts = [run_case(cfg, setup, curve, ensemble.seed_for(cfg.seed, c, r))
@@ -48,7 +54,7 @@ def test_mean_inflated_volume_falls_roughly_as_one_over_alpha(alpha_rows):
 def test_20x20_and_40x40_agree_within_the_seed_spread(curve):
     """At one spacing (and so one gel per site), a lattice four times the area gives the same
     density: 20 x 20 is converged (Sec. 4)."""
-    spacing = config.resolve({"alpha": [1.0]}).lattice.spacing_m
+    spacing = _resolve({"alpha": [1.0]}).lattice.spacing_m
     small = _densities({"lattice": {"sites": 20}, "alpha": [1.0]}, curve, reps=4)[0]
     large = _densities({"lattice": {"sites": 40, "spacing_m": spacing}, "alpha": [1.0]}, curve, reps=2)[0]
     spread = max(small["density_std_per_mm2"], large["density_std_per_mm2"], 0.01)
@@ -63,7 +69,7 @@ def test_at_a_fixed_spacing_the_density_of_a_rho_T_case_does_not_depend_on_the_p
     case = {"cases": [{"rho_rel": 1.58, "T_K": 320.0}]}
     small = _densities(dict(case, lattice={"sites": 20}), curve, reps=6)[0]
     large = _densities(dict(case, lattice={"sites": 40}), curve, reps=3)[0]
-    cap = 1.0 / (config.resolve(case).lattice.spacing_m * 1e3) ** 2
+    cap = 1.0 / (_resolve(case).lattice.spacing_m * 1e3) ** 2
     assert 0.1 * cap < small["density_mean_per_mm2"] < 0.9 * cap        # set by the competition
     se = np.hypot(small["density_std_per_mm2"] / np.sqrt(6), large["density_std_per_mm2"] / np.sqrt(3))
     assert abs(small["density_mean_per_mm2"] - large["density_mean_per_mm2"]) < 2 * max(se, 1e-3)
@@ -71,7 +77,7 @@ def test_at_a_fixed_spacing_the_density_of_a_rho_T_case_does_not_depend_on_the_p
 
 def test_tenfold_tighter_tolerance_changes_nothing_beyond_the_seed_spread(curve):
     base = {"lattice": {"sites": 12}, "alpha": [0.5, 2.0]}
-    rtol = config.resolve(base).integrator.rtol
+    rtol = _resolve(base).integrator.rtol
     loose = _densities(base, curve, reps=4)
     tight = _densities(dict(base, integrator={"rtol": rtol / 10}), curve, reps=4)
     for a, b in zip(loose, tight):
@@ -101,7 +107,7 @@ def test_no_blister_at_2p23_rho0_at_310_and_320_K_and_the_miss_at_330_K(curve):
     skip rule proves n = 0 for 20 seeds, and integrating 2 of them anyway agrees; at 320 K
     (next to the boundary) no seed of 20 has a blister when the count is read; at 330 K the
     paper's law, calibrated, grows blisters: the statement it misses (docs/model.md, Sec. 9)."""
-    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": "constant"},
+    cfg = _resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": "constant"},
                                    "cases": [{"rho_rel": 2.23, "T_K": T} for T in (310.0, 320.0, 330.0)]})
     cold, warm, hot = ensemble.case_setups(cfg, curve)
     assert all(run_case(cfg, cold, curve, ensemble.seed_for(cfg.seed, 0, r)).skipped for r in range(20))
@@ -123,7 +129,7 @@ def test_skip_rule_is_never_wrong_near_the_boundary(curve, law):
     """Wherever the maximum-principle bound answers n = 0, the integrated lattice agrees;
     and the bound is sharp enough to answer most replicates that do end with n = 0."""
     cases = NEAR_BOUNDARY[law]
-    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
+    cfg = _resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     skipped = zero = 0
     for c, setup in enumerate(ensemble.case_setups(cfg, curve)):
@@ -150,7 +156,7 @@ def test_lattice_criterion_predicts_the_integrated_lattice(curve, law, cases):
     5 % are asserted (all of these are).
     """
     from blistercli.physics import lattice_criterion
-    cfg = config.resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
+    cfg = _resolve({"lattice": {"sites": 20}, "skin": {"modulus_law": law},
                                    "cases": [{"rho_rel": r, "T_K": T} for r, T in cases]})
     model = cfg.model
     checked = 0
@@ -169,7 +175,7 @@ def test_identical_defects_reproduce_the_single_blister_criterion(curve):
     """With no spread in radii every site is the calibrated single blister: all pass their
     peak together at rho0 (320 K) (after which round-off lets some drain the others), and
     none does at 2.23 rho0."""
-    cfg = config.resolve({"lattice": {"sites": 6, "defect_spread": 0.0},
+    cfg = _resolve({"lattice": {"sites": 6, "defect_spread": 0.0},
                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}, {"rho_rel": 2.23, "T_K": 320.0}]})
     hot, stiff = (run_case(cfg, s, curve, ensemble.seed_for(cfg.seed, c, 0))
                   for c, s in enumerate(ensemble.case_setups(cfg, curve)))
