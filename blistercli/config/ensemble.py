@@ -6,6 +6,8 @@ seeds, the integrator and the read points. :func:`resolve` fills in every defaul
 and returns a :class:`~blistercli.config.spec.RunSpec`; its ``resolved`` dict is what
 ``config.yaml`` of a run records and its hash what every output is stamped with.
 """
+import copy
+
 from blistercli.config import sections
 from blistercli.config.schema import Field, load_yaml, validate
 from blistercli.config.spec import run_spec
@@ -100,7 +102,14 @@ def resolve_dict(raw):
     if bool(grid["rho_rel"]) != bool(grid["T_K"]):
         empty = "rho_rel" if not grid["rho_rel"] else "T_K"
         raise InputError(f"grid.{empty}", "is empty while the other list is not", "give both lists, or neither")
+    n_cases = len(cfg["cases"]) + len(grid["rho_rel"]) * len(grid["T_K"]) + len(cfg["alpha"])
+    if n_cases > MAX_CASES:
+        raise InputError("grid" if grid["rho_rel"] else "cases", f"{n_cases} cases (x {cfg['replicates']} "
+                         f"replicates) is more than one run holds ({MAX_CASES})",
+                         "split it into several configs, or take a coarser grid")
     cfg["cases"] += [{"rho_rel": r, "T_K": t, "skin": {}} for r in grid["rho_rel"] for t in grid["T_K"]]
+    _refuse_repeated(cfg["cases"], len(cfg["cases"]) - len(grid["rho_rel"]) * len(grid["T_K"]))
+    _refuse_repeated([{"alpha": a} for a in cfg["alpha"]], len(cfg["alpha"]), "alpha")
     for i, case in enumerate(cfg["cases"]):
         # only the keys a case gives are recorded: a case without its own skin reads as before
         own = sections.case_skin(case, cfg["skin"], f"cases[{i}].skin", given_factor)
@@ -129,6 +138,25 @@ def resolve_dict(raw):
     return cfg
 
 
+# A run is one folder of parts and one results.h5; 10^4 cases at the default 20 replicates
+# are 2 x 10^5 replicates, hours on a workstation: past that, a run is a sweep to split.
+MAX_CASES = 10_000
+
+
+def _refuse_repeated(cases, listed, field="cases"):
+    """A condition given twice would run twice under different seeds, as if two cases."""
+    seen = {}
+    for i, case in enumerate(cases):
+        key = repr(sorted((k, v if not isinstance(v, dict) else sorted((a, b) for a, b in v.items() if b is not None))
+                          for k, v in case.items()))
+        if key in seen:
+            where = lambda j: f"{field}[{j}]" if j < listed else "grid:"
+            what = ", ".join(f"{k} {v:g}" for k, v in case.items() if isinstance(v, (int, float)))
+            raise InputError(field, f"{what} is given twice ({where(seen[key])} and {where(i)})",
+                             "give each condition once (more replicates: raise replicates)")
+        seen[key] = i
+
+
 def check_run_name(name, field="name"):
     """A run's name names a folder under runs/; it may not be a path (a shared config
     could otherwise write anywhere the user can)."""
@@ -153,15 +181,23 @@ def load(path, changes=None, field="config"):
     return resolve(with_changes(load_raw(path, field), changes or {}))
 
 
+# a chain of configs deeper than this is a mistake, not a design (and would exhaust the stack)
+MAX_BASE_DEPTH = 32
+
+
 def load_raw(path, field="config", _seen=()):
     """An ensemble config as written, with the config its ``base:`` names (a path relative
     to it) merged underneath: what the file says replaces what the base says, section by
-    section and key by key."""
+    section and key by key. A base is validated on its own first, so an error in it names
+    its file; a section left empty over a base's is refused (it would drop the base's)."""
     from pathlib import Path
     path = Path(path).resolve()
     if path in _seen:
         raise InputError("base", f"{path.name} is its own base (through {' -> '.join(p.name for p in _seen)})",
                          "remove the loop of base: keys")
+    if len(_seen) >= MAX_BASE_DEPTH:
+        raise InputError("base", f"{_seen[0].name} has a chain of more than {MAX_BASE_DEPTH} bases",
+                         "merge some of them into one file")
     raw = load_yaml(path, field)
     base = raw.pop("base", None)
     if base is None:
@@ -170,10 +206,22 @@ def load_raw(path, field="config", _seen=()):
         raise InputError("base", f"must be the path of an ensemble config, got {base!r}",
                          "write base: other.yaml (relative to this file)")
     below = path.parent / base
+    if below.is_dir():
+        raise InputError("base", f"{below} is a folder", "give the path of an ensemble config (a YAML file), "
+                         "relative to the file that names it")
     if not below.is_file():
         raise InputError("base", f"{below} does not exist", "give the path of an ensemble config, "
                          "relative to the file that names it")
-    return _merge(load_raw(below, "base", _seen + (path,)), raw)
+    under = load_raw(below, "base", _seen + (path,))
+    try:
+        validate(copy.deepcopy(under), SCHEMA, moved=MOVED)
+    except InputError as exc:
+        raise InputError(f"base ({below.name}): {exc.field}", exc.problem, exc.fix) from None
+    for key, value in raw.items():
+        if (value is None or value == {}) and isinstance(under.get(key), dict):
+            raise InputError(key, f"is empty in {path.name}, which would drop the {key} section of its "
+                             f"base {below.name}", f"remove '{key}:' to keep the base's, or give the keys it changes")
+    return _merge(under, raw)
 
 
 def _merge(under, over):
@@ -185,7 +233,8 @@ def _merge(under, over):
 
 def parse_set(items, field="--set"):
     """{dotted key: value} of ``--set key=value`` items (the value read as YAML: 1e-3, true,
-    [1, 2] and text all work)."""
+    [1, 2] and text all work; ``null`` asks for a key's default). A whole section, a key
+    without a value, ``base`` and a key given twice are refused."""
     from blistercli.config.schema import parse_yaml
     out = {}
     for item in items:
@@ -193,14 +242,32 @@ def parse_set(items, field="--set"):
         key = key.strip()
         if not sep or not key or any(not part for part in key.split(".")):
             raise InputError(field, f"{item!r} is not key=value", "write e.g. --set skin.modulus_factor=150")
-        out[key] = parse_yaml(text, field) if text.strip() else None
+        if not text.strip():
+            raise InputError(field, f"{key}= gives no value (an unset shell variable?)",
+                             f"write --set {key}=VALUE, or {key}=null for its default")
+        if key == "base":
+            raise InputError(field, "base is named in a config file, not set", "write base: other.yaml in the config")
+        if "." not in key and key in SCHEMA and SCHEMA[key].kind is dict:
+            raise InputError(field, f"{key} is a section, and setting it whole would reset its other keys",
+                             f"set its keys one by one, e.g. --set {key}.{next(iter(SCHEMA[key].items))}=...")
+        if key in out:
+            raise InputError(field, f"{key} is set twice", "give each key once")
+        out[key] = parse_yaml(text, field)
+    return out
+
+
+def as_written(resolved, raw, fixed=()):
+    """``resolved`` to write as a config: V_g left null where ``raw`` did not give it and it
+    is not among the ``fixed`` keys, so the specimen and spacing that derive it still count."""
+    out = copy.deepcopy(resolved)
+    if (raw.get("site") or {}).get("gel_volume_m3") is None and "site.gel_volume_m3" not in fixed:
+        out["site"]["gel_volume_m3"] = None
     return out
 
 
 def with_changes(raw, changes):
     """A copy of the raw config ``raw`` with dotted keys set ({"lattice.sites": 8,
     "name": "quick"}): variants of a config, made before it is resolved."""
-    import copy
     out = copy.deepcopy(raw)
     for key, value in changes.items():
         *sections, name = key.split(".")
