@@ -36,25 +36,28 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, 
     from blistercli.workflows.ensemble.runner import run_ensemble
     path = resolve_config_path(config_path, "CONFIG.yaml")
     settings = config.parse_set(settings)
-    fitted, samples = {}, []
+    cal = None
     if calibration_dir:
-        from blistercli.store.calibration import read_fit, read_samples
-        fitted, samples = read_fit(calibration_dir), read_samples(calibration_dir)
-
-    def load(changes):                                    # --set wins over the calibration
-        return config.load(path, changes=dict(changes, **settings))
-    spec = load(fitted)
+        from blistercli.workflows.calibration_applied import applied
+        from blistercli.store.calibration import read_calibration
+        cal = read_calibration(calibration_dir)
+        spec = applied(cal, path, settings)               # --set wins over the calibration
+    else:
+        spec = config.load(path, changes=settings)
     if n_jobs is not None:
         config.check_n_jobs(n_jobs, "--n-jobs")
     folder = Path(out) if out else Path("runs") / spec.name
     run_kw = dict(n_jobs=n_jobs, force=force, progress=not quiet(ctx), backend=backend, scheduler=scheduler)
     try:
-        if samples:
+        if cal is not None and cal.samples:
             from blistercli.workflows.ensemble.predict import run_prediction
-            from blistercli.store.calibration import read_comparison
-            rows = run_prediction(load, fitted, [{k: v for k, v in s.items() if k not in settings} for s in samples],
-                                  folder, observations=read_comparison(calibration_dir)[0], **run_kw)
+            rows = run_prediction(lambda changes: config.load(path, changes=dict(changes, **settings)), cal.fitted,
+                                  [{k: v for k, v in s.items() if k not in settings} for s in cal.samples],
+                                  folder, observations=cal.inputs["observations"], **run_kw)
         else:
+            if cal is not None:
+                log.warning("%s computed no intervals: the run carries the seeds' spread only, not the "
+                            "parameters' uncertainty", cal.path)
             rows = run_ensemble(spec, folder, **run_kw)
     except KeyboardInterrupt:
         click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "

@@ -3,6 +3,7 @@ trace ``calibration.h5``; the one owner of both formats."""
 import hashlib
 import json
 import logging
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -132,68 +133,129 @@ def write_trace(path, inputs, result):
         f.attrs["seconds"] = result["seconds"]
 
 
-def read_fit(folder):
-    """{dotted key: fitted value} of the calibration in ``folder`` (its calibration.h5)."""
+@dataclass(frozen=True)
+class Calibration:
+    """What a finished ``blister calibrate`` recorded (its calibration.h5), read once and
+    checked whole: every command that applies or draws a calibration reads this."""
+
+    path: Path                 # the calibration.h5
+    fit_keys: tuple            # the dotted keys fitted, in the trace's column order
+    fitted: dict               # {key: best value} [config units]
+    samples: tuple             # ({key: value}, ...) drawn from the intervals; () if none computed
+    inputs: dict               # {"base", "fit", "observations", "trends"}: what the fit ran on
+    conditions: tuple          # ((rho_rel, T_K), ...) evaluated
+    x: np.ndarray              # [evaluations, keys] the trace's points
+    density_per_mm2: np.ndarray   # [evaluations, conditions] the model's density at each
+    has_intervals: bool
+
+    @property
+    def folder(self):
+        return self.path.parent
+
+    def best_density(self):
+        """The model's density at each condition at the fitted values."""
+        best = int(np.argmin(np.max(np.abs(np.log(self.x) - np.log([self.fitted[k] for k in self.fit_keys])), axis=1)))
+        return self.density_per_mm2[best]
+
+
+def calibration_path(where, field="--calibration"):
+    """calibration.h5 of a calibration folder, or the file itself."""
+    from blistercli.errors import InputError
+    where = Path(where)
+    path = where if where.suffix == ".h5" and not where.is_dir() else where / "calibration.h5"
+    if not path.is_file():
+        raise InputError(field, f"{where} holds no calibration.h5" if path != where else f"{where} does not exist",
+                         "give the --out folder of a finished blister calibrate")
+    return path
+
+
+def read_calibration(where, field="--calibration"):
+    """The :class:`Calibration` in ``where`` (a calibration folder or its calibration.h5).
+    A file of another version, or missing any part a command needs, is refused in one line
+    naming what is wrong."""
     import h5py
 
     from blistercli.errors import InputError
-    path = Path(folder) / "calibration.h5"
+    path = calibration_path(where, field)
+
+    def damaged(what):
+        return InputError(field, f"{path} is damaged: {what}", "run blister calibrate again")
     try:
         with h5py.File(path, "r") as f:
             why = mismatch(f.attrs, "calibration")
-            fitted = json.loads(f.attrs["fitted"])
-    except FileNotFoundError:
-        raise InputError("--calibration", f"{folder} holds no calibration.h5",
-                         "give the --out folder of a finished blister calibrate") from None
-    except (OSError, KeyError, ValueError) as exc:
-        raise InputError("--calibration", f"{path} is damaged ({exc})", "run blister calibrate again") from None
-    if why:
-        raise InputError("--calibration", f"{path} {why}", "run blister calibrate again with this version")
-    return {str(k): float(v) for k, v in fitted.items()}
+            if why:
+                raise InputError(field, f"{path} {why}", "run blister calibrate again with this version")
+            for attr in ("fit_keys", "fitted", "inputs", "conditions"):
+                if attr not in f.attrs:
+                    raise damaged(f"it has no attribute {attr}")
+            for name in ("x", "density_mean_per_mm2"):
+                if name not in f:
+                    raise damaged(f"it has no dataset {name}")
+            keys = tuple(json.loads(f.attrs["fit_keys"]))
+            fitted = {str(k): float(v) for k, v in json.loads(f.attrs["fitted"]).items()}
+            inputs = json.loads(f.attrs["inputs"])
+            conditions = tuple(tuple(c) for c in json.loads(f.attrs["conditions"]))
+            x, dens = f["x"][()], f["density_mean_per_mm2"][()]
+            has_intervals = "profiles" in f
+            samples = f["samples"][()] if "samples" in f else None
+    except InputError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise damaged(str(exc)) from None
+    if set(fitted) != set(keys) or not keys:
+        raise damaged(f"its fitted keys {sorted(fitted)} are not its fit_keys {list(keys)}")
+    if not isinstance(inputs, dict) or not {"base", "fit", "observations"} <= set(inputs):
+        raise damaged("its inputs lack the base, fit or observations")
+    if x.ndim != 2 or x.shape[1] != len(keys) or dens.ndim != 2 or dens.shape != (len(x), len(conditions)):
+        raise damaged(f"its trace has shape {x.shape}, densities {dens.shape}, for {len(keys)} keys "
+                      f"and {len(conditions)} conditions")
+    if has_intervals and samples is None:
+        raise damaged("it has intervals but no parameter samples")
+    if samples is not None and (samples.ndim != 2 or samples.shape[1] != len(keys)):
+        raise damaged(f"its samples have shape {samples.shape}, for {len(keys)} keys")
+    if samples is not None and not np.all(np.isfinite(samples) & (samples > 0)):
+        raise damaged("its samples hold values that are not finite and positive")
+    if not all(np.isfinite(v) and v > 0 for v in fitted.values()):
+        raise damaged("a fitted value is not finite and positive")
+    rows = () if samples is None else tuple({k: float(v) for k, v in zip(keys, row)} for row in samples)
+    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals)
+
+
+def read_fit(folder):
+    """{dotted key: fitted value} of the calibration in ``folder`` (its calibration.h5)."""
+    return dict(read_calibration(folder).fitted)
 
 
 def read_samples(folder):
     """[{dotted key: value}, ...]: the parameter sets the calibration in ``folder`` drew
     from its intervals and correlation (empty if it computed no intervals)."""
-    import h5py
-    path = Path(folder) / "calibration.h5"
-    read_fit(folder)                                   # the same checks, the same messages
-    with h5py.File(path, "r") as f:
-        if "samples" not in f:
-            return []
-        keys = json.loads(f.attrs["fit_keys"])
-        return [{k: float(v) for k, v in zip(keys, row)} for row in f["samples"][()]]
+    return [dict(s) for s in read_calibration(folder).samples]
 
 
 def read_profiles(folder):
     """{key: (values [config units], Delta chi^2, {level: (lo, hi)}, constrained)} of the
     calibration in ``folder``, and its best values ({key: value})."""
     import h5py
-    import numpy as np
-    fitted = read_fit(folder)
+    cal = read_calibration(folder)
     out = {}
-    with h5py.File(Path(folder) / "calibration.h5", "r") as f:
-        for key in json.loads(f.attrs["fit_keys"]):
-            g = f[f"profiles/{key}"]
-            chi2 = g["chi2"][()]
-            out[key] = (np.exp(g["log_value"][()]), chi2 - chi2.min(),
-                        {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
-                        str(g.attrs["constrained"]))
-    return out, fitted
+    try:
+        with h5py.File(cal.path, "r") as f:
+            for key in cal.fit_keys:
+                g = f[f"profiles/{key}"]
+                chi2 = g["chi2"][()]
+                out[key] = (np.exp(g["log_value"][()]), chi2 - chi2.min(),
+                            {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
+                            str(g.attrs["constrained"]))
+    except (KeyError, OSError) as exc:
+        from blistercli.errors import InputError
+        raise InputError("calibration", f"{cal.path} has no complete profile of every key ({exc})",
+                         "run blister calibrate again with its intervals") from None
+    return out, dict(cal.fitted)
 
 
 def read_comparison(folder):
     """(observations, conditions [(rho_rel, T_K)], the model's density [1/mm^2] at each
     condition at the fitted values) of the calibration in ``folder``: what its
     observations figure draws."""
-    import h5py
-    import numpy as np
-    fitted = read_fit(folder)
-    with h5py.File(Path(folder) / "calibration.h5", "r") as f:
-        inputs = json.loads(f.attrs["inputs"])
-        keys = json.loads(f.attrs["fit_keys"])
-        x = f["x"][()]
-        best = int(np.argmin(np.max(np.abs(np.log(x) - np.log([fitted[k] for k in keys])), axis=1)))
-        dens = f["density_mean_per_mm2"][best]
-        conditions = [tuple(c) for c in json.loads(f.attrs["conditions"])]
-    return inputs["observations"], conditions, dens
+    cal = read_calibration(folder)
+    return cal.inputs["observations"], [tuple(c) for c in cal.conditions], cal.best_density()

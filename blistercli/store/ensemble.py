@@ -222,6 +222,16 @@ class EnsembleFolder:
         import shutil
 
         import yaml
+        old = self.check_can_hold(resolved, force)
+        if old is not None and old != resolved:
+            shutil.rmtree(self.parts, ignore_errors=True)
+        self.parts.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(self.config_path, CONFIG_HEADER + yaml.safe_dump(resolved, sort_keys=True))
+
+    def check_can_hold(self, resolved, force=False):
+        """Refuse, writing nothing, a folder that holds files this tool did not write or
+        (without ``force``) results of a different config; returns its own recorded config
+        (None if there is none)."""
         self.check_writable()
         old = self._own_config()
         if old is None and not force:
@@ -231,14 +241,10 @@ class EnsembleFolder:
             if foreign:
                 raise InputError("--out", f"{self.path} holds files blistercli did not write (e.g. {foreign[0]})",
                                  "choose another name/--out, or pass --force to write over them")
-        if old is not None:
-            if old != resolved:
-                if not force:
-                    raise InputError("--out", f"{self.path} holds results of a different config",
-                                     "choose another name/--out, or pass --force to replace them")
-                shutil.rmtree(self.parts, ignore_errors=True)
-        self.parts.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(self.config_path, CONFIG_HEADER + yaml.safe_dump(resolved, sort_keys=True))
+        if old is not None and old != resolved and not force:
+            raise InputError("--out", f"{self.path} holds results of a different config",
+                             "choose another name/--out, or pass --force to replace them")
+        return old
 
     def _own_config(self):
         """The resolved config in config.yaml if this tool wrote it (its header, or, from

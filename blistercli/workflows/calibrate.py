@@ -42,7 +42,7 @@ from blistercli import __version__
 from blistercli.calibration.search import minimise
 from blistercli.calibration.uncertainty import (draw_sets, most_evaluations, profile, resampled_optima,
                                                 weighted_correlation, widened)
-from blistercli.config.ensemble import check_n_jobs
+from blistercli.config.ensemble import as_written, check_n_jobs
 from blistercli.config.observations import (conditions_of, load_observations, run_at, trend_pairs,
                                             value_at)
 from blistercli.constants import RHO0
@@ -227,7 +227,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         chi2 = lambda v: objective(v, observations, conditions, trends, spec.full_density_per_mm2)[0]  # noqa: E731
         optima = (resampled_optima([(np.log(t[0]), t[4]) for t in trace], chi2) if profiles else None)
         uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima)
-        cfg = dict(spec.resolved, name="calibrated")
+        cfg = as_written(dict(spec.resolved, name="calibrated"), base, fit)
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
                   "worst_margin": worst, "values": values, "config": cfg, "spec": spec, "trace": trace,

@@ -10,6 +10,7 @@ import numpy as np
 
 from blistercli.calibration.quasistatic import margins
 from blistercli.config import ensemble as config
+from blistercli.config import sections
 from blistercli.config.observations import statements
 from blistercli.constants import RHO0
 from blistercli.physics import criteria, ranges
@@ -66,7 +67,7 @@ def best_factor(spec, curve, obs, factors=41):
     return best[1], best[0][0], top
 
 
-def _evaluate(raw, chosen, top, folder, obs, n_jobs):
+def _evaluate(raw, chi, chosen, top, folder, obs, n_jobs):
     spec = config.resolve(raw)
     curve = curves.master_curve(spec.model.skin.curve_inputs())
     met = int(np.sum(margins(spec.model, curve, spec.lattice, obs) > 0))
@@ -78,7 +79,7 @@ def _evaluate(raw, chosen, top, folder, obs, n_jobs):
 
     def span(key):
         return (min(r[key] for r in rows), max(r[key] for r in rows))
-    return Combination(skin.material, skin.modulus_law, spec.resolved["gel"]["chi_model"], skin.modulus_factor, top, chosen,
+    return Combination(skin.material, skin.modulus_law, chi, skin.modulus_factor, top, chosen,
                        met, sum((by[o[0], o[1]]["blistering_fraction"] > 0.5) == o[2] for o in obs),
                        span("E_Pa"), span("P_c_Pa"), span("gel_pressure_Pa"),
                        min(r["settled_fraction"] for r in rows), max(r["largest_pole_stretch"] for r in rows),
@@ -97,16 +98,17 @@ def scan(folder, n_jobs=None, sites=20, replicates=REPLICATES, factors=41):
             "lattice": {"sites": sites}}
     default = config.resolve(dict(base, name="default"))
     top = best_factor(default, curves.master_curve(default.model.skin.curve_inputs()), obs, factors=2)[2]
-    out = [_evaluate(dict(base, name="default"), "default", top, folder / "default", obs, n_jobs)]
+    out = [_evaluate(dict(base, name="default"), sections.GEL["chi_model"].default, "default", top,
+                     folder / "default", obs, n_jobs)]
     for material, law, chi in itertools.product(("neo-hookean", "gent"), ("constant", "collapse"),
                                                 ("paper", "cai-suo")):
-        raw = dict(base, name=f"{material}-{law}-{chi}", gel={"chi_model": chi},
-                   skin={"material": material, "modulus_law": law, "modulus_factor": 1.0},
+        skin = {"material": material, "modulus_law": law, "modulus_factor": 1.0}
+        raw = dict(base, name=f"{material}-{law}-{chi}", gel={"chi_model": chi}, skin=skin,
                    site={"l_over_lc": PAPER_L_OVER_LC})
         spec = config.resolve(raw)
         m, _, top = best_factor(spec, curves.master_curve(spec.model.skin.curve_inputs()), obs, factors)
-        raw["skin"]["modulus_factor"] = m
-        out.append(_evaluate(raw, "best in range", top, folder / raw["name"], obs, n_jobs))
+        skin["modulus_factor"] = m
+        out.append(_evaluate(raw, chi, "best in range", top, folder / raw["name"], obs, n_jobs))
     return out
 
 

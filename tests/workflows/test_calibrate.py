@@ -51,7 +51,11 @@ def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_pa
     assert calibrated["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"])
     # the observed conditions, and those the trend compares (2.23 rho0 at 320 K)
     assert [(c["rho_rel"], c["T_K"]) for c in calibrated["cases"]] == CONDITIONS + [(2.23, 310.0), (2.23, 320.0)]
-    assert resolve_dict(calibrated) == calibrated                   # complete and resolved
+    # complete and resolved, but for V_g, left to the specimen and spacing that derive it
+    assert calibrated["site"]["gel_volume_m3"] is None
+    again = resolve_dict(calibrated)
+    assert again["site"]["gel_volume_m3"] == pytest.approx(result["spec"].resolved["site"]["gel_volume_m3"])
+    assert again == dict(calibrated, site=again["site"]) and dict(again["site"], gel_volume_m3=None) == calibrated["site"]
     invoke("ensemble", d / "out/calibrated.yaml", "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
     report = (d / "out/report.md").read_text()
     assert "site.l_over_lc" in report and report.count("| 1 | 320 |") == 1 and "## Not met" in report
@@ -137,6 +141,83 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
     again = invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", cwd=tmp_path, check=True)
     assert again.stderr.count("up to date") == len(sets) + 1
     assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")
+
+
+def _copy_of(synthetic, tmp_path):
+    import shutil
+    d, _ = synthetic
+    shutil.copytree(d / "out", tmp_path / "cal", ignore=shutil.ignore_patterns("evaluations", ".lock"))
+    cfg = tmp_path / "predict.yaml"
+    cfg.write_text(yaml.safe_dump(dict(BASE, name="predict", cases=[{"rho_rel": 0.8, "T_K": 325.0}])))
+    return tmp_path / "cal", cfg
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"skin": {"material": "neo-hookean", "modulus_law": "constant"}}, ["skin.modulus_law = 'collapse'", "'constant'"]),
+    ({"gel": {"chi_model": "cai-suo"}}, ["gel.chi_model = 'paper'", "'cai-suo'"]),
+    ({"skin": {"material": "neo-hookean", "modulus_law": "collapse", "E_Pa": 1e6}}, ["skin.E_Pa = None", "1000000.0"]),
+    ({"specimen": {"diameter_m": 0.02}}, ["site.gel_volume_m3", "calibrate under"]),
+    ({"read": {"at": "end"}}, ["read.at = 'stall'", "'end'"]),
+])
+def test_a_calibration_is_refused_where_its_fit_meant_something_else(synthetic, tmp_path, change, words):
+    """Another modulus law, chi model, a fixed E, another specimen or read: one line naming both
+    values, before anything runs (issue 34)."""
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    raw = yaml.safe_load(cfg.read_text())
+    for section, keys in change.items():
+        raw[section] = dict(raw.get(section) or {}, **keys)
+    cfg.write_text(yaml.safe_dump(raw))
+    proc = invoke("ensemble", cfg, "--calibration", cal, "--out", tmp_path / "p", cwd=tmp_path)
+    assert_one_line_error(proc, "--calibration", "the fit ran with", *words)
+    assert not (tmp_path / "p").exists()
+
+
+def test_a_hand_edit_of_calibrated_yaml_is_said_not_ignored(synthetic, tmp_path):
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    text = yaml.safe_load((cal / "calibrated.yaml").read_text())
+    text["site"]["l_over_lc"] = 0.6
+    (cal / "calibrated.yaml").write_text(yaml.safe_dump(text))
+    proc = invoke("ensemble", cfg, "--calibration", cal, "--out", tmp_path / "p", cwd=tmp_path)
+    assert_one_line_error(proc, "calibrated.yaml says site.l_over_lc = 0.6", "calibration.h5's")
+
+
+def _damage(path, how):
+    import h5py
+    with h5py.File(path, "a") as f:
+        if how == "no samples":
+            del f["samples"]
+        elif how == "no fit_keys":
+            del f.attrs["fit_keys"]
+        elif how == "no x":
+            del f["x"]
+        elif how == "no inputs":
+            del f.attrs["inputs"]
+        elif how in ("1-D samples", "NaN samples"):
+            s = f["samples"][()]
+            del f["samples"]
+            f["samples"] = s[:, 0] if how == "1-D samples" else np.full_like(s, np.nan)
+
+
+@pytest.mark.parametrize("how, words", [("no samples", ["no parameter samples"]), ("no fit_keys", ["fit_keys"]),
+                                        ("no x", ["dataset x"]), ("no inputs", ["attribute inputs"]),
+                                        ("1-D samples", ["samples have shape"]), ("NaN samples", ["not finite"])])
+def test_a_damaged_calibration_is_refused_naming_what_is_missing(synthetic, tmp_path, how, words):
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    _damage(cal / "calibration.h5", how)
+    proc = invoke("ensemble", cfg, "--calibration", cal, "--out", tmp_path / "p", cwd=tmp_path)
+    assert_one_line_error(proc, "--calibration", "is damaged", *words)
+    assert not (tmp_path / "p").exists()
+
+
+def test_the_calibration_file_itself_is_accepted_and_a_prediction_checks_its_folder_first(synthetic, tmp_path):
+    from blistercli.store.calibration import read_calibration
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    assert read_calibration(cal / "calibration.h5").fitted == read_calibration(cal).fitted
+    (tmp_path / "p").mkdir()
+    (tmp_path / "p" / "notes.txt").write_text("mine")
+    proc = invoke("ensemble", cfg, "--calibration", cal / "calibration.h5", "--out", tmp_path / "p", cwd=tmp_path)
+    assert_one_line_error(proc, "--out", "did not write")
+    assert sorted(p.name for p in (tmp_path / "p").iterdir()) == ["notes.txt"]      # nothing ran into it
 
 
 CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58, 320.0), (1.0, 330.0),

@@ -24,6 +24,8 @@ def run_prediction(load, fitted, samples, folder, observations=None, **run_kw):
     rows, with the prediction columns."""
     folder = Path(folder)
     central = load(fitted)
+    # the folder is checked before any parameter set runs into it
+    ensemble_store.EnsembleFolder(folder).check_can_hold(central.resolved, run_kw.get("force", False))
     per_case = {}
     for k, values in enumerate(samples):
         spec = load(dict(values, seed=central.seed + k + 1))
