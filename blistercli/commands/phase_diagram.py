@@ -39,6 +39,7 @@ def command(out, config_path, chi_model, modulus_law, material, extensibility, r
                 break                         # validation names the section
             raw[section][key] = value
     spec = config.resolve(raw)
+    phasediagram.warn_conditions_outside(spec)
     if plot:
         from blistercli.viz import common
         common.plt()                          # a missing matplotlib is said before the work

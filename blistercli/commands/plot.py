@@ -65,8 +65,8 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         from blistercli.workflows.ensemble.summary import describe_run
         observations = list(results.observations)          # a prediction's calibration
         if observations_path:
-            from blistercli.config.observations import load_observations
-            observations = load_observations(observations_path)[2]
+            from blistercli.config.observations import measurements
+            observations = measurements(observations_path)
         try:
             spec = resolve(results.config)
             description, specimen = describe_run(spec), spec.specimen_m
@@ -75,6 +75,10 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
             description, specimen = "", None
         return ensemble.ensemble_figures(results, stem, observations=observations, description=description,
                                          specimen_m=specimen, style=style)
+    if observations_path:
+        raise InputError("--observations", f"draws measurements over an ensemble's densities; {path.name} is a {kind}",
+                         "give an ensemble folder, or mark a phase diagram's conditions in its config's conditions:"
+                         if kind == "phase-diagram" else "give an ensemble folder")
     stem = stem or path.with_suffix("")
     check_writable(stem, "--out")
     if kind == "pv-table":
@@ -83,6 +87,8 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         d = _read(path, phase.read, "phase diagram")
         from blistercli.config.phase import resolve as resolve_phase
         spec = resolve_phase(d.config)
+        from blistercli.workflows.phasediagram import warn_conditions_outside
+        warn_conditions_outside(spec)
         return phase_viz.phase_figures(d, spec.model, curves.master_curve(spec.model.skin.curve_inputs()), stem, spec.conditions, style=style)
     if kind == "calibration":
         from blistercli.store.calibration import read_comparison, read_profiles
@@ -107,13 +113,16 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
 @click.option("--dpi", type=click.IntRange(30, 1200), default=150, show_default=True, help="Resolution of png output.")
 @click.option("--observations", "observations_path", type=click.Path(),
               help="An observations file (as for blister calibrate) to draw over an ensemble's densities.")
+@click.option("--force", is_flag=True, help="Replace files at the --out stem that blistercli did not write.")
 @verbosity
-def command(run_path, out, fmt, dpi, observations_path):
+def command(run_path, out, fmt, dpi, observations_path, force):
     """Standard figures of an output: an ensemble folder, a phase diagram, a P-V table or
     a calibration."""
     from blistercli.errors import InputError
     from blistercli.viz.common import FigureStyle
     if not Path(run_path).exists():
         raise InputError("RUN", f"{run_path} does not exist", "give an ensemble folder or an .h5 output")
-    for p in plot_output(run_path, out, FigureStyle(fmt, dpi), observations_path):
+    # a stem the user chose may hold their own files; the default one is the output's
+    style = FigureStyle(fmt, dpi, keep_foreign=bool(out) and not force)
+    for p in plot_output(run_path, out, style, observations_path):
         click.echo(str(p))

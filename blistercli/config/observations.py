@@ -57,6 +57,31 @@ def fit_fields():
     return out
 
 
+def _check_observations(observations):
+    if not observations:
+        raise InputError("observations", "is empty", "add at least one observation")
+    for i, o in enumerate(observations):
+        kinds = (o["blisters"] is not None) + (o["density_per_mm2"] is not None)
+        if kinds != 1:
+            raise InputError(f"observations[{i}]", "needs exactly one of blisters or density_per_mm2",
+                             "write blisters: true/false, or density_per_mm2 with std_per_mm2")
+        if o["density_per_mm2"] is not None and o["std_per_mm2"] is None:
+            raise InputError(f"observations[{i}].std_per_mm2", "is required with density_per_mm2",
+                             "give the measured spread (it weighs the residual)")
+
+
+def measurements(path, field="--observations"):
+    """The observations of a file, alone (what a figure draws): a file of measurements
+    needs no fit: section, and a base: or fit: it names is not read."""
+    raw = load_yaml(path, field)
+    if "observations" not in raw:
+        raise InputError(field, f"{Path(path).name} has no observations: list",
+                         "write observations: [{rho_rel: 1, T_K: 320, density_per_mm2: 0.1, std_per_mm2: 0.02}]")
+    data = validate({"observations": raw["observations"]}, {"observations": FILE["observations"]})
+    _check_observations(data["observations"])
+    return data["observations"]
+
+
 def load_observations(path, base_override=None):
     """(base, fit {key: (low, high)}, observations, trends) of a file; ``base`` is the base
     config as written (validated), so that what it leaves to be derived (the spacing, V_g)
@@ -86,16 +111,7 @@ def load_observations(path, base_override=None):
             raise InputError(name, f"bounds [{lo:g}, {hi:g}] are not 0 < low < high < inf",
                              "give a positive low below high (the search is on a log scale)")
         fit[key] = (lo, hi)
-    if not data["observations"]:
-        raise InputError("observations", "is empty", "add at least one observation")
-    for i, o in enumerate(data["observations"]):
-        kinds = (o["blisters"] is not None) + (o["density_per_mm2"] is not None)
-        if kinds != 1:
-            raise InputError(f"observations[{i}]", "needs exactly one of blisters or density_per_mm2",
-                             "write blisters: true/false, or density_per_mm2 with std_per_mm2")
-        if o["density_per_mm2"] is not None and o["std_per_mm2"] is None:
-            raise InputError(f"observations[{i}].std_per_mm2", "is required with density_per_mm2",
-                             "give the measured spread (it weighs the residual)")
+    _check_observations(data["observations"])
     if base_override is not None:
         base_path = Path(base_override)
         field = "--config"

@@ -71,3 +71,10 @@ def resolve(raw):
     grid = Grid(**dict(g, boundary_T_K=tuple(g["boundary_T_K"])))
     return PhaseSpec(grid, blister_model(cfg), lattice(cfg["lattice"]),
                      tuple(condition(c) for c in cfg["conditions"]), cfg, config_hash(cfg))
+
+
+def conditions_outside(spec):
+    """[(rho_rel, T_K)] of the spec's conditions that lie outside its grid (off Fig. 6a)."""
+    g = spec.grid
+    return [(c.rho_rel, c.T_K) for c in spec.conditions
+            if not (g.rho_rel_min <= c.rho_rel <= g.rho_rel_max and g.T_min_K <= c.T_K <= g.T_max_K)]

@@ -40,7 +40,9 @@ class Field:
         return f"a {self.kind.__name__}"
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+# libyaml's parser where PyYAML was built with it (a 20000-observation file: 15 s -> 1 s);
+# the same safe constructors either way
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
     """SafeLoader that refuses a mapping with a repeated key (PyYAML keeps the last)."""
 
 

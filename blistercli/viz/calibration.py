@@ -44,29 +44,49 @@ def _interpolant(x, d_chi2, per_segment=24):
     return xs, ys
 
 
+MANY = 8                # measurements at one condition beyond which the figure draws their spread
+
+
 def observations_figure(observations, conditions, model_density, path, title="calibration", style=None):
-    """Each observation (a density with its std, or a yes/no statement) beside the model's
-    density at its condition, at the fitted values."""
+    """The observations at each condition (densities with their std, yes/no statements)
+    beside the model's density there, at the fitted values. Observations are grouped by
+    condition, so the figure's size and cost follow the conditions, not the observations."""
     plt = common.plt()
-    fig, ax = plt.subplots(figsize=(max(5.0, 0.55 * len(observations) + 2.0), 4.0))
-    x = np.arange(len(observations))
-    model = [model_density[conditions.index((o["rho_rel"], o["T_K"]))] for o in observations]
-    ax.plot(x, model, "o", color="tab:blue", label="model, fitted values (seed mean)")
-    said = set()
-    for i, o in enumerate(observations):
-        if o.get("density_per_mm2") is not None:
-            ax.errorbar(i, o["density_per_mm2"], yerr=o.get("std_per_mm2") or 0.0, fmt="D", color="k",
-                        capsize=3, label=None if "d" in said else "measured density (+- std)")
-            said.add("d")
-        else:
-            kind = "blisters" if o["blisters"] else "none"
-            ax.plot(i, 0.0, "^" if o["blisters"] else "x", color="k", ms=9, mew=2, clip_on=False,
-                    label=None if kind in said else f"statement: {kind}")
-            said.add(kind)
-    ax.set_xticks(x, [f"{o['rho_rel']:g} rho0\n{o['T_K']:g} K" for o in observations], fontsize=7)
+    where = {}
+    for o in observations:
+        where.setdefault((o["rho_rel"], o["T_K"]), []).append(o)
+    shown = list(where)
+    fig, ax = plt.subplots(figsize=(min(14.0, max(5.0, 0.55 * len(shown) + 2.0)), 4.0))
+    x = np.arange(len(shown))
+    ax.plot(x, [model_density[conditions.index(c)] for c in shown], "o", color="tab:blue", zorder=3,
+            label="model, fitted values (seed mean)")
+    few, many = [], []                      # many measurements at one condition: their spread
+    for i, c in enumerate(shown):
+        d = [o for o in where[c] if o.get("density_per_mm2") is not None]
+        (few if len(d) <= MANY else many).append((i, d))
+    points = [(i + 0.15 + (0.25 * ((k + 0.5) / len(d) - 0.5) if len(d) > 1 else 0.0), o)
+              for i, d in few for k, o in enumerate(d)]
+    if points:
+        ax.errorbar([x_ for x_, _ in points], [o["density_per_mm2"] for _, o in points],
+                    yerr=[o.get("std_per_mm2") or 0.0 for _, o in points], fmt="D", color="k", capsize=3,
+                    label="measured density (+- std)")
+    if many:
+        q = np.array([np.quantile([o["density_per_mm2"] for o in d], [0.16, 0.5, 0.84]) for _, d in many])
+        ax.errorbar([i + 0.15 for i, _ in many], q[:, 1], yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], fmt="s",
+                    color="0.3", capsize=4, label=f"more than {MANY} measured: median, 16-84 %")
+        for (i, d), top in zip(many, q[:, 2]):
+            ax.annotate(f"{len(d)}", (i + 0.15, top), xytext=(0, 3), textcoords="offset points", ha="center",
+                        fontsize=7)
+    for blisters, marker in ((True, "^"), (False, "x")):
+        at = sorted({i for i, c in enumerate(shown) for o in where[c] if o.get("blisters") is blisters})
+        if at:
+            ax.plot(at, np.zeros(len(at)), marker, color="k", ms=9, mew=2, clip_on=False,
+                    label=f"statement: {'blisters' if blisters else 'none'}")
+    ax.set_xticks(x, [f"{r:g} rho0\n{t:g} K" for r, t in shown], fontsize=7)
+    ax.set_xlim(-0.6, len(shown) - 0.4)
     ax.set_ylabel("n [1/mm^2]")
     ax.set_ylim(bottom=0)
-    ax.set_title(f"{title}: each observation beside the model", fontsize=10)
+    ax.set_title(f"{title}: observations beside the model", fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
     return common.save(fig, path, style)

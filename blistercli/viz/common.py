@@ -5,12 +5,28 @@ from pathlib import Path
 FORMATS = ("png", "pdf", "svg")
 
 
+# every figure names its maker in its metadata, so a file at a figure's path that does not
+# is known to be someone else's
+CREATOR = "blistercli"
+
+
 @dataclass(frozen=True)
 class FigureStyle:
-    """How figures are written: ``format`` one of FORMATS, ``dpi`` for raster output."""
+    """How figures are written: ``format`` one of FORMATS, ``dpi`` for raster output;
+    ``keep_foreign``: refuse to replace a file at a figure's path that blistercli did not
+    write (a user-chosen ``--out`` stem)."""
 
     format: str = "png"
     dpi: int = 150
+    keep_foreign: bool = False
+
+
+def written_here(path):
+    """Whether the figure file at ``path`` names blistercli as its maker."""
+    try:
+        return CREATOR.encode() in Path(path).read_bytes()
+    except OSError:
+        return False
 
 
 def plt():
@@ -33,9 +49,15 @@ def save(fig, path, style=None):
     style = style or FigureStyle()
     pyplot = plt()
     path = Path(path).with_suffix(f".{style.format}")
+    if style.keep_foreign and path.exists() and not written_here(path):
+        from blistercli.errors import InputError
+        pyplot.close(fig)
+        raise InputError("--out", f"{path} exists and blistercli did not write it",
+                         "choose another --out stem, or pass --force to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
+    key = "Creator" if style.format in ("pdf", "svg") else "Software"
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=style.dpi, format=style.format)
+        fig.savefig(tmp, dpi=style.dpi, format=style.format, metadata={key: CREATOR})
     pyplot.close(fig)
     return path
 

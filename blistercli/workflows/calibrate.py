@@ -106,20 +106,32 @@ def objective(values, observations, conditions, trends=(), full=1.0):
     The replicates are the last axis of each array; leading axes (a batch of resamples of
     them, calibration.uncertainty.resampled_optima) carry through to the total and the
     worst margin, and the terms get one more axis in front."""
-    terms, worst = [], np.inf
-    for o in observations:
-        dens, _, margin = values[conditions.index((o["rho_rel"], o["T_K"]))]
-        R = dens.shape[-1]
-        if o["density_per_mm2"] is not None:
-            sigma2 = o["std_per_mm2"] ** 2 + dens.var(axis=-1, ddof=1) / R if R > 1 else o["std_per_mm2"] ** 2
-            terms.append((dens.mean(axis=-1) - o["density_per_mm2"]) ** 2 / sigma2)
-        else:
-            s = 1.0 if o["blisters"] else -1.0
-            m = np.median(margin, axis=-1)
-            agree = np.mean((dens > 0) == o["blisters"], axis=-1)
-            terms.append((np.maximum(0.0, MARGIN - s * m) / MARGIN) ** 2 + (1.0 - agree))
-            worst = np.minimum(worst, s * m)
-    n = {c: v[0].mean(axis=-1) for c, v in zip(conditions, values)}
+    # each condition's statistics once, however many observations share it
+    dens = np.stack([v[0] for v in values], axis=-2)                  # [..., condition, replicate]
+    R = dens.shape[-1]
+    mean = dens.mean(axis=-1)
+    at = {c: i for i, c in enumerate(conditions)}
+    where = np.array([at[o["rho_rel"], o["T_K"]] for o in observations], int)
+    is_density = np.array([o["density_per_mm2"] is not None for o in observations], bool)
+    obs_terms = np.zeros((len(observations),) + mean.shape[:-1])
+    worst = np.inf
+    if is_density.any():
+        i = where[is_density]
+        d = np.array([o["density_per_mm2"] for o in observations if o["density_per_mm2"] is not None])
+        s2 = np.array([o["std_per_mm2"] for o in observations if o["density_per_mm2"] is not None]) ** 2
+        sigma2 = s2 + dens.var(axis=-1, ddof=1)[..., i] / R if R > 1 else s2
+        obs_terms[is_density] = np.moveaxis((mean[..., i] - d) ** 2 / sigma2, -1, 0)
+    if not is_density.all():
+        i = where[~is_density]
+        blisters = np.array([bool(o["blisters"]) for o in observations if o["density_per_mm2"] is None])
+        sign = np.where(blisters, 1.0, -1.0)
+        m = np.median(np.stack([v[2] for v in values], axis=-2), axis=-1)[..., i]
+        positive = np.mean(dens > 0, axis=-1)[..., i]
+        agree = np.where(blisters, positive, 1.0 - positive)
+        obs_terms[~is_density] = np.moveaxis((np.maximum(0.0, MARGIN - sign * m) / MARGIN) ** 2 + (1.0 - agree), -1, 0)
+        worst = np.min(sign * m, axis=-1)
+    trend_terms = []
+    n = {c: mean[..., k] for c, k in at.items()}
     for t in trends:
         term = 0.0
         for low, high in trend_pairs(t, conditions):
@@ -127,8 +139,8 @@ def objective(values, observations, conditions, trends=(), full=1.0):
             if t["density"] == "falls_with_rho":                      # both at zero: no step wanted
                 short = np.where((n[high] == 0.0) & (n[low] == 0.0), 0.0, short)
             term = term + short
-        terms.append(term)
-    terms = np.array(np.broadcast_arrays(*terms), float) if terms else np.zeros(0)
+        trend_terms.append(np.broadcast_to(term, mean.shape[:-1]))
+    terms = np.concatenate([obs_terms, np.array(trend_terms, float).reshape((len(trend_terms),) + mean.shape[:-1])])
     # a small reward for the worst margin picks the middle of a range where every term is 0
     reward = np.where(np.isfinite(worst), 1e-3 * np.clip(worst, -5.0, 5.0), 0.0)
     total = terms.sum(axis=0) - reward

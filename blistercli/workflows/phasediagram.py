@@ -48,3 +48,12 @@ def run(spec, out, force=False, curve=None):
     d = compute(spec, curve or curves.master_curve(spec.model.skin.curve_inputs()))
     phase_file.write(out, spec.resolved, d)
     return out, d
+
+
+def warn_conditions_outside(spec):
+    """One warning line naming the spec's conditions that its grid leaves off Fig. 6a."""
+    from blistercli.config.phase import conditions_outside
+    outside = conditions_outside(spec)
+    if outside:
+        log.warning("%d of the conditions lie outside the grid and are not on Fig. 6a: %s; widen grid: to "
+                    "draw them", len(outside), ", ".join(f"{r:g} rho0 {t:g} K" for r, t in outside))

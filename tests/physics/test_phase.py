@@ -247,3 +247,16 @@ def test_phase_diagram_marks_the_users_conditions(tmp_path):
     from blistercli.store import phase as phase_file
     assert phase_file.read(tmp_path / "pd.h5").config["conditions"] == [{"rho_rel": 1.2, "T_K": 315.0},
                                                                          {"rho_rel": 0.8, "T_K": 325.0}]
+
+
+def test_conditions_off_the_grid_are_said_and_observations_are_refused_for_a_diagram(tmp_path):
+    """Issue 34: a condition outside the grid is named, not dropped without a word; plot
+    --observations on a phase diagram says where its conditions go instead."""
+    cfg = tmp_path / "p.yaml"
+    cfg.write_text("grid: {rho_points: 6, T_points: 5, boundary_T_K: [312]}\n"
+                   "conditions: [{rho_rel: 1.2, T_K: 315}, {rho_rel: 3.0, T_K: 315}]\n")
+    proc = invoke("phase-diagram", "--config", cfg, "--out", tmp_path / "pd.h5", cwd=tmp_path, check=True)
+    assert "1 of the conditions lie outside the grid" in proc.stderr and "3 rho0 315 K" in proc.stderr
+    (tmp_path / "obs.yaml").write_text("observations: [{rho_rel: 1, T_K: 320, blisters: true}]\n")
+    assert_one_line_error(invoke("plot", tmp_path / "pd.h5", "--observations", "obs.yaml", cwd=tmp_path),
+                          "--observations", "phase-diagram", "conditions:")

@@ -329,3 +329,26 @@ def test_the_objective_of_a_batch_of_resamples_is_that_of_each(synthetic):
         one = cal.objective([tuple(a[b] for a in v) for v in batch], *args)
         assert total[b] == pytest.approx(one[0], abs=1e-12) and worst[b] == one[2]
         assert terms[:, b] == pytest.approx(one[1], abs=1e-12)
+
+
+def test_many_observations_at_one_condition_cost_what_their_conditions_do(tmp_path):
+    """Issue 34: 20000 measurements at one condition. The objective is each condition's
+    statistics once (the terms equal the one-observation term, repeated), and the figure
+    is as wide as its conditions, not its observations."""
+    rng = np.random.default_rng(0)
+    values = [(rng.poisson(5.0, (3, 6)) * 0.01, None, rng.normal(0, 0.1, (3, 6))), (np.zeros((3, 6)), None,
+                                                                                     np.full((3, 6), -0.3))]
+    conditions = [(1.0, 320.0), (2.23, 310.0)]
+    one = [{"rho_rel": 1.0, "T_K": 320.0, "density_per_mm2": 0.05, "std_per_mm2": 0.01, "blisters": None},
+           {"rho_rel": 2.23, "T_K": 310.0, "density_per_mm2": None, "std_per_mm2": None, "blisters": False}]
+    total1, terms1, worst1 = cal.objective(values, one, conditions)
+    many = [one[0]] * 20000 + [one[1]]
+    total, terms, worst = cal.objective(values, many, conditions)
+    np.testing.assert_allclose(terms[:20000], np.broadcast_to(terms1[0], (20000, 3)), rtol=1e-14)
+    np.testing.assert_allclose(terms[-1], terms1[1], rtol=1e-14)
+    np.testing.assert_allclose(worst, worst1)
+    np.testing.assert_allclose(total, terms.sum(axis=0) - 1e-3 * np.clip(worst, -5.0, 5.0))
+    from blistercli.viz.calibration import observations_figure
+    import matplotlib.image
+    path = observations_figure(many, conditions, [0.05, 0.0], tmp_path / "obs.png")
+    assert matplotlib.image.imread(path).shape[1] <= 5.0 * 150 + 1

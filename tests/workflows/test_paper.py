@@ -127,3 +127,31 @@ def test_a_domes_height_gives_back_its_volume():
     h = np.array([0.05, 1.0, 4.0, 0.0])
     V = np.pi * h * (3 * a**2 + h**2) / 6
     np.testing.assert_allclose(cap_height(V, a), h, rtol=1e-9, atol=1e-12)
+
+
+def test_plot_out_never_replaces_a_file_it_did_not_write(tmp_path):
+    """A user's file at the --out stem is refused, one line, untouched; blistercli's own
+    figures there are redrawn in every format; --force replaces (issue 34)."""
+    (tmp_path / "c.yaml").write_text("replicates: 1\nlattice: {sites: 3}\ncases: [{rho_rel: 1, T_K: 320}]\n")
+    invoke("ensemble", "c.yaml", "--out", "r", "-q", cwd=tmp_path, check=True)
+    (tmp_path / "fig-rho-T.png").write_text("mine")
+    assert_one_line_error(invoke("plot", "r", "--out", "fig", cwd=tmp_path), "--out", "fig-rho-T.png",
+                          "did not write", "--force")
+    assert (tmp_path / "fig-rho-T.png").read_text() == "mine"
+    for fmt in ("png", "pdf", "svg", "png"):
+        invoke("plot", "r", "--out", "own", "--format", fmt, cwd=tmp_path, check=True)
+    invoke("plot", "r", "--out", "fig", "--force", cwd=tmp_path, check=True)
+    assert (tmp_path / "fig-rho-T.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_plot_observations_takes_a_file_of_measurements_alone(tmp_path):
+    """No fit: and a base: that is not there: the figure needs the measurements only."""
+    (tmp_path / "c.yaml").write_text("replicates: 1\nlattice: {sites: 3}\ncases: [{rho_rel: 1, T_K: 320}]\n")
+    invoke("ensemble", "c.yaml", "--out", "r", "-q", cwd=tmp_path, check=True)
+    (tmp_path / "m.yaml").write_text("base: gone.yaml\nobservations:\n"
+                                     "  - {rho_rel: 1, T_K: 320, density_per_mm2: 0.05, std_per_mm2: 0.01}\n")
+    out = invoke("plot", "r", "--observations", "m.yaml", cwd=tmp_path, check=True).stdout.split()
+    assert out and all(p.endswith(".png") for p in out)
+    (tmp_path / "bad.yaml").write_text("observations: [{rho_rel: 1, T_K: 320}]\n")
+    assert_one_line_error(invoke("plot", "r", "--observations", "bad.yaml", cwd=tmp_path),
+                          "observations[0]", "exactly one")
