@@ -33,11 +33,19 @@ def pytest_unconfigure(config):
 
 @pytest.fixture(scope="session")
 def curve():
-    """The default master curve, built once per test session (and cached on disk for
-    the commands the tests run)."""
+    """The neo-Hookean master curve (the paper's skin), built once per test session (and
+    cached on disk for the commands the tests run)."""
     from blistercli.store import curves
     from blistercli.physics import master
     return curves.master_curve()
+
+
+@pytest.fixture(scope="session")
+def default_curve():
+    """The master curve of the default skin (Gent's), for tests of the default model."""
+    from blistercli.config import ensemble
+    from blistercli.store import curves
+    return curves.master_curve(ensemble.resolve({"alpha": [1.0]}).model.skin.curve_inputs())
 
 
 @pytest.fixture(scope="session")

@@ -160,6 +160,14 @@ class SkinParams:
         from blistercli.physics.master import master_inputs
         return master_inputs(extensibility=self.jm)
 
+    def check_curve(self, curve):
+        """Refuse (ValueError: a caller's mistake, not the user's) a master curve of another
+        strain energy than this skin's, so an injected curve never runs the wrong skin."""
+        if not (curve.extensibility == self.jm or (np.isinf(curve.extensibility) and np.isinf(self.jm))):
+            raise ValueError(f"the master curve given is for J_m = {curve.extensibility:g}, this skin's "
+                             f"({self.material}) is {self.jm:g}: build it from skin.curve_inputs()")
+        return curve
+
     def modulus(self, rho, T):
         """E [Pa] at crosslink density ``rho`` [mol/m^3] and ``T`` [K] (vectorised)."""
         if self.E_Pa is not None:

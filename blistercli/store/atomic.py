@@ -49,6 +49,20 @@ def atomic_path(path):
         raise
 
 
+def remove_stale_temporaries(folder):
+    """Remove the temporary files :func:`atomic_path` leaves in ``folder`` when its process
+    is killed (kill -9, a worker that dies). Only under the folder's lock, where no other
+    writer can be midway; returns how many were removed."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return 0
+    stale = [p for p in folder.iterdir() if p.name.startswith(".") and p.name.endswith(".tmp") and p.is_file()]
+    for p in stale:
+        with contextlib.suppress(FileNotFoundError):
+            p.unlink()
+    return len(stale)
+
+
 def _umask():
     """The process's umask (read by setting it, then putting it back)."""
     mask = os.umask(0o022)

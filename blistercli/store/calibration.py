@@ -26,7 +26,7 @@ def prepare(folder, inputs_hash, force=False):
     import shutil
 
     from blistercli.errors import InputError
-    from blistercli.store.atomic import write_text_atomic
+    from blistercli.store.atomic import remove_stale_temporaries, write_text_atomic
     folder = Path(folder)
     stamp_path = folder / "calibration.json"
     try:
@@ -47,6 +47,8 @@ def prepare(folder, inputs_hash, force=False):
             raise InputError("--out", f"{folder} holds files this version did not write (e.g. {what})",
                              "choose another --out, or pass --force to replace them")
     folder.mkdir(parents=True, exist_ok=True)
+    for where in (folder, folder / "evaluations"):      # a killed writer's leftovers (the caller holds the lock)
+        remove_stale_temporaries(where)
     write_text_atomic(stamp_path, json.dumps(stamp("calibration", input_hash=inputs_hash), sort_keys=True))
 
 

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from blistercli.errors import InputError
-from blistercli.store.atomic import atomic_path, check_writable, folder_lock, write_text_atomic
+from blistercli.store.atomic import atomic_path, check_writable, folder_lock, remove_stale_temporaries, write_text_atomic
 from blistercli.store.hdf5 import add_dataset, atomic_h5, stamp_matches
 from blistercli.store.stamps import KEYS, mismatch, stamp
 
@@ -225,6 +225,8 @@ class EnsembleFolder:
         old = self.check_can_hold(resolved, force)
         if old is not None and old != resolved:
             shutil.rmtree(self.parts, ignore_errors=True)
+        for where in (self.path, self.parts):     # a killed writer's leftovers (we hold the lock)
+            remove_stale_temporaries(where)
         self.parts.mkdir(parents=True, exist_ok=True)
         write_text_atomic(self.config_path, CONFIG_HEADER + yaml.safe_dump(resolved, sort_keys=True))
 

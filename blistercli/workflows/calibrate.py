@@ -165,7 +165,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     inputs = {"base": base, "fit": fit, "observations": observations, "trends": trends}
     inputs_hash = config_hash(inputs)
     at_base = run_at(base, [], [], conditions)
-    curve = curve or curves.master_curve(at_base.model.skin.curve_inputs())
+    curve = at_base.model.skin.check_curve(curve or curves.master_curve(at_base.model.skin.curve_inputs()))
     n_jobs = at_base.n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     mapper = mapper or (serial_map if n_jobs == 1 else joblib_map(n_jobs))
     lo = np.log([fit[k][0] for k in keys])

@@ -46,16 +46,16 @@ def _phi_ratio(T, rho=RHO0):
     return J[1] / J[0]
 
 
-def test_a_case_carries_its_own_skin_keys_and_a_grid_names_every_pair(curve):
+def test_a_case_carries_its_own_skin_keys_and_a_grid_names_every_pair(default_curve):
     """A case's skin: {...} is the run's skin with those keys replaced, for that case only;
     the resolved config records only the keys given. grid: is the cartesian product."""
     from blistercli.workflows.ensemble.cases import case_setups
     spec = config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0, "skin": {"modulus_factor": 300.0}},
                                      {"rho_rel": 1.0, "T_K": 320.0}],
                            "grid": {"rho_rel": [0.5, 2.0], "T_K": [310.0, 330.0]}})
-    own, shared = case_setups(spec, curve)[:2]
+    own, shared = case_setups(spec, default_curve)[:2]
     alone = case_setups(config.resolve({"cases": [{"rho_rel": 1.0, "T_K": 320.0}], "skin": {"modulus_factor": 300.0}}),
-                        curve)[0]
+                        default_curve)[0]
     assert own.P_c_Pa == alone.P_c_Pa and shared.P_c_Pa < own.P_c_Pa
     assert spec.resolved["cases"][0]["skin"] == {"modulus_factor": 300.0} and "skin" not in spec.resolved["cases"][1]
     assert [(c.rho_rel, c.T_K) for c in spec.cases[2:]] == [(0.5, 310.0), (0.5, 330.0), (2.0, 310.0), (2.0, 330.0)]

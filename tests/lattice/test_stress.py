@@ -23,36 +23,36 @@ def _sane(out):
 
 @pytest.mark.parametrize("rho_rel", [0.3, 3.0])
 @pytest.mark.parametrize("T", [295.0, 340.0])
-def test_extreme_rho_and_T(curve, rho_rel, T):
-    out = _replicate(curve, {"lattice": {"sites": 4}, "cases": [{"rho_rel": rho_rel, "T_K": T}]})
+def test_extreme_rho_and_T(default_curve, rho_rel, T):
+    out = _replicate(default_curve, {"lattice": {"sites": 4}, "cases": [{"rho_rel": rho_rel, "T_K": T}]})
     _sane(out)
     if not out.skipped:
         assert out.v_late.sum() == pytest.approx(out.given, rel=1e-9, abs=1e-12)
         # the gel cannot give more than its water: V* stays at or below the dry
         # state, up to the step tolerance (with a flat cap on eq. 1 it ran off to 1e7)
         cfg = config.resolve({"cases": [{"rho_rel": rho_rel, "T_K": T}]})
-        (setup,) = ensemble.case_setups(cfg, curve)
+        (setup,) = ensemble.case_setups(cfg, default_curve)
         J_s = setup.J_s
         assert np.max(out.history.V_star) < 1.0 - 1.0 / J_s + cfg.integrator.rtol
 
 
 @pytest.mark.parametrize("alpha", [1e-3, 1e3])
 @pytest.mark.parametrize("spread", [0.0, 0.3])
-def test_extreme_alpha_and_spread(curve, alpha, spread):
-    out, setup = _replicate(curve, {"lattice": {"sites": 4, "defect_spread": spread}, "alpha": [alpha]},
+def test_extreme_alpha_and_spread(default_curve, alpha, spread):
+    out, setup = _replicate(default_curve, {"lattice": {"sites": 4, "defect_spread": spread}, "alpha": [alpha]},
                             setup_too=True)
     _sane(out)
     assert out.v.sum() == pytest.approx(16 * setup.injected_per_site, rel=1e-10)   # the gel's water
 
 
-def test_two_by_two_lattice(curve):
-    out = _replicate(curve, {"lattice": {"sites": 2}, "alpha": [1.0]})
+def test_two_by_two_lattice(default_curve):
+    out = _replicate(default_curve, {"lattice": {"sites": 2}, "alpha": [1.0]})
     _sane(out)
 
 
-def test_identical_defects_stay_identical_until_the_instability(curve):
+def test_identical_defects_stay_identical_until_the_instability(default_curve):
     # spread 0: all sites equal; the network has nothing to redistribute before the peak
-    out, setup = _replicate(curve, {"lattice": {"sites": 3, "defect_spread": 0.0}, "alpha": [1.0],
+    out, setup = _replicate(default_curve, {"lattice": {"sites": 3, "defect_spread": 0.0}, "alpha": [1.0],
                                     "read": {"water_fraction": 0.003}}, setup_too=True)
     assert setup.injected_per_site < 1.0                    # below the critical volume
     np.testing.assert_allclose(out.v, setup.injected_per_site, rtol=1e-9)

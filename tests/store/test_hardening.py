@@ -411,12 +411,12 @@ def _observations(d, fit, density=0.01):
 
 
 @pytest.fixture(scope="module")
-def small_fit(tmp_path_factory, curve):
+def small_fit(tmp_path_factory, default_curve):
     from blistercli.workflows import calibrate as cal
     from blistercli.workflows.ensemble.runner import serial_map
     d = tmp_path_factory.mktemp("fit")
     obs = _observations(d, {"site.l_over_lc": [0.001, 1000.0]})          # the key's documented range
-    result = cal.calibrate(obs, d / "out", mapper=serial_map, curve=curve, max_evaluations=4)
+    result = cal.calibrate(obs, d / "out", mapper=serial_map, curve=default_curve, max_evaluations=4)
     return d, obs, result
 
 
@@ -427,7 +427,7 @@ def test_bounds_at_a_keys_documented_range_are_accepted_and_kept(small_fit):
 
 
 @pytest.mark.parametrize("damage", ["another x", "truncated"])
-def test_a_stored_evaluation_is_checked_against_its_x_and_reported(small_fit, tmp_path, curve, damage):
+def test_a_stored_evaluation_is_checked_against_its_x_and_reported(small_fit, tmp_path, default_curve, damage):
     """An evaluation holding another parameter value than its name says moved a fit before
     (the stored x was never compared); now it is reported and recomputed."""
     from blistercli.workflows import calibrate as cal
@@ -446,7 +446,7 @@ def test_a_stored_evaluation_is_checked_against_its_x_and_reported(small_fit, tm
     handler.emit = records.append
     logging.getLogger("blistercli").addHandler(handler)
     try:
-        again = cal.calibrate(obs, out, mapper=serial_map, curve=curve, max_evaluations=4)
+        again = cal.calibrate(obs, out, mapper=serial_map, curve=default_curve, max_evaluations=4)
     finally:
         logging.getLogger("blistercli").removeHandler(handler)
     said = [r.getMessage() for r in records if files[1].name in r.getMessage()]
@@ -542,3 +542,22 @@ def test_outputs_get_the_mode_the_umask_gives_and_no_lock_stays(tmp_path):
     for name in ("config.yaml", "results.h5", "summary.csv"):
         assert stat.S_IMODE((tmp_path / "o" / name).stat().st_mode) == 0o644, name
     assert not (tmp_path / "o" / ".lock").exists()
+
+
+def test_a_killed_writers_temporary_files_are_removed_on_resume(clean_run, tmp_path, small_fit):
+    """Issue 34: kill -9 can leave a 0-byte .NAME.XXXX.tmp in parts/ or a calibration's
+    evaluations/; the next run, holding the lock, removes them (and nothing else)."""
+    cfg, out, summary, parts = _copy(clean_run, tmp_path)
+    stale = [out / "parts" / f".{parts[0].name}.abc123.tmp", out / ".results.h5.x1.tmp"]
+    for p in stale:
+        p.write_bytes(b"")
+    invoke("ensemble", cfg, "--out", out, "-q", cwd=tmp_path, check=True)
+    assert not any(p.exists() for p in stale) and ensemble_store.read_summary(out) == summary
+    d, obs, _ = small_fit
+    shutil.copytree(d / "out", tmp_path / "fit")
+    left = tmp_path / "fit" / "evaluations" / ".e.npz.zz9.tmp"
+    left.write_bytes(b"")
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import serial_map
+    cal.calibrate(obs, tmp_path / "fit", mapper=serial_map, max_evaluations=4)
+    assert not left.exists()

@@ -58,9 +58,9 @@ def test_a_later_read_point_is_refused_above_the_read_point():
         config.resolve({"alpha": [1.0], "integrator": {"stall_fraction": 1e-3}})
 
 
-def test_alpha_cases_inject_the_water_the_gel_holds(curve):
+def test_alpha_cases_inject_the_water_the_gel_holds(default_curve):
     cfg = config.resolve({"alpha": [0.5], "read": {"water_fraction": 0.5}})
-    (setup,) = ensemble.case_setups(cfg, curve)
+    (setup,) = ensemble.case_setups(cfg, default_curve)
     water = cfg.model.gel_volume_m3 * (1 - 1 / setup.J_s) / setup.V_c_m3
     assert setup.injected_per_site == pytest.approx(0.5 * water, rel=1e-12)
     assert setup.t_end * setup.alpha == pytest.approx(setup.injected_per_site, rel=1e-12)

@@ -55,6 +55,7 @@ def case_setups(spec, curve):
     holds, V_g (1 - 1/J_s) with the J_s of ``spec.alpha_reference``: what a gel of that
     size can give at most (all of its water)."""
     model, lattice = spec.model, spec.lattice
+    model.skin.check_curve(curve)
     labels = case_labels(spec)
     out = []
 

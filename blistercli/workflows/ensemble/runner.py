@@ -245,7 +245,7 @@ def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=N
 def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra, observations=None):
     from blistercli.store import curves
     folder.prepare(spec.resolved, force)
-    curve = curve or curves.master_curve(spec.model.skin.curve_inputs())
+    curve = spec.model.skin.check_curve(curve or curves.master_curve(spec.model.skin.curve_inputs()))
     setups = cases.case_setups(spec, curve)
     reps = spec.replicates
 
