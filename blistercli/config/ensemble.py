@@ -96,6 +96,7 @@ def resolve_dict(raw):
     """The resolved config dict of a raw config (what :func:`resolve` wraps)."""
     cfg = validate(raw, SCHEMA, moved=MOVED)
     given_factor = cfg["skin"]["modulus_factor"] is not None
+    sections.refuse_both_moduli(cfg["skin"], "skin")
     cfg = sections.resolve_calibrated(sections.resolve_geometry(cfg))
     check_run_name(cfg["name"])
     grid = cfg.pop("grid")           # recorded as the cases it stands for

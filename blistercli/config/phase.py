@@ -62,7 +62,9 @@ class PhaseSpec:
 
 def resolve(raw):
     """The :class:`PhaseSpec` of a raw config."""
-    cfg = sections.resolve_calibrated(sections.resolve_geometry(validate(raw, SCHEMA, moved=MOVED)))
+    cfg = validate(raw, SCHEMA, moved=MOVED)
+    sections.refuse_both_moduli(cfg["skin"], "skin")
+    cfg = sections.resolve_calibrated(sections.resolve_geometry(cfg))
     g = cfg["grid"]
     for lo, hi in (("rho_rel_min", "rho_rel_max"), ("T_min_K", "T_max_K")):
         if g[lo] >= g[hi]:

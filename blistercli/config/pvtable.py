@@ -67,6 +67,7 @@ def resolve(raw):
     for i, case in enumerate(inputs["cases"]):
         merged = copy.deepcopy(inputs["skin"])
         merged.update({k: v for k, v in case["skin"].items() if v is not None})
+        sections.refuse_both_moduli(merged, f"cases[{i}].skin")
         case["skin"] = sections.resolve_calibrated({"skin": validate(merged, sections.SKIN, f"cases[{i}].skin")})["skin"]
     inputs = sections.resolve_calibrated(inputs)
     gent = inputs["skin"]["material"] == "gent"

@@ -16,6 +16,7 @@ import math
 from dataclasses import replace
 
 from blistercli.config.schema import Field, validate
+from blistercli.errors import InputError
 from blistercli.constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
 from blistercli.lattice.network import DIAGONALS
 from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, REFERENCE_SWELLINGS
@@ -141,12 +142,20 @@ def resolve_calibrated(cfg):
     return cfg
 
 
+def refuse_both_moduli(skin, where):
+    """E_Pa fixes the modulus: a modulus_factor beside it would be ignored without a word."""
+    if skin.get("E_Pa") is not None and skin.get("modulus_factor") is not None:
+        raise InputError(where, "gives both E_Pa and modulus_factor, and E_Pa fixes the modulus (the factor "
+                         "would be ignored)", "give one of them")
+
+
 def case_skin(case, skin, where, given_factor=True):
     """The overrides a case gives (its non-null skin keys), checked merged with the run's
     ``skin`` section; returns them (in place of the case's full list of keys). A case that
     names another modulus law and no factor, in a run whose factor was not given, takes
     that law's calibrated factor."""
     given = {k: v for k, v in (case.get("skin") or {}).items() if v is not None}
+    refuse_both_moduli(given, where)
     if not given_factor and given.get("modulus_law", skin["modulus_law"]) != skin["modulus_law"]:
         given.setdefault("modulus_factor", calibration_of(dict(skin, **given))["modulus_factor"])
     validate(dict(skin, **given), SKIN, where)

@@ -85,3 +85,13 @@ def test_a_million_cases_are_refused_before_any_is_made(tmp_path):
     (tmp_path / "c.yaml").write_text(yaml.safe_dump({"grid": {"rho_rel": [0.5 + i * 1e-3 for i in range(1000)],
                                                               "T_K": [310.0 + i * 1e-2 for i in range(1000)]}}))
     _refused(tmp_path, tmp_path / "c.yaml", words=["grid", "1000000 cases", "split"])
+
+
+@pytest.mark.parametrize("raw, where", [
+    ({"skin": {"E_Pa": 1e6, "modulus_factor": 3.0}}, "skin"),
+    ({"cases": [{"rho_rel": 1.0, "T_K": 320.0, "skin": {"E_Pa": 1e6, "modulus_factor": 3.0}}]}, "cases[0].skin"),
+])
+def test_e_beside_a_modulus_factor_is_refused_not_silently_preferred(tmp_path, raw, where):
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
+                                                    "cases": [{"rho_rel": 1.0, "T_K": 320.0}], **raw}))
+    _refused(tmp_path, tmp_path / "c.yaml", words=[where, "both E_Pa and modulus_factor", "give one"])
