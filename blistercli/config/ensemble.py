@@ -97,6 +97,7 @@ def resolve_dict(raw):
     cfg = validate(raw, SCHEMA, moved=MOVED)
     given_factor = cfg["skin"]["modulus_factor"] is not None
     sections.refuse_both_moduli(cfg["skin"], "skin")
+    sections.warn_unused_extensibility(raw, cfg["skin"])
     cfg = sections.resolve_calibrated(sections.resolve_geometry(cfg))
     check_run_name(cfg["name"])
     grid = cfg.pop("grid")           # recorded as the cases it stands for

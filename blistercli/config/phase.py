@@ -64,6 +64,7 @@ def resolve(raw):
     """The :class:`PhaseSpec` of a raw config."""
     cfg = validate(raw, SCHEMA, moved=MOVED)
     sections.refuse_both_moduli(cfg["skin"], "skin")
+    sections.warn_unused_extensibility(raw, cfg["skin"])
     cfg = sections.resolve_calibrated(sections.resolve_geometry(cfg))
     g = cfg["grid"]
     for lo, hi in (("rho_rel_min", "rho_rel_max"), ("T_min_K", "T_max_K")):

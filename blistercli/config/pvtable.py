@@ -70,6 +70,7 @@ def resolve(raw):
         sections.refuse_both_moduli(merged, f"cases[{i}].skin")
         case["skin"] = sections.resolve_calibrated({"skin": validate(merged, sections.SKIN, f"cases[{i}].skin")})["skin"]
     inputs = sections.resolve_calibrated(inputs)
+    sections.warn_unused_extensibility(raw, inputs["skin"])
     gent = inputs["skin"]["material"] == "gent"
     master_inputs = master.master_inputs(**{k: inputs[k] for k in ("nodes", "v_min", "v_max", "points_per_decade")},
                                          extensibility=inputs["skin"]["extensibility"] if gent else float("inf"))

@@ -12,6 +12,7 @@ and ``lattice.sites`` only sets how large the patch is. The specimen (Sec. 2.1: 
 cylinder 10 mm across and 50 mm long) sets the gel each site draws on: its volume per
 unit surface times l^2, V_g = (V_specimen / A_specimen) l^2 (:func:`resolve_geometry`).
 """
+import logging
 import math
 from dataclasses import replace
 
@@ -123,7 +124,10 @@ SECTIONS = {"skin": SKIN, "gel": GEL, "site": SITE, "lattice": LATTICE, "specime
 MOVED = {"gel.volume_per_site_m3": "site.gel_volume_m3", "gel.gel_volume_per_site_m3": "site.gel_volume_m3",
          "gel.l_over_lc": "site.l_over_lc",
          "lattice.domain": "lattice.spacing_m (the defects' spacing, a property of the gel's surface: "
-                           "default 2.08e-3; the paper's Sec. 4, 5 cm / 20 sites: 2.5e-3)"}
+                           "default 2.08e-3; the paper's Sec. 4, 5 cm / 20 sites: 2.5e-3)",
+         # not moved, but the run's alone: one master curve per run
+         **{f"cases[].skin.{k}": f"the run's skin.{k} (one master curve per run: a case cannot change it)"
+            for k in RUN_SKIN_KEYS}}
 
 
 def case_fields(**defaults):
@@ -140,6 +144,16 @@ def resolve_calibrated(cfg):
         if section in cfg and cfg[section][key] is None:
             cfg[section][key] = calibration_of(skin)[key]
     return cfg
+
+
+def warn_unused_extensibility(raw, skin):
+    """A J_m given for a neo-Hookean skin, which has none, is said (it changes nothing)."""
+    given = (raw.get("skin") or {}) if isinstance(raw, dict) else {}
+    if isinstance(given, dict) and given.get("extensibility") is not None and skin["material"] != "gent" \
+            and given["extensibility"] != SKIN["extensibility"].default:
+        logging.getLogger("blistercli").warning(
+            "skin.extensibility = %s is not used: the %s skin has no extensibility (skin.material: gent has)",
+            given["extensibility"], skin["material"])
 
 
 def refuse_both_moduli(skin, where):

@@ -42,5 +42,11 @@ def write_table(path, spec, force=False):
         log.warning("%s exists but %s; it is rebuilt", path, why)
     curve = curves.master_curve(spec.master_inputs)
     table.write(path, spec, curve, [case_curve(c, curve) for c in spec.cases])
-    log.info("wrote %s (p_max = %.10f at v = %.10f)", path, curve.p_max, curve.v_at_max)
+    if curve.has_maximum:
+        log.info("wrote %s (p_max = %.10f at v = %.10f)", path, curve.p_max, curve.v_at_max)
+    else:
+        from blistercli.physics.skin import CLAMPED_CRITICAL_EXTENSIBILITY
+        log.info("wrote %s (no pressure maximum: J_m = %g is below the clamped skin's %g; the knee, "
+                 "p = %.10f at v = %.10f, stands for the critical point)", path, curve.extensibility,
+                 CLAMPED_CRITICAL_EXTENSIBILITY, curve.p_max, curve.v_at_max)
     return path, False

@@ -95,3 +95,16 @@ def test_e_beside_a_modulus_factor_is_refused_not_silently_preferred(tmp_path, r
     (tmp_path / "c.yaml").write_text(yaml.safe_dump({"replicates": 1, "lattice": {"sites": 3},
                                                     "cases": [{"rho_rel": 1.0, "T_K": 320.0}], **raw}))
     _refused(tmp_path, tmp_path / "c.yaml", words=[where, "both E_Pa and modulus_factor", "give one"])
+
+
+def test_a_case_that_changes_the_runs_material_is_told_where_the_key_lives(tmp_path):
+    (tmp_path / "c.yaml").write_text("replicates: 1\nlattice: {sites: 3}\n"
+                                     "cases: [{rho_rel: 1, T_K: 320, skin: {material: neo-hookean}}]\n")
+    _refused(tmp_path, tmp_path / "c.yaml", words=["cases[0].skin.material", "the run's skin.material"])
+
+
+def test_an_extensibility_the_neo_hookean_skin_ignores_is_said(caplog):
+    from blistercli.config import phase
+    with caplog.at_level("WARNING", logger="blistercli"):
+        phase.resolve({"skin": {"material": "neo-hookean", "extensibility": 10.0}})
+    assert "skin.extensibility = 10.0 is not used" in caplog.text
