@@ -52,13 +52,14 @@ def command(ctx, config_path, out, n_jobs, force, backend, scheduler, settings, 
         if cal is not None and cal.samples:
             from blistercli.workflows.ensemble.predict import run_prediction
             rows = run_prediction(lambda changes: config.load(path, changes=dict(changes, **settings)), cal.fitted,
-                                  [{k: v for k, v in s.items() if k not in settings} for s in cal.samples],
-                                  folder, observations=cal.inputs["observations"], **run_kw)
+                                  [dict(s) for s in cal.samples],
+                                  folder, observations=cal.inputs["observations"], calibration=cal.reference(),
+                                  **run_kw)
         else:
             if cal is not None:
                 log.warning("%s computed no intervals: the run carries the seeds' spread only, not the "
                             "parameters' uncertainty", cal.path)
-            rows = run_ensemble(spec, folder, **run_kw)
+            rows = run_ensemble(spec, folder, calibration=cal.reference() if cal else None, **run_kw)
     except KeyboardInterrupt:
         click.echo(f"interrupted: finished replicates are kept in {folder}/parts; "
                    f"run the same command again to resume", err=True)

@@ -20,10 +20,13 @@ log = logging.getLogger("blistercli")
 @click.option("--extensibility", type=float, help="skin.extensibility: Gent's J_m.")
 @click.option("--rho-points", type=int, help="grid.rho_points.")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
+@click.option("--calibration", "calibration_dir", type=click.Path(),
+              help="A blister calibrate folder: the diagram of its fitted model (its skin, gel, site, lattice and specimen).")
 @click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
 @click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
-def command(out, config_path, chi_model, modulus_law, material, extensibility, rho_points, T_points, plot, force):
+def command(out, config_path, chi_model, modulus_law, material, extensibility, rho_points, T_points, calibration_dir,
+            plot, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
     from blistercli.config import phase as config
     from blistercli.config.schema import load_yaml
@@ -38,7 +41,13 @@ def command(out, config_path, chi_model, modulus_law, material, extensibility, r
             if not isinstance(raw[section], dict):
                 break                         # validation names the section
             raw[section][key] = value
-    spec = config.resolve(raw)
+    if calibration_dir:
+        from blistercli.store.calibration import read_calibration
+        from blistercli.workflows.calibration_applied import with_calibration
+        spec = with_calibration(read_calibration(calibration_dir), raw, ("skin", "gel", "site", "lattice", "specimen"),
+                                config.resolve)
+    else:
+        spec = config.resolve(raw)
     phasediagram.warn_conditions_outside(spec)
     if plot:
         from blistercli.viz import common

@@ -26,12 +26,14 @@ def _many(name, help, *aliases):
 @click.option("--material", type=click.Choice(MATERIALS),
               help="skin.material: the strain energy of every case's skin (one curve per table)")
 @click.option("--extensibility", type=float, help="skin.extensibility: Gent's J_m (gent only)")
+@click.option("--calibration", "calibration_dir", type=click.Path(),
+              help="A blister calibrate folder: the curves of its fitted skin and gel.")
 @click.option("--nodes", type=int, help="Chebyshev nodes of the skin solver.")
 @click.option("--v-max", type=float, help="Largest tabulated V/R^3.")
 @click.option("--force", is_flag=True, help="Rebuild even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
 def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_factor, E_Pa, modulus_law,
-            material, extensibility, nodes, v_max, force):
+            material, extensibility, calibration_dir, nodes, v_max, force):
     """Write the P-V master curve and dimensional cases to HDF5.
 
     Repeated options form the cartesian product of cases; skin values not given
@@ -53,5 +55,11 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
                 modulus_law=modulus_law)
     if rho_rel or T_K or any(skin.values()):
         raw["cases"] = list(raw.get("cases") or []) + config.cases_from_options(rho_rel, T_K, **skin)
-    path, cached = write_table(out, config.resolve(raw), force=force)
+    if calibration_dir:
+        from blistercli.store.calibration import read_calibration
+        from blistercli.workflows.calibration_applied import with_calibration
+        spec = with_calibration(read_calibration(calibration_dir), raw, ("skin", "gel"), config.resolve)
+    else:
+        spec = config.resolve(raw)
+    path, cached = write_table(out, spec, force=force)
     click.echo(f"{path}{' (cached)' if cached else ''}")

@@ -226,6 +226,11 @@ def load_raw(path, field="config", _seen=()):
     return _merge(under, raw)
 
 
+def merge_under(under, over):
+    """``over`` merged over ``under``, section by section and key by key (as a base)."""
+    return _merge(under, over)
+
+
 def _merge(under, over):
     out = dict(under)
     for key, value in over.items():

@@ -149,10 +149,15 @@ class Calibration:
     x: np.ndarray              # [evaluations, keys] the trace's points
     density_per_mm2: np.ndarray   # [evaluations, conditions] the model's density at each
     has_intervals: bool
+    input_hash: str = ""       # the hash of its inputs, as its stamp records it
 
     @property
     def folder(self):
         return self.path.parent
+
+    def reference(self):
+        """{path, input_hash}: what a run that applies it records."""
+        return {"path": str(self.path.resolve()), "input_hash": self.input_hash}
 
     def best_density(self):
         """The model's density at each condition at the fitted values."""
@@ -200,6 +205,7 @@ def read_calibration(where, field="--calibration"):
             x, dens = f["x"][()], f["density_mean_per_mm2"][()]
             has_intervals = "profiles" in f
             samples = f["samples"][()] if "samples" in f else None
+            input_hash = str(f.attrs.get("input_hash", ""))
     except InputError:
         raise
     except (OSError, KeyError, ValueError, TypeError) as exc:
@@ -220,7 +226,7 @@ def read_calibration(where, field="--calibration"):
     if not all(np.isfinite(v) and v > 0 for v in fitted.values()):
         raise damaged("a fitted value is not finite and positive")
     rows = () if samples is None else tuple({k: float(v) for k, v in zip(keys, row)} for row in samples)
-    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals)
+    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals, input_hash)
 
 
 def read_fit(folder):

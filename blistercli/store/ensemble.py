@@ -184,6 +184,7 @@ class EnsembleResults:
     spacing_m: float
     config: dict
     observations: list = ()  # a prediction's: what its calibration was fitted to
+    calibration: dict = None  # a run that applied a calibration: its {path, input_hash}
 
     @property
     def area_mm2(self):
@@ -477,6 +478,7 @@ def read_results(folder):
     with h5py.File(Path(folder) / "results.h5", "r") as f:
         config = json.loads(f.attrs["inputs"])
         observations = json.loads(f.attrs["observations"]) if "observations" in f.attrs else []
+        calibration = json.loads(f.attrs["calibration"]) if "calibration" in f.attrs else None
         for label, g in f["cases"].items():
             vol, inflated, radius = g["volume"][()], g["inflated"][()], g["defect_radius"][()]
             neck = g["neck_radius"][()]
@@ -487,7 +489,7 @@ def read_results(folder):
                                      ("rho_rel", "T_K", "alpha", "V_c_m3", "P_c_Pa")), _row_of(g.attrs), reps))
     lattice = config.get("lattice", {})
     return EnsembleResults(cases, int(lattice.get("sites", 0)), float(lattice.get("spacing_m", 0.0)), config,
-                           observations)
+                           observations, calibration)
 
 
 def part_start_times(folder):

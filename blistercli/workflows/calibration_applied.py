@@ -6,6 +6,7 @@ change its conditions, its replicates and its patch size; a change of anything t
 depended on is refused, naming both values, as is a key that would make a fitted one
 inert. The calibration is calibration.h5's; a hand edit of its calibrated.yaml is said.
 """
+import copy
 import math
 
 import yaml
@@ -45,23 +46,26 @@ def fitted_model(cal):
 
 
 def check_applicable(cal, spec):
-    """Refuse ``spec`` (the run with the calibration's values applied) where it differs from
-    the model ``cal`` was fitted under, or where a key makes a fitted one inert."""
+    """Refuse ``spec`` (a RunSpec, PhaseSpec or PVTableSpec with the calibration's values
+    applied) where it differs from the model ``cal`` was fitted under, in any key both
+    hold, or where a key makes a fitted one inert."""
     fit = _flat(fitted_model(cal))
     run = _flat(spec.resolved)
-    differ = [k for k in sorted(fit) if k.startswith(DEPENDS_ON) and k not in cal.fitted
-              and not _same(fit[k], run.get(k))]
+    differ = [k for k in sorted(fit) if k.startswith(DEPENDS_ON) and k not in cal.fitted and k in run
+              and not _same(fit[k], run[k])]
     if differ:
         shown = differ[:4]
         more = f" (and {len(differ) - 4} more)" if len(differ) > 4 else ""
         raise InputError("--calibration", "the fit ran with " + ", ".join(f"{k} = {fit[k]!r}" for k in shown)
-                         + "; this run has " + ", ".join(repr(run.get(k)) for k in shown) + more
+                         + "; this run has " + ", ".join(repr(run[k]) for k in shown) + more
                          + ", so its values would not mean what they meant",
                          "run with the fit's values, or calibrate under this config")
     if "skin.modulus_factor" in cal.fitted:
-        fixed = any(key == "E_Pa" and value is not None for case in spec.cases for key, value in case.skin)
-        if spec.model.skin.E_Pa is not None or fixed:
-            where = "skin.E_Pa" if spec.model.skin.E_Pa is not None else "a case's skin.E_Pa"
+        given = run.get("skin.E_Pa") is not None
+        fixed = any(key == "E_Pa" and value is not None for case in getattr(spec, "cases", ())
+                    for key, value in getattr(case, "skin", ()) if isinstance(getattr(case, "skin", ()), tuple))
+        if given or fixed:
+            where = "skin.E_Pa" if given else "a case's skin.E_Pa"
             raise InputError("--calibration", f"{where} fixes the modulus, so the fitted skin.modulus_factor "
                              "(and its uncertainty) would be inert", "remove E_Pa to apply the calibration")
 
@@ -90,6 +94,11 @@ def applied(cal, path, settings):
     """The :class:`RunSpec` of the config at ``path`` with ``cal``'s fitted values and then
     ``settings`` (--set) applied, checked against the fit's model."""
     check_calibrated_yaml(cal)
+    for key in settings:
+        if key in cal.fitted:
+            raise InputError("--set", f"{key} is fitted by the calibration: setting it would replace its "
+                             "value in every parameter set and drop its uncertainty",
+                             f"drop --set {key}, or run without --calibration")
     try:
         spec = ensemble_config.load(path, changes=dict(cal.fitted, **settings))
     except InputError as exc:
@@ -97,5 +106,25 @@ def applied(cal, path, settings):
             raise InputError(f"--calibration ({cal.path.name}): {exc.field}", exc.problem,
                              "run blister calibrate again") from None
         raise
+    check_applicable(cal, spec)
+    return spec
+
+
+def fitted_sections(cal, names):
+    """The fit's resolved sections ``names`` (with its fitted values): the model a phase
+    diagram or P-V table of the calibration starts from, under the user's own keys."""
+    model = fitted_model(cal)
+    return {name: copy.deepcopy(model[name]) for name in names if name in model}
+
+
+def with_calibration(cal, raw, names, resolve):
+    """``resolve`` of the user's raw config over the fit's sections ``names``, refused where
+    the user's keys change what the fit depended on."""
+    check_calibrated_yaml(cal)
+    merged = ensemble_config.merge_under(fitted_sections(cal, names), raw)
+    try:
+        spec = resolve(merged)
+    except InputError as exc:
+        raise InputError(f"--calibration ({cal.path.name}) with --config: {exc.field}", exc.problem, exc.fix) from None
     check_applicable(cal, spec)
     return spec

@@ -135,7 +135,11 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
                              for s in sets])
     assert row["prediction_q50_per_mm2"] == pytest.approx(np.median(pooled))
     assert row["prediction_q16_per_mm2"] <= row["prediction_q50_per_mm2"] <= row["prediction_q84_per_mm2"]
-    # the prediction records what its calibration was fitted to, and its figures draw it
+    # the prediction records which calibration it applied, and what it was fitted to
+    import h5py
+    with h5py.File(d / "out" / "calibration.h5") as f:
+        assert read_results(tmp_path / "p").calibration == {"path": str((d / "out" / "calibration.h5").resolve()),
+                                                             "input_hash": f.attrs["input_hash"]}
     assert [(o["rho_rel"], o["T_K"]) for o in read_results(tmp_path / "p").observations] == \
         [(o["rho_rel"], o["T_K"]) for o in result["observations"]]
     again = invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", cwd=tmp_path, check=True)
@@ -170,6 +174,41 @@ def test_a_calibration_is_refused_where_its_fit_meant_something_else(synthetic, 
     proc = invoke("ensemble", cfg, "--calibration", cal, "--out", tmp_path / "p", cwd=tmp_path)
     assert_one_line_error(proc, "--calibration", "the fit ran with", *words)
     assert not (tmp_path / "p").exists()
+
+
+def test_set_of_a_fitted_key_with_its_calibration_is_refused(synthetic, tmp_path):
+    """Issue 35: it replaced the value in every parameter set while the run still claimed
+    the calibration's uncertainty."""
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    proc = invoke("ensemble", cfg, "--calibration", cal, "--set", "site.l_over_lc=0.5", "--out", tmp_path / "p",
+                  cwd=tmp_path)
+    assert_one_line_error(proc, "--set", "site.l_over_lc is fitted by the calibration", "drop --set")
+    assert not (tmp_path / "p").exists()
+
+
+def test_the_phase_diagram_and_pv_table_of_a_fitted_model_are_one_flag_away(synthetic, tmp_path):
+    """Issue 35: --calibration on phase-diagram and pv-table takes the fit's model and values;
+    a key typed that changes that model is refused."""
+    from blistercli.store import phase as phase_file
+    from blistercli.store import pvtable
+    d, result = synthetic
+    invoke("phase-diagram", "--calibration", d / "out", "--rho-points", "4", "--T-points", "3",
+           "--out", tmp_path / "pd.h5", cwd=tmp_path, check=True)
+    used = phase_file.read(tmp_path / "pd.h5").config
+    assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
+    assert used["skin"]["material"] == "neo-hookean" and used["skin"]["modulus_law"] == "collapse"
+    assert used["lattice"]["sites"] == BASE["lattice"]["sites"]
+    assert_one_line_error(invoke("phase-diagram", "--calibration", d / "out", "--modulus-law", "constant",
+                                 "--out", tmp_path / "pd2.h5", cwd=tmp_path), "--calibration", "skin.modulus_law")
+    invoke("pv-table", "--calibration", d / "out", "--rho-rel", "1", "--T-K", "320", "--out", tmp_path / "t.h5",
+           cwd=tmp_path, check=True)
+    (case,) = pvtable.read(tmp_path / "t.h5").cases
+    from blistercli.config import phase
+    from blistercli.constants import RHO0
+    from blistercli.store import curves
+    model = phase.resolve({"skin": used["skin"], "gel": used["gel"]}).model
+    curve = curves.master_curve(model.skin.curve_inputs())
+    assert case.P_c_Pa == pytest.approx(float(model.skin.critical(curve, RHO0, 320.0)[1]), rel=1e-12)
 
 
 def test_a_hand_edit_of_calibrated_yaml_is_said_not_ignored(synthetic, tmp_path):

@@ -17,7 +17,7 @@ from blistercli.workflows.ensemble.runner import run_ensemble
 log = logging.getLogger("blistercli")
 
 
-def run_prediction(load, fitted, samples, folder, observations=None, **run_kw):
+def run_prediction(load, fitted, samples, folder, observations=None, calibration=None, **run_kw):
     """``load(changes)`` gives the RunSpec of the user's config with dotted ``changes``;
     ``fitted`` the calibration's values, ``samples`` its parameter sets, ``observations``
     what it was fitted to (recorded for the figures). Returns the central run's summary
@@ -38,4 +38,4 @@ def run_prediction(load, fitted, samples, folder, observations=None, **run_kw):
             per_case.setdefault(case.label, []).append(
                 [r.inflated.sum() / results.area_mm2 for r in case.replicates])
     extra = {label: summary.pooled(sets) for label, sets in per_case.items()}
-    return run_ensemble(central, folder, extra=extra, observations=observations, **run_kw)
+    return run_ensemble(central, folder, extra=extra, observations=observations, calibration=calibration, **run_kw)

@@ -224,7 +224,7 @@ def warn_if_defects_overlap(spec):
 
 
 def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=None,
-                 backend="joblib", scheduler=None, mapper=None, extra=None, observations=None):
+                 backend="joblib", scheduler=None, mapper=None, extra=None, observations=None, calibration=None):
     """Run every missing replicate of ``spec`` (a :class:`RunSpec`) into ``folder``, then
     write results.h5 and summary.csv; returns the per-case summary rows.
 
@@ -232,17 +232,19 @@ def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=N
     (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
     ``mapper`` replaces both. ``extra``: {case label: {column: value}} for the summary rows
     (a prediction's pooled columns); ``observations``: what a calibration was fitted to,
-    recorded in results.h5 for its figures.
+    recorded in results.h5 for its figures; ``calibration``: {path, input_hash} of the
+    calibration a run applied, recorded beside them.
     """
     folder = store.EnsembleFolder(folder)
     folder.check_writable()
     n_jobs = spec.n_jobs if n_jobs is None else check_n_jobs(n_jobs, "--n-jobs")
     with folder.lock():
         return _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra or {},
-                           observations)
+                           observations, calibration)
 
 
-def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra, observations=None):
+def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler, mapper, extra, observations=None,
+                calibration=None):
     from blistercli.store import curves
     folder.prepare(spec.resolved, force)
     curve = spec.model.skin.check_curve(curve or curves.master_curve(spec.model.skin.curve_inputs()))
@@ -313,9 +315,11 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
             yield s, dict(summary.summarise(spec.lattice, s, parts, curve), **extra.get(s.label, {})), parts
     def attrs(rows):
         out = summary.fit_attrs(rows)
+        import json
         if observations:
-            import json
             out["observations"] = json.dumps(observations)
+        if calibration:
+            out["calibration"] = json.dumps(calibration, sort_keys=True)
         return out
     rows = folder.write_results(spec.resolved, spec.seed, case_records(), attrs=attrs)
     magnitudes.warn_outside(rows)
