@@ -9,7 +9,7 @@ import click
 
 from blistercli import __version__
 from blistercli.errors import BlisterError, ConvergenceError, InputError
-from blistercli.commands import calibrate, ensemble, paper, phase_diagram, plot, pv_table
+from blistercli.commands import calibrate, describe, ensemble, info, paper, phase_diagram, plot, pv_table, validate
 from blistercli.commands.options import configure_logging, verbosity
 
 
@@ -22,7 +22,7 @@ def cli():
 
 
 for command in (pv_table.command, phase_diagram.command, ensemble.command, calibrate.command,
-                plot.command, paper.command):
+                plot.command, paper.command, describe.command, validate.command, info.info, info.export):
     cli.add_command(command)
 
 

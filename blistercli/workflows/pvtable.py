@@ -41,7 +41,11 @@ def write_table(path, spec, force=False):
     if path.exists() and not force:
         log.warning("%s exists but %s; it is rebuilt", path, why)
     curve = curves.master_curve(spec.master_inputs)
-    table.write(path, spec, curve, [case_curve(c, curve) for c in spec.cases])
+    made = [case_curve(c, curve) for c in spec.cases]
+    table.write(path, spec, curve, made)
+    for c, m in zip(spec.cases, made):
+        log.info("case rho %g rho0, %g K: E = %.4g Pa, P_c = %.4g Pa at V_c = %.4g m^3", c.rho_rel, c.T_K,
+                 m.E_Pa, m.P_c_Pa, m.V_c_m3)
     if curve.has_maximum:
         log.info("wrote %s (p_max = %.10f at v = %.10f)", path, curve.p_max, curve.v_at_max)
     else:
