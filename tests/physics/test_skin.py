@@ -87,10 +87,10 @@ def test_the_collapse_law_stiffens_the_skin_as_its_gel_collapses():
     law = {"cases": [{"rho_rel": 1.0, "T_K": 320.0}]}
 
     def skin(**keys):
-        return resolve(dict(law, skin=dict(keys, modulus_factor=100.0))).model.skin
+        return resolve(dict(law, skin={"modulus_factor": 100.0, **keys})).model.skin
     constant, collapse = skin(modulus_law="constant"), skin(modulus_law="collapse")
     flat = skin(modulus_law="collapse", collapse_exponent=0.0)
-    fixed = skin(modulus_law="collapse", E_Pa=1e6)
+    fixed = skin(modulus_law="collapse", E_Pa=1e6, modulus_factor=None)
     T = np.array([310.0, 315.0, 320.0, 330.0])
     ratio = collapse.modulus(RHO0, T) / constant.modulus(RHO0, T)
     assert ratio[0] == pytest.approx(1.0, rel=1e-12) and np.all(np.diff(ratio) > 0) and ratio[-1] > 1.5
