@@ -49,6 +49,10 @@ RESOLVED_KEYS = {"name", "seed", "replicates", "n_jobs", "lattice", "cases", "al
                  "integrator", "read"}
 
 
+# what a run writes at the top of its folder
+OUTPUT_NAMES = ("config.yaml", "results.h5", "summary.csv", "parts", "figures")
+
+
 def _own_name(name):
     """What this tool leaves in a folder before its config.yaml is there: the lock, a
     prediction's sub-runs (each with a config.yaml of its own), and an interrupted atomic
@@ -237,13 +241,18 @@ class EnsembleFolder:
         (None if there is none)."""
         self.check_writable()
         old = self._own_config()
-        if old is None and not force:
+        if old is None:
             foreign = sorted(p.name for p in self.path.iterdir() if not _own_name(p.name)) if self.path.is_dir() else []
-            if self.config_path.exists():
-                foreign = ["config.yaml"]
-            if foreign:
-                raise InputError("--out", f"{self.path} holds files blistercli did not write (e.g. {foreign[0]})",
-                                 "choose another name/--out, or pass --force to write over them")
+            # files at the names a run writes would be replaced: never, --force or not
+            clash = [name for name in foreign if name in OUTPUT_NAMES]
+            if clash:
+                raise InputError("--out", f"{self.path} holds {', '.join(clash)}, which blistercli did not write "
+                                 "and a run would replace", "move them, or choose another name/--out "
+                                 "(--force does not replace files it did not write)")
+            if foreign and not force:
+                shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+                raise InputError("--out", f"{self.path} holds files blistercli did not write ({shown})",
+                                 "choose another name/--out, or pass --force to write beside them")
         if old is not None and old != resolved and not force:
             raise InputError("--out", f"{self.path} holds results of a different config",
                              "choose another name/--out, or pass --force to replace them")

@@ -221,10 +221,19 @@ def test_an_ensemble_folder_with_the_users_files_is_refused(tmp_path):
         out.mkdir()
         (out / mine).write_text("my own file\n")
         proc = invoke("ensemble", tmp_path / "c.yaml", "--out", out, cwd=tmp_path)
-        assert_one_line_error(proc, "--out", "did not write", "--force")
+        assert_one_line_error(proc, "--out", mine, "did not write")
+        # --force writes beside a user's files, never over them (issue 35)
+        proc = invoke("ensemble", tmp_path / "c.yaml", "--out", out, "--force", cwd=tmp_path)
+        assert_one_line_error(proc, "--out", mine, "--force does not replace")
         assert (out / mine).read_text() == "my own file\n" and not (out / "results.h5").exists()
+    out = tmp_path / "notes"
+    out.mkdir()
+    for name in ("notes.txt", "a.md", "b.md", "c.md"):
+        (out / name).write_text("mine\n")
+    assert_one_line_error(invoke("ensemble", tmp_path / "c.yaml", "--out", out, cwd=tmp_path),
+                          "a.md, b.md, c.md and 1 more")
     invoke("ensemble", tmp_path / "c.yaml", "--out", out, "--force", "-q", cwd=tmp_path, check=True)
-    assert (out / "results.h5").exists()
+    assert (out / "results.h5").exists() and (out / "notes.txt").read_text() == "mine\n"
 
 
 @pytest.mark.parametrize("name", ["../../escaped", "/abs/path", "..", ".hidden", "a\\\\b"])
