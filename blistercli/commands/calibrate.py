@@ -18,9 +18,12 @@ log = logging.getLogger("blistercli")
 @click.option("--backend", type=click.Choice(["joblib", "dask"]), default="joblib", show_default=True,
               help="Local processes (joblib) or a Dask cluster for the replicates of each evaluation.")
 @click.option("--scheduler", help="Dask scheduler address (default: start a local cluster).")
+@click.option("--max-evaluations", type=click.IntRange(4, 100000),
+              help="The search's budget (default 30 for one key, 40 per key for more); the intervals' "
+                   "profiles are evaluated on top of it.")
 @verbosity
 @click.pass_context
-def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler):
+def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler, max_evaluations):
     """Fit the keys under fit: to the observations; write calibrated.yaml, report.md and
     calibration.h5.
 
@@ -46,7 +49,7 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
             mapper = dask_map(scheduler, n_jobs)
         try:
             result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
-                               force=force, mapper=mapper)
+                               force=force, mapper=mapper, max_evaluations=max_evaluations)
         finally:
             if mapper is not None:
                 mapper.close()

@@ -225,8 +225,10 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             if bar:
                 bar.total = bar.n
                 bar.close()
-        if not found.converged and checked is None and max_evaluations is None:   # (a capped budget is asked for)
-            log.warning("calibrate: %s, and no profile checked the optimum (intervals off)", found.message)
+        if not found.converged and not checked:
+            log.warning("calibrate: the search stopped at its budget of %d evaluations before converging (%s)%s; "
+                        "raise it with --max-evaluations", budget, found.message,
+                        "" if checked is False else ", and no profile checked the optimum")
         if checked is False:
             log.warning("calibrate: the profiles kept finding better points (three restarts); the optimum "
                         "and its intervals are not settled: widen the bounds or raise the budget")
@@ -344,7 +346,7 @@ def _checked(checked):
                 f"better by more than {REPROFILE_GAIN:g} in chi^2: it is the best point within that.")
     return (f" **The profiles kept finding points better by more than {REPROFILE_GAIN:g} in chi^2** "
             "(three restarts): the optimum and its intervals are not settled; widen the bounds "
-            "or raise the budget.")
+            "or raise the budget (`--max-evaluations`).")
 
 
 def report(result, source):

@@ -570,3 +570,13 @@ def test_a_killed_writers_temporary_files_are_removed_on_resume(clean_run, tmp_p
     from blistercli.workflows.ensemble.runner import serial_map
     cal.calibrate(obs, tmp_path / "fit", mapper=serial_map, max_evaluations=4)
     assert not left.exists()
+
+
+def test_the_search_budget_is_the_users_to_set(tmp_path):
+    """Issue 35: --max-evaluations reaches the search, and the report says it stopped there."""
+    obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
+    invoke("calibrate", obs, "--out", tmp_path / "f", "--max-evaluations", "4", "--n-jobs", "1", "-q",
+           cwd=tmp_path, check=True)
+    assert "stopped at the budget of 4 evaluations" in (tmp_path / "f" / "report.md").read_text()
+    assert_one_line_error(invoke("calibrate", obs, "--out", tmp_path / "g", "--max-evaluations", "2", cwd=tmp_path),
+                          "--max-evaluations")
