@@ -101,7 +101,7 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
         c6 = dict(c6, grid=dict(c6.get("grid", {}), rho_points=20, T_points=16))
     pd_spec = phase_config.resolve(c6)
     pd_path = out / "phase-diagram.h5"
-    phasediagram.run(pd_spec, pd_path, curve=curve)
+    phasediagram.run(pd_spec, pd_path, curve=curve, replace_other=True)      # the paper's folder is its own
 
     runs = {}
     fig8 = _load("fig8")

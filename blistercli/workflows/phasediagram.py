@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from blistercli.constants import RHO0
+from blistercli.errors import InputError
 from blistercli.physics import criteria
 from blistercli.physics import single_blister as sb
 from blistercli.store import curves, hdf5
@@ -33,8 +34,10 @@ def compute(spec, curve):
         coef=tuple(float(c) for c in coef), rms=rms, worst=worst, config=spec.resolved)
 
 
-def run(spec, out, force=False, curve=None):
-    """Compute and write the phase diagram; returns (path, diagram or None if up to date)."""
+def run(spec, out, force=False, curve=None, replace_other=False):
+    """Compute and write the phase diagram; returns (path, diagram or None if up to date).
+    A diagram of other inputs at ``out`` is refused unless ``force`` (recompute whatever is
+    there) or ``replace_other`` (a folder that is the caller's own, as ``blister paper``'s)."""
     out = Path(out)
     check_writable(out)
     hdf5.check_replaceable(out, phase_file.KIND, force)
@@ -44,6 +47,9 @@ def run(spec, out, force=False, curve=None):
         log.info("%s is up to date; use --force to recompute", out)
         return out, None
     if out.exists() and not force:
+        if why.startswith("was made from other inputs") and not replace_other:
+            # another diagram, with figures of its own beside it: replaced only when asked
+            raise InputError("--out", f"{out} {why}", "choose another --out, or pass --force to replace it")
         log.warning("%s exists but %s; it is recomputed", out, why)
     d = compute(spec, curve or curves.master_curve(spec.model.skin.curve_inputs()))
     phase_file.write(out, spec.resolved, d)

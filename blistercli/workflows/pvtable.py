@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from blistercli.constants import RHO0
+from blistercli.errors import InputError
 from blistercli.store import curves, hdf5
 from blistercli.store import pvtable as table
 from blistercli.store.atomic import check_writable
@@ -39,6 +40,8 @@ def write_table(path, spec, force=False):
         log.info("%s is up to date (input hash %s); use --force to rebuild", path, spec.hash)
         return path, True
     if path.exists() and not force:
+        if why.startswith("was made from other inputs"):
+            raise InputError("--out", f"{path} {why}", "choose another --out, or pass --force to replace it")
         log.warning("%s exists but %s; it is rebuilt", path, why)
     curve = curves.master_curve(spec.master_inputs)
     made = [case_curve(c, curve) for c in spec.cases]

@@ -260,3 +260,17 @@ def test_conditions_off_the_grid_are_said_and_observations_are_refused_for_a_dia
     (tmp_path / "obs.yaml").write_text("observations: [{rho_rel: 1, T_K: 320, blisters: true}]\n")
     assert_one_line_error(invoke("plot", tmp_path / "pd.h5", "--observations", "obs.yaml", cwd=tmp_path),
                           "--observations", "phase-diagram", "conditions:")
+
+
+def test_a_diagram_of_other_inputs_is_not_replaced_without_force(tmp_path):
+    """Issue 35: a re-run with other inputs replaced the file and left the old figures."""
+    out = tmp_path / "pd.h5"
+    invoke("phase-diagram", "--rho-points", "4", "--T-points", "3", "--out", out, cwd=tmp_path, check=True)
+    before = out.stat().st_mtime_ns
+    assert_one_line_error(invoke("phase-diagram", "--rho-points", "5", "--T-points", "3", "--out", out, cwd=tmp_path),
+                          "--out", "other inputs", "--force")
+    assert out.stat().st_mtime_ns == before
+    invoke("phase-diagram", "--rho-points", "5", "--T-points", "3", "--out", out, "--force", cwd=tmp_path, check=True)
+    t = tmp_path / "t.h5"
+    invoke("pv-table", "--rho-rel", "1", "--out", t, cwd=tmp_path, check=True)
+    assert_one_line_error(invoke("pv-table", "--rho-rel", "2", "--out", t, cwd=tmp_path), "--out", "other inputs")
