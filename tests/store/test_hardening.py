@@ -106,7 +106,7 @@ def test_disk_full_while_writing_leaves_the_previous_table_intact(tmp_path, monk
     monkeypatch.setattr(hdf5, "add_dataset", full)
     other = pvtable_config.resolve({"cases": [{"skin": {"R0_m": 1e-3, "H_m": 2e-5, "E_Pa": 1e6}}]})
     with pytest.raises(OSError):
-        pvtable.write_table(out, other)
+        pvtable.write_table(out, other, force=True)         # a replacement asked for
     assert out.read_bytes() == before
     assert not list(tmp_path.glob(".t.h5.*"))          # the temporary file is gone too
 
