@@ -12,8 +12,10 @@ from blistercli.workflows import calibrate as cal
 from blistercli.workflows.ensemble.runner import serial_map
 from helpers import assert_one_line_error, invoke, neo_hookean
 
-# the recoveries run on the session's neo-Hookean curve, so on its skin
-BASE = neo_hookean({"seed": 5, "replicates": 3, "n_jobs": 1, "lattice": {"sites": 8}})
+# the recoveries run on the session's neo-Hookean curve, so on its skin, read at the stall;
+# the end state a neo-Hookean count never reaches is not integrated for (the fit reads the stall)
+QUICK_END = {"settle_max_tau": 1e-3}
+BASE = neo_hookean({"seed": 5, "replicates": 3, "n_jobs": 1, "lattice": {"sites": 8}, "read": QUICK_END})
 CONDITIONS = [(0.54, 320.0), (1.0, 330.0), (1.0, 320.0)]
 TRUTH = 0.2
 
@@ -274,7 +276,8 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     l/l_c is bounded from below only (docs/benchmarks.md, "Recovering known parameters",
     has more truths)."""
     truth_keys = ("skin.modulus_factor", "site.l_over_lc")
-    base = neo_hookean({"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}})
+    base = neo_hookean({"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3},
+                        "read": QUICK_END})
     spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]),
                                list(truth_keys), truth, CONDITIONS_2D)
     obs = observed_densities(CONDITIONS_2D, cal.evaluate(spec, curve, serial_map), spec.full_density_per_mm2)
