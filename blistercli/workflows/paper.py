@@ -337,15 +337,17 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False, skins=()):
         f"On the default lattice ({lat9.sites} x {lat9.sites} patch at the default spacing, l = "
         f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {spec9.model.gel_volume_m3 * 1e9:.2f} mm^3, "
         f"{spec9.replicates} seeded replicates): the lattice (paper chi) read when the gel stalls "
-        f"(influx below {spec9.read.stall_fraction:g} of its peak, after any plateau) and later "
-        f"({spec9.read.late_stall_fraction:g}), mean +- seed standard deviation; eq. 11 from "
+        f"(influx below {spec9.read.stall_fraction:g} of its peak, after any plateau) and at its "
+        f"end state (integrated on until the count settles, or to {spec9.read.settle_max_tau:g} tau: "
+        f"a neo-Hookean count never settles and drains to about one blister a patch), mean +- seed "
+        f"standard deviation; eq. 11 from "
         f"this model's own beta0, beta1, beta2 = {pred['coef'][0]:.4f}, {pred['coef'][1]:.1f} mol/m^3, "
         f"{pred['coef'][2]:.3f} mol/(m^3 K) (T0 = {pred['T0']:.1f} K) and S = {pred['S']:.3f} /mm^2 "
         f"of the same alpha sweep on this lattice, l/l_c = {pred['k']:g} (negative: 0, capped at "
         f"every site, {pred['cap']:.3f} /mm^2); the Cai-Suo lattice at the read point; the lattice "
         "under the collapse modulus law (its own calibration) at the read point; and what "
         "the experiment says.", "",
-        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, later | eq. 11 | lattice, Cai-Suo | lattice, collapse law |",
+        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, end state | eq. 11 | lattice, Cai-Suo | lattice, collapse law |",
         "|---:|---:|---|---:|---:|---:|---:|---:|"]
     for r in RHOS:
         for t in TEMPS:
