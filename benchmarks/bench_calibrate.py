@@ -18,11 +18,11 @@ def bench_calibrate(lines):
     from blistercli.config.resources import shipped
     from blistercli.workflows import calibrate as cal
     from blistercli.workflows.ensemble.runner import joblib_map
-    curve = curves.master_curve()
     obs_path = shipped("observations/paper-experiment.yaml")
     base, fit, observations, trends = obs.load_observations(obs_path)
     conditions = obs.conditions_of(observations, trends)
     spec = obs.run_at(base, [], [], conditions)
+    curve = curves.master_curve(spec.model.skin.curve_inputs())       # calibration.yaml's skin
     mapper = joblib_map(2)
     list(mapper(_busy, [(10,), (10,)]))                     # start the workers first
     times = []

@@ -26,6 +26,9 @@ FIT = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.58, 320.0), (1.0, 330.0), 
 HELD_OUT = [(1.0, 320.0), (1.58, 330.0)]
 SETS, REPLICATES = 40, 8
 LEVELS = {"68": (16.0, 84.0), "95": (2.5, 97.5)}     # nominal level: its quantiles [%]
+# the model whose parameters these recover: the neo-Hookean skin (its factor and l/l_c move
+# the density), read at the stall; the default skin's density hardly moves with either
+NEO_HOOKEAN = {"skin": {"material": "neo-hookean", "modulus_law": "collapse"}, "read": {"at": "stall"}}
 
 
 def _means(spec, curve, mapper):
@@ -50,7 +53,7 @@ def bench_coverage(lines, draws=20):
     for d in range(draws):
         def at(x, seed, conditions):
             base = {"seed": seed, "replicates": REPLICATES, "n_jobs": 1, "lattice": lattice,
-                    "cases": [], "alpha": []}
+                    "cases": [], "alpha": [], **NEO_HOOKEAN}
             return obs.run_at(base, list(KEYS), x, conditions)
         truth = at(TRUTH, 500 + d, FIT + HELD_OUT)
         values = cal.evaluate(truth, curve, serial_map)

@@ -8,8 +8,8 @@ from blistercli.store import curves
 
 def bench_phase(lines):
     from blistercli.physics import single_blister
-    curve = curves.master_curve()
     p = phase.resolve({}).model
+    curve = curves.master_curve(p.skin.curve_inputs())
     lines += ["## Phase diagram", "", "| grid | time [s] |", "|---|---:|"]
     for n in (50, 200):
         t, _ = timed(lambda: single_blister.phase_grid(p, curve, np.linspace(0.5, 2.3, n),

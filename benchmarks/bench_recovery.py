@@ -20,6 +20,9 @@ TRUTHS = ((100.0, 0.2), (200.0, 0.4), (60.0, 0.1))
 KEYS = ("skin.modulus_factor", "site.l_over_lc")
 CONDITIONS = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58, 320.0), (1.0, 330.0),
               (1.58, 330.0), (2.23, 330.0)]
+# the model whose parameters these recover: the neo-Hookean skin (its factor and l/l_c move
+# the density), read at the stall; the default skin's density hardly moves with either
+NEO_HOOKEAN = {"skin": {"material": "neo-hookean", "modulus_law": "collapse"}, "read": {"at": "stall"}}
 
 
 def bench_recovery(lines):
@@ -31,7 +34,7 @@ def bench_recovery(lines):
     from blistercli.workflows import calibrate as cal
     from blistercli.workflows.ensemble.runner import serial_map
     curve = curves.master_curve()
-    base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}}
+    base = {"seed": 11, "replicates": 4, "n_jobs": 1, "lattice": {"sites": 6, "spacing_m": 2e-3}, **NEO_HOOKEAN}
     rows = []
     for truth in TRUTHS:
         spec = observations.run_at(dict(base, seed=99, replicates=8, cases=[], alpha=[]), list(KEYS), truth,

@@ -14,17 +14,23 @@ def bench_replicates(lines):
     from blistercli.config import ensemble as config
     from blistercli.config.resources import shipped
     from blistercli.workflows import ensemble
-    curve = curves.master_curve()
     lattice.warm_up()
     lines += ["## One replicate as the ensemble runs it", "",
               "ensemble.run_replicate on the shipped configs (radii drawn, skip rule, integration at "
               "the config's tolerance; the lattice's symbolic analysis is computed before timing, as "
               "in a run). The first 30 (case, replicate) pairs that are integrated, in config order "
-              "cycling over cases; replicates that the skip rule answers are timed apart.", "",
-              "| config | integrated | median [ms] | min [ms] | max [ms] | skipped | median skip [ms] |",
-              "|---|---:|---:|---:|---:|---:|---:|"]
-    for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
-        spec = config.load(shipped(Path(path).name))
+              "cycling over cases; replicates that the skip rule answers are timed apart. Each config "
+              "on the default skin, whose rho-T replicates integrate on until the count settles, and "
+              "on the paper's neo-Hookean skin read at the stall without that integration "
+              "(`read.settle_max_tau` 1e-3: what a replicate cost before the settled read).", "",
+              "| config | skin, read | integrated | median [ms] | min [ms] | max [ms] | skipped | median skip [ms] |",
+              "|---|---|---:|---:|---:|---:|---:|---:|"]
+    variants = (("default (gent, settled)", {}),
+                ("neo-hookean collapse, stall only", {"skin.material": "neo-hookean", "skin.modulus_law": "collapse",
+                                                     "read.at": "stall", "read.settle_max_tau": 1e-3}))
+    for path, (label, changes) in ((p, v) for p in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml") for v in variants):
+        spec = config.load(shipped(Path(path).name), changes=changes)
+        curve = curves.master_curve(spec.model.skin.curve_inputs())
         setups = ensemble.case_setups(spec, curve)
         lat = spec.lattice
         lat.analysis(spec.integrator.linear_solver)
@@ -39,7 +45,7 @@ def bench_replicates(lines):
                 (skip if out.skipped else run).append(time.perf_counter() - t)
         ms = 1e3 * np.array(run)
         sk = f"{1e3 * np.median(skip):.2f}" if skip else "-"
-        lines.append(f"| {path} | {len(run)} | {np.median(ms):.1f} | {ms.min():.1f} | {ms.max():.1f} | "
+        lines.append(f"| {path} | {label} | {len(run)} | {np.median(ms):.1f} | {ms.min():.1f} | {ms.max():.1f} | "
                      f"{len(skip)} | {sk} |")
     lines.append("")
 
@@ -62,7 +68,6 @@ def bench_default(lines):
     from blistercli.config.resources import shipped
     from blistercli.lattice.integrate import Integrator
     from blistercli.workflows import ensemble
-    curve = curves.master_curve()
     # load the compiled kernels in the (reused) worker processes before anything is timed
     Parallel(n_jobs=2)(delayed(lattice.warm_up)() for _ in range(4))
     specs = [("tr-bdf2", 1e-3), ("bdf", 1e-4), ("tr-bdf2", 1e-4)]
@@ -81,6 +86,7 @@ def bench_default(lines):
               "| volume error median | q90 |", "|---|---|---:|---:|---|---:|---:|---:|---:|"]
     for path in ("configs/alpha-sweep.yaml", "configs/rho-T.yaml"):
         base = config.load(shipped(Path(path).name))
+        curve = curves.master_curve(base.model.skin.curve_inputs())
         jobs = []
         for method, rtol in specs + refs:
             spec = replace(base, integrator=Integrator(method, rtol, base.integrator.linear_solver))

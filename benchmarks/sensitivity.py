@@ -39,9 +39,9 @@ def main():
     from blistercli.config import ensemble as config
     from blistercli.config import sections
     from blistercli.store import curves
-    curve = curves.master_curve()
     t0 = time.perf_counter()
     base = config.resolve({"alpha": [1.0]})
+    curve = curves.master_curve(base.model.skin.curve_inputs())
     full = base.full_density_per_mm2
     lines = ["# Sensitivity of n(rho) to the defect spread and to l/l_c", "",
              f"Written by `make sensitivity` (benchmarks/sensitivity.py). T = {T_K:g} K, the default "
