@@ -250,6 +250,18 @@ def test_a_damaged_calibration_is_refused_naming_what_is_missing(synthetic, tmp_
     assert not (tmp_path / "p").exists()
 
 
+def test_an_unknown_fitted_key_is_the_calibrations_fault_not_the_configs(synthetic, tmp_path):
+    import h5py
+    import json
+    cal, cfg = _copy_of(synthetic, tmp_path)
+    with h5py.File(cal / "calibration.h5", "a") as f:
+        f.attrs["fit_keys"] = json.dumps(["skin.bogus"])
+        f.attrs["fitted"] = json.dumps({"skin.bogus": 1.0})
+        del f["samples"], f["profiles"]
+    proc = invoke("ensemble", cfg, "--calibration", cal, "--out", tmp_path / "p", cwd=tmp_path)
+    assert_one_line_error(proc, "--calibration (calibration.h5): skin.bogus", "run blister calibrate again")
+
+
 def test_the_calibration_file_itself_is_accepted_and_a_prediction_checks_its_folder_first(synthetic, tmp_path):
     from blistercli.store.calibration import read_calibration
     cal, cfg = _copy_of(synthetic, tmp_path)
