@@ -56,10 +56,21 @@ def save(fig, path, style=None):
                          "choose another --out stem, or pass --force to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
     key = "Creator" if style.format in ("pdf", "svg") else "Software"
+    # ink past the canvas (a long title, a tick label, a legend outside the axes) would be
+    # cut: the canvas then grows to hold it, and only then (a journal's width is kept otherwise)
+    extra = {"bbox_inches": "tight", "pad_inches": 0.04} if _runs_off(fig) else {}
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=style.dpi, format=style.format, metadata={key: CREATOR})
+        fig.savefig(tmp, dpi=style.dpi, format=style.format, metadata={key: CREATOR}, **extra)
     pyplot.close(fig)
     return path
+
+
+def _runs_off(fig):
+    """Whether anything drawn on ``fig`` lies outside its canvas."""
+    fig.canvas.draw()
+    ink = fig.get_tightbbox(fig.canvas.get_renderer())
+    w, h = fig.get_size_inches()
+    return ink.x0 < 0 or ink.y0 < 0 or ink.x1 > w or ink.y1 > h
 
 
 def inset(ax, box, x, y, xlabel, ylabel):

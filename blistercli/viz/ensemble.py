@@ -12,6 +12,19 @@ import numpy as np
 from blistercli.viz import common
 
 
+def _wrap_at_commas(text, width):
+    """``text`` on lines of at most ``width`` characters, broken only after its commas."""
+    lines = [""]
+    for part in text.split(", "):
+        candidate = f"{lines[-1]}, {part}" if lines[-1] else part
+        if len(candidate) > width and lines[-1]:
+            lines[-1] += ","
+            lines.append(part)
+        else:
+            lines[-1] = candidate
+    return "\n".join(lines)
+
+
 def _band(c):
     """(n, lower, upper) of a case: the prediction's median and 16-84 % band when it has
     one, else the seed mean and the replicates' 16-84 % quantiles."""
@@ -39,7 +52,8 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
     names = dict({k: k for k in ("alpha", "history", "rho-T", "surface")}, **(names or {}))
     cases, area = results.cases, results.area_mm2
     cap = 1.0 / (results.spacing_m * 1e3) ** 2
-    sub = f"\n{description}" if description else ""
+    # a description wider than a 6-7 in figure at 9 pt goes on two lines, not off the canvas
+    sub = "\n" + _wrap_at_commas(description, 90) if description else ""
     paths = []
 
     alpha = sorted((c for c in cases if c.kind == "alpha"), key=lambda c: c.alpha)

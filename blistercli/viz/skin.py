@@ -17,10 +17,15 @@ def pv_neck_figure(path, curve, neck_ratios=(0.8, 1.0, 1.25, 1.5), style=None):
     ax.set_xscale("log")
     ax.set_xlabel("volume V / R0^3 [-]")
     ax.set_ylabel("pressure P R0 / (mu H) [-]")
-    ax.set_title("Fig. 3d: P-V at fixed neck radius (o: pressure maximum P_c)")
-    ax.legend()
+    title = "Fig. 3d: P-V at fixed neck radius (o: pressure maximum P_c)"
+    if np.isfinite(curve.extensibility):         # a Gent skin's lock: the wall past 2 P_c is cut
+        top = 2.0 * curve.p_max / min(neck_ratios)
+        ax.set_ylim(0.0, top)
+        title += f"\nGent skin, J_m = {curve.extensibility:g}: axis cut at {top:.3g}, where the lock rises"
+    ax.set_title(title, fontsize=10)
+    ax.legend(loc="lower right", fontsize=8)
     n = np.linspace(0.6, 2.0, 50)
-    common.inset(ax, [0.08, 0.55, 0.3, 0.35], n, curve.p_max / n, "R / R0", "P_c")
+    common.inset(ax, [0.1, 0.55, 0.3, 0.3], n, curve.p_max / n, "R / R0", "P_c")
     return common.save(fig, path, style)
 
 

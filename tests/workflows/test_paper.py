@@ -88,7 +88,7 @@ def test_a_users_run_is_plotted_for_publication(tmp_path, monkeypatch):
     assert [p.split("ensemble-")[-1] for p in paths] == ["rho-T.svg", "surface.svg"]
     density = (tmp_path / paths[0]).read_text()
     for words in ("6 x 6 patch at l = 2.08 mm", "2 replicates per case",
-                  "gent skin (J_m = 97.2), constant skin law",
+                  "gent skin (J_m = 97.2)", "constant skin law",
                   "every defect inflated", "measured density", "experiment: none", "16-84 %"):
         assert words in density, words
     assert "Fig. 9a" not in density
