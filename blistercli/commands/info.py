@@ -9,6 +9,22 @@ import click
 from blistercli.commands.options import verbosity
 
 
+def _made_line(h5_path):
+    """When, with what and by which command an HDF5 output was made (its provenance)."""
+    import json
+
+    import h5py
+    try:
+        with h5py.File(h5_path, "r") as f:
+            made = json.loads(f.attrs["provenance"])
+            version = f.attrs.get("package_version", "?")
+    except (OSError, KeyError, ValueError):
+        return "made: not recorded (an output of an earlier version)"
+    libs = ", ".join(f"{k} {v}" for k, v in made["versions"].items() if v)
+    return (f"made: {made['made_utc']} by blistercli {version} ({libs}; Python {made['python']}), "
+            f"command: {' '.join(made['command'][1:]) or '-'}")
+
+
 def _ensemble_lines(folder):
     from blistercli.config.ensemble import resolve
     from blistercli.errors import InputError
@@ -23,6 +39,7 @@ def _ensemble_lines(folder):
              f"model: {described}",
              f"read: {results.config.get('read', {}).get('at', 'stall')} (density columns); "
              f"{len(results.cases)} case(s)"]
+    lines.append(_made_line(Path(folder) / "results.h5"))
     if results.calibration:
         lines.append(f"calibration applied: {results.calibration['path']} (inputs {results.calibration['input_hash']})")
     for case in results.cases:
@@ -79,7 +96,7 @@ def _target(run_path):
 def info(run_path):
     """What an output is: its kind, model, inputs, key numbers and any calibration applied."""
     path = _target(run_path)
-    for line in (_ensemble_lines(path) if path.is_dir() else _file_lines(path)):
+    for line in (_ensemble_lines(path) if path.is_dir() else _file_lines(path) + [_made_line(path)]):
         click.echo(line)
 
 

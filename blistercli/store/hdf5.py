@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from blistercli.store.atomic import atomic_path
-from blistercli.store.stamps import canonical_json, mismatch, stamp
+from blistercli.store.stamps import canonical_json, mismatch, provenance, stamp
 
 
 @contextlib.contextmanager
@@ -18,6 +18,7 @@ def atomic_h5(path, inputs, kind):
         with h5py.File(tmp, "w") as f:
             f.attrs.update(stamp(kind, inputs))
             f.attrs["inputs"] = canonical_json(inputs)
+            f.attrs["provenance"] = canonical_json(provenance())
             yield f
 
 

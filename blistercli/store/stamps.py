@@ -47,6 +47,24 @@ def stamp(kind, inputs=None, input_hash=None):
             "kind": kind, "input_hash": input_hash if input_hash is not None else config_hash(inputs)}
 
 
+def provenance():
+    """Where and how an output was made, for a reader of it (not for reuse checks): the
+    versions of the libraries the numbers depend on, the platform, the command line and
+    the time (UTC). Versions are read from the installed metadata, so nothing is imported."""
+    import platform
+    import sys
+    import time
+    from importlib import metadata
+    versions = {}
+    for name in ("numpy", "scipy", "numba", "h5py", "joblib"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return {"versions": versions, "python": platform.python_version(), "platform": platform.platform(),
+            "command": sys.argv, "made_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+
+
 def _text(value):
     if isinstance(value, bytes):
         return value.decode()

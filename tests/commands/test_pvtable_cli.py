@@ -20,6 +20,10 @@ def test_layout_units_and_stamp(table):
     with h5py.File(out) as f:
         assert f.attrs["package"] == "blistercli" and f.attrs["package_version"]
         assert len(f.attrs["input_hash"]) == 16 and "cases" in f.attrs["inputs"]
+        import json
+        made = json.loads(f.attrs["provenance"])                      # for the reader: how it was made
+        assert made["versions"]["numpy"] == np.__version__ and made["versions"]["h5py"] == h5py.__version__
+        assert made["python"] and made["platform"] and made["made_utc"].endswith("Z") and made["command"]
         m = f["master"]
         for name in ("v", "p", "g", "pole_stretch"):
             assert m[name].dtype == np.float64 and m[name].ndim == 1
