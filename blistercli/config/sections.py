@@ -156,6 +156,15 @@ def warn_unused_extensibility(raw, skin):
             given["extensibility"], skin["material"])
 
 
+def fixes_modulus(resolved):
+    """Where a resolved config of any command fixes the skin's modulus outright (skin.E_Pa,
+    or a case's): "skin.E_Pa", "a case's skin.E_Pa", or None."""
+    if (resolved.get("skin") or {}).get("E_Pa") is not None:
+        return "skin.E_Pa"
+    cases = resolved.get("cases") or []
+    return "a case's skin.E_Pa" if any((c.get("skin") or {}).get("E_Pa") is not None for c in cases) else None
+
+
 def refuse_both_moduli(skin, where):
     """E_Pa fixes the modulus: a modulus_factor beside it would be ignored without a word."""
     if skin.get("E_Pa") is not None and skin.get("modulus_factor") is not None:

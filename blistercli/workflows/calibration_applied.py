@@ -13,6 +13,7 @@ import yaml
 
 from blistercli.config import ensemble as ensemble_config
 from blistercli.config.observations import run_at
+from blistercli.config.sections import fixes_modulus
 from blistercli.errors import InputError
 
 # the parts of a resolved config a fit depends on, besides the keys it fitted
@@ -60,14 +61,10 @@ def check_applicable(cal, spec):
                          + "; this run has " + ", ".join(repr(run[k]) for k in shown) + more
                          + ", so its values would not mean what they meant",
                          "run with the fit's values, or calibrate under this config")
-    if "skin.modulus_factor" in cal.fitted:
-        given = run.get("skin.E_Pa") is not None
-        fixed = any(key == "E_Pa" and value is not None for case in getattr(spec, "cases", ())
-                    for key, value in getattr(case, "skin", ()) if isinstance(getattr(case, "skin", ()), tuple))
-        if given or fixed:
-            where = "skin.E_Pa" if given else "a case's skin.E_Pa"
-            raise InputError("--calibration", f"{where} fixes the modulus, so the fitted skin.modulus_factor "
-                             "(and its uncertainty) would be inert", "remove E_Pa to apply the calibration")
+    where = fixes_modulus(spec.resolved)
+    if "skin.modulus_factor" in cal.fitted and where:
+        raise InputError("--calibration", f"{where} fixes the modulus, so the fitted skin.modulus_factor "
+                         "(and its uncertainty) would be inert", "remove E_Pa to apply the calibration")
 
 
 def check_calibrated_yaml(cal):
