@@ -5,6 +5,16 @@ from blistercli.commands.options import verbosity
 from blistercli.physics.skin import MATERIALS, MODULUS_LAWS
 
 
+def _option_of(field):
+    """The option a case's key came from (cases[3].skin.R0_m -> --R0-m); None if none did."""
+    import re
+    m = re.fullmatch(r"cases\[\d+\]\.(?:skin\.)?(\w+)", field)
+    if not m:
+        return None
+    return {"rho_rel": "--rho-rel", "T_K": "--T-K", "R0_m": "--R0-m", "H_m": "--H-m", "G0_J_per_m2": "--G0-J-per-m2",
+            "modulus_factor": "--modulus-factor", "E_Pa": "--E-Pa", "modulus_law": "--modulus-law"}.get(m.group(1))
+
+
 def _many(name, help, *aliases):
     return click.option(name, *aliases, multiple=True, type=float, help=help + " (repeatable)")
 
@@ -41,8 +51,10 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
     """
     from blistercli.config import pvtable as config
     from blistercli.config.schema import load_yaml
+    from blistercli.errors import InputError
     from blistercli.workflows.pvtable import write_table
     raw = load_yaml(config_path, "--config") if config_path else {}
+    typed = not raw.get("cases")                  # every case is then made from the options
     for key, value in (("nodes", nodes), ("v_max", v_max)):
         if value is not None:
             raw[key] = value
@@ -60,6 +72,12 @@ def command(out, config_path, rho_rel, T_K, R0_m, H_m, G0_J_per_m2, modulus_fact
         from blistercli.workflows.calibration_applied import with_calibration
         spec = with_calibration(read_calibration(calibration_dir), raw, ("skin", "gel"), config.resolve)
     else:
-        spec = config.resolve(raw)
+        try:
+            spec = config.resolve(raw)
+        except InputError as exc:                 # a case made from the options: name the option typed
+            option = _option_of(exc.field) if typed else None
+            if option is None:
+                raise
+            raise InputError(option, exc.problem, exc.fix) from None
     path, cached = write_table(out, spec, force=force)
     click.echo(f"{path}{' (cached)' if cached else ''}")

@@ -6,10 +6,15 @@ from pathlib import Path
 from blistercli.errors import InputError
 
 
+# shipped files beside the ensemble configs that are not ones
+NOT_ENSEMBLE = {"phase-example"}
+
+
 def shipped_configs():
     """{name: path} of the ensemble configs shipped with the package (default, ...)."""
     root = resources.files("blistercli") / "configs"
-    return {p.name[:-5]: Path(str(p)) for p in root.iterdir() if p.name.endswith(".yaml")}
+    return {p.name[:-5]: Path(str(p)) for p in root.iterdir()
+            if p.name.endswith(".yaml") and p.name[:-5] not in NOT_ENSEMBLE}
 
 
 def shipped(relative):

@@ -191,6 +191,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             from tqdm import tqdm
             bar = tqdm(total=budget, unit="evaluation", desc="calibrate: search", leave=False)
         started = time.perf_counter()
+        reused, made_here = [0], set()    # evaluations read back from an earlier run; this run's
 
         def f(u):
             x = to_x(u)
@@ -199,6 +200,9 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             if values is None:
                 values = evaluate(spec, curve, mapper, stated)
                 cache.put(x, values)
+                made_here.add(tuple(x))
+            elif tuple(x) not in made_here:
+                reused[0] += 1
             total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
             trace.append((x, total, terms, worst, values))
             if bar:
@@ -245,7 +249,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
                   "worst_margin": worst, "values": values, "config": cfg, "spec": spec, "trace": trace,
-                  "evaluations": len(trace), "seconds": elapsed, "bounds": fit,
+                  "evaluations": len(trace), "reused": reused[0], "seconds": elapsed, "bounds": fit,
                   "observations": observations, "trends": trends, "conditions": conditions,
                   "converged": found.converged, "search": found.message, "optimum_checked": checked,
                   **uncertainty}
@@ -353,7 +357,9 @@ def report(result, source):
     spec = result["spec"]
     lines = [f"# Calibration report: {source}", "",
              f"Written by `blister calibrate` (blistercli {__version__}). {result['evaluations']} evaluations "
-             f"of the objective in {result['seconds']:.1f} s; each runs {spec.replicates} "
+             f"of the objective in {result['seconds']:.1f} s"
+             + (f" ({result['reused']} of them read back from an earlier run: the time is this run's)"
+                if result.get("reused") else "") + f"; each runs {spec.replicates} "
              f"seeded replicates (the same seeds every time) at each of the {len(result['conditions'])} "
              f"observed conditions on a {spec.lattice.sites} x {spec.lattice.sites} lattice. Densities "
              f"are per mm^2, read when the gel's influx falls below {spec.read.stall_fraction:g} of its "

@@ -77,11 +77,11 @@ def test_yaml_config(tmp_path):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["--H-m", "0"], ["H_m", "out of range"]),
-    (["--R0-m", "-1e-3"], ["R0_m"]),
-    (["--E-Pa", "-5"], ["E_Pa"]),
-    (["--rho-rel", "0"], ["rho_rel"]),
-    (["--T-K", "500"], ["T_K", "273.15"]),
+    (["--H-m", "0"], ["--H-m", "out of range"]),           # the option typed, not cases[0]'s key
+    (["--R0-m", "-1e-3"], ["--R0-m"]),
+    (["--E-Pa", "-5"], ["--E-Pa"]),
+    (["--rho-rel", "0"], ["--rho-rel"]),
+    (["--T-K", "500"], ["--T-K", "273.15"]),
     (["--G0", "-0.1"], ["G0"]),
     (["--T-K", "abc"], ["abc"]),
 ])
@@ -122,3 +122,9 @@ def test_a_case_in_the_old_flat_layout_says_where_its_keys_went(tmp_path):
     cfg.write_text("cases:\n  - {R0_m: 2.0e-3, E_Pa: 1.0e6}\n")
     assert_one_line_error(invoke("pv-table", "--config", cfg, "--out", tmp_path / "o.h5", cwd=tmp_path),
                           "cases[0].R0_m", "cases[0].skin.R0_m")
+
+
+@pytest.mark.parametrize("args, option", [(["--T-K", "40"], "--T-K"), (["--R0-m", "-1"], "--R0-m")])
+def test_a_bad_option_is_named_as_typed(tmp_path, args, option):
+    """Issue 35: it blamed cases[0].T_K, a key the user never wrote."""
+    assert_one_line_error(invoke("pv-table", *args, "--out", tmp_path / "t.h5", cwd=tmp_path), option, "out of range")

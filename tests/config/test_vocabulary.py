@@ -127,6 +127,7 @@ def test_shipped_configs_are_found_from_an_empty_folder(tmp_path, monkeypatch):
     assert resources.shipped("paper/fig9.yaml").is_file()
     proc = invoke("ensemble", "no-such-config", cwd=tmp_path)
     assert proc.returncode == 2 and "default" in proc.stderr and "alpha-sweep" in proc.stderr
+    assert "phase-example" not in proc.stderr               # offered only where an ensemble config is wanted
 
 
 def test_quiet_is_one_option_before_or_after_the_command(tmp_path):

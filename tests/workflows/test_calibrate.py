@@ -83,6 +83,9 @@ def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
         return serial_map(fn, args)
     again = cal.calibrate(d / "obs.yaml", d / "out", mapper=counting, curve=curve)
     assert again["fit"] == result["fit"] and len(calls) == len(files[::3])
+    # the report says its time is this run's, with how many evaluations it read back
+    assert result["reused"] == 0 and again["reused"] == len(files) - len(files[::3])
+    assert f"({again['reused']} of them read back from an earlier run" in (d / "out/report.md").read_text()
 
 
 def test_the_shipped_observation_files_hold_what_they_say():
