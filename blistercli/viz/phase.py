@@ -53,8 +53,19 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
     with np.errstate(invalid="ignore"):
         ax.contour(T_K, rho_rel, np.where(np.isfinite(gamma), gamma, 0.0), levels=[1.0], colors="k",
                    linestyles="--")
-    handles = [Line2D([], [], color="k", label="beta = 1 (the paper's criterion)"),
-               Line2D([], [], color="k", ls="--", label="gamma = 1 (one blister inflates)")]
+    # a line is named only where the map crosses it (a skin that inflates everywhere has none)
+    def crosses(values):
+        with np.errstate(invalid="ignore"):
+            return bool(np.nanmin(values) < 1.0 < np.nanmax(values))
+    handles = []
+    if crosses(b):
+        handles.append(Line2D([], [], color="k", label="beta = 1 (the paper's criterion)"))
+    if crosses(np.where(np.isfinite(gamma), gamma, np.nan)):
+        handles.append(Line2D([], [], color="k", ls="--", label="gamma = 1 (one blister inflates)"))
+    if not handles:
+        side = "inflates" if np.nanmin(np.where(np.isfinite(gamma), gamma, np.inf)) > 1.0 else "stays flat"
+        handles.append(Line2D([], [], ls="", label=f"no beta = 1 or gamma = 1 line: one blister {side} "
+                                                   "everywhere on the map"))
     inside = (b_lattice >= rho_rel[0]) & (b_lattice <= rho_rel[-1])
     if np.any(inside):
         handles += ax.plot(np.asarray(bT)[inside], b_lattice[inside], "ks-", ms=5, lw=0.8,
