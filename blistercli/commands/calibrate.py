@@ -21,9 +21,13 @@ log = logging.getLogger("blistercli")
 @click.option("--max-evaluations", type=click.IntRange(4, 100000),
               help="The search's budget (default 30 for one key, 40 per key for more); the intervals' "
                    "profiles are evaluated on top of it.")
+@click.option("--parameter-sets", type=click.IntRange(2, 1000),
+              help="Parameter sets drawn from the intervals for predictions, each a sub-run of a "
+                   "--calibration run (default 8).")
 @verbosity
 @click.pass_context
-def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler, max_evaluations):
+def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler, max_evaluations,
+            parameter_sets):
     """Fit the keys under fit: to the observations; write calibrated.yaml, report.md and
     calibration.h5.
 
@@ -49,7 +53,8 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
             mapper = dask_map(scheduler, n_jobs)
         try:
             result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
-                               force=force, mapper=mapper, max_evaluations=max_evaluations)
+                               force=force, mapper=mapper, max_evaluations=max_evaluations,
+                               **({"parameter_sets": parameter_sets} if parameter_sets else {}))
         finally:
             if mapper is not None:
                 mapper.close()

@@ -54,6 +54,9 @@ from blistercli.workflows.ensemble.cases import case_setups
 
 log = logging.getLogger("blistercli")
 
+# parameter sets drawn from the intervals for predictions: each runs every condition as a
+# sub-run, so a prediction costs (1 + this) ensembles
+PARAMETER_SETS = 8
 MARGIN = 0.05             # log gamma_L beyond which the criterion and the lattice agree
 # a point this much better (chi^2) than the search's, met on a profile, restarts the profiles
 REPROFILE_GAIN = 0.5
@@ -152,7 +155,7 @@ def objective(values, observations, conditions, trends=(), full=1.0):
 # ---------------------------------------------------------------------------- the search
 
 def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, curve=None, mapper=None,
-              max_evaluations=None, force=False, intervals=True, start=None):
+              max_evaluations=None, force=False, intervals=True, start=None, parameter_sets=PARAMETER_SETS):
     """Fit, write DIR/calibrated.yaml, DIR/report.md and DIR/calibration.h5; returns a dict
     with the fitted values, the objective and the trace."""
     from blistercli.store import curves
@@ -244,7 +247,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         points = [(np.log(t[0]), t[1]) for t in trace]
         chi2 = lambda v: objective(v, observations, conditions, trends, spec.full_density_per_mm2)[0]  # noqa: E731
         optima = (resampled_optima([(np.log(t[0]), t[4]) for t in trace], chi2) if profiles else None)
-        uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima)
+        uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima, parameter_sets)
         cfg = as_written(dict(spec.resolved, name="calibrated"), base, fit)
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]
         result = {"fit": dict(zip(keys, map(float, x_best))), "objective": total, "terms": terms, "met": met,
@@ -263,7 +266,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
     return result
 
 
-def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima=None, samples=8):
+def _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima=None, samples=PARAMETER_SETS):
     """Intervals [config units] per key and level (the profile's, widened by the resampled
     optima's spread), the profile's own, whether the data constrain each key, the
     correlations, the profiles, and parameter sets drawn for predictions."""

@@ -580,3 +580,16 @@ def test_the_search_budget_is_the_users_to_set(tmp_path):
     assert "stopped at the budget of 4 evaluations" in (tmp_path / "f" / "report.md").read_text()
     assert_one_line_error(invoke("calibrate", obs, "--out", tmp_path / "g", "--max-evaluations", "2", cwd=tmp_path),
                           "--max-evaluations")
+
+
+def test_the_number_of_parameter_sets_is_the_users_to_set(tmp_path):
+    """Issue 35: predictions drew a fixed 8 sets; --parameter-sets sets it (its help names the default)."""
+    import h5py
+
+    from blistercli.workflows.calibrate import PARAMETER_SETS
+    obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
+    invoke("calibrate", obs, "--out", tmp_path / "f", "--max-evaluations", "4", "--parameter-sets", "3",
+           "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
+    with h5py.File(tmp_path / "f" / "calibration.h5") as f:
+        assert f["samples"].shape[0] == 3
+    assert f"(default {PARAMETER_SETS})" in invoke("calibrate", "--help").stdout.replace("\n", " ").replace("  ", " ")
