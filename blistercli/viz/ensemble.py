@@ -195,6 +195,12 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
     panels = len(cases) + (1 if specimen_m and specimen_m[0] else 0)
     rows = int(np.ceil(panels / cols)) or 1
     fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.8, 3.4 * rows), squeeze=False)
+    heading = (f"{title}\n(first replicate of each case, seen from above: each blister a dome over its "
+               "neck, to scale; grey: every defect)")
+    # room above the panels for the heading's lines and the panels' three-line titles [in],
+    # made before the colour bar takes its share
+    room = 0.17 * (heading.count("\n") + 1) + 0.55
+    fig.subplots_adjust(top=1.0 - room / fig.get_size_inches()[1], hspace=0.6)
     for ax in axes.flat[len(cases):]:
         ax.set_axis_off()
     if panels > len(cases):
@@ -213,11 +219,15 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
         ax.set_ylim(0, n_side * l_mm)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
-        ax.set_title(f"{c.rho_rel:g} rho0, {c.T_K:g} K: n = {c.density:.3g} /mm^2", fontsize=8)
+        # the replicate drawn, beside the case's number as the density figure gives it
+        shown = float(np.sum(r.inflated > 0)) / (n_side * l_mm) ** 2
+        n, _, _ = _band(c)
+        which = "prediction median" if c.summary.get("prediction_q50_per_mm2") is not None else "mean"
+        ax.set_title(f"{c.rho_rel:g} rho0, {c.T_K:g} K\nthis replicate: n = {shown:.3g} /mm^2\n"
+                     f"case {which}: {n:.3g} /mm^2", fontsize=7)
     for ax in axes.flat[:len(cases)]:
         ax.set_xlabel("mm", fontsize=7)
     sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
     fig.colorbar(sm, ax=axes.ravel().tolist(), label="blister height [mm]", shrink=0.8)
-    fig.suptitle(f"{title}\n(first replicate of each case, seen from above: each blister a dome over its "
-                 "neck, to scale; grey: every defect)", fontsize=9)
+    fig.suptitle(heading, fontsize=9)
     return common.save(fig, path, style)
