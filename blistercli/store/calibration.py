@@ -5,6 +5,7 @@ import json
 import logging
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -96,18 +97,28 @@ class Evaluations:
                          x=np.asarray(x, float), **arrays)
 
 
+class TraceEntry(NamedTuple):
+    """One evaluation of a fit, as the search made it and calibration.h5 stores it."""
+
+    x: np.ndarray               # the fitted keys' values [config units]
+    objective: float
+    terms: np.ndarray           # each observation's term, then each trend's
+    worst_margin: float         # the worst yes/no margin (log gamma_L, signed)
+    values: list                # per condition: (densities, late densities, margins) per replicate
+
+
 def write_trace(path, inputs, result):
     keys = list(result["fit"])
     with hdf5.atomic_h5(path, inputs, "calibration") as f:
         trace = result["trace"]
-        hdf5.add_dataset(f, "x", np.array([t[0] for t in trace]).reshape(len(trace), len(keys)), "config units",
+        hdf5.add_dataset(f, "x", np.array([t.x for t in trace]).reshape(len(trace), len(keys)), "config units",
                          "parameter values evaluated, columns in the order of attribute fit_keys")
-        hdf5.add_dataset(f, "objective", [t[1] for t in trace], "1", "objective at each evaluation")
-        hdf5.add_dataset(f, "terms", np.array([t[2] for t in trace]), "1",
+        hdf5.add_dataset(f, "objective", [t.objective for t in trace], "1", "objective at each evaluation")
+        hdf5.add_dataset(f, "terms", np.array([t.terms for t in trace]), "1",
                          "each observation's term, then each trend's, at each evaluation, in the file's order")
-        hdf5.add_dataset(f, "worst_margin", [t[3] for t in trace], "1",
+        hdf5.add_dataset(f, "worst_margin", [t.worst_margin for t in trace], "1",
                          "worst yes/no margin (log gamma_L, signed) at each evaluation")
-        dens = np.array([[v[0].mean() for v in t[4]] for t in trace])
+        dens = np.array([[v[0].mean() for v in t.values] for t in trace])
         hdf5.add_dataset(f, "density_mean_per_mm2", dens, "1/mm^2",
                          "model density at each condition (attribute conditions) at each evaluation")
         for key, prof in result.get("profiles", {}).items():

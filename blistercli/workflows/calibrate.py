@@ -47,6 +47,7 @@ from blistercli.config.observations import (conditions_of, load_observations, ru
                                             value_at)
 from blistercli.constants import RHO0
 from blistercli.store import calibration as calibration_store
+from blistercli.store.calibration import TraceEntry
 from blistercli.store.atomic import check_writable, folder_lock, write_text_atomic
 from blistercli.store.stamps import config_hash
 from blistercli.workflows.ensemble import replicate
@@ -207,7 +208,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             elif tuple(x) not in made_here:
                 reused[0] += 1
             total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
-            trace.append((x, total, terms, worst, values))
+            trace.append(TraceEntry(x, total, terms, worst, values))
             if bar:
                 bar.update()
             return total
@@ -223,7 +224,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                     bar.total = bar.n + len(keys) * most_evaluations(len(keys))
                     bar.refresh()
                 profiles = [profile(f, best_u, lo, hi, j) for j in range(len(keys))]
-                seen_u, seen = min(((np.log(t[0]), t[1]) for t in trace), key=lambda t: t[1])
+                seen_u, seen = min(((np.log(t.x), t.objective) for t in trace), key=lambda p: p[1])
                 checked = bool(seen >= best_value - REPROFILE_GAIN)
                 if checked:
                     break
@@ -244,9 +245,9 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
         values = cache.get(x_best) or evaluate(spec, curve, mapper, stated)
         total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
         elapsed = time.perf_counter() - started
-        points = [(np.log(t[0]), t[1]) for t in trace]
+        points = [(np.log(t.x), t.objective) for t in trace]
         chi2 = lambda v: objective(v, observations, conditions, trends, spec.full_density_per_mm2)[0]  # noqa: E731
-        optima = (resampled_optima([(np.log(t[0]), t[4]) for t in trace], chi2) if profiles else None)
+        optima = (resampled_optima([(np.log(t.x), t.values) for t in trace], chi2) if profiles else None)
         uncertainty = _uncertainty(keys, profiles, points, to_x, best_u, lo, hi, optima, parameter_sets)
         cfg = as_written(dict(spec.resolved, name="calibrated"), base, fit)
         met = [_met(o, values[conditions.index((o["rho_rel"], o["T_K"]))][0]) for o in observations]

@@ -431,7 +431,7 @@ def small_fit(tmp_path_factory, default_curve):
 
 def test_bounds_at_a_keys_documented_range_are_accepted_and_kept(small_fit):
     _, _, result = small_fit
-    x = np.array([t[0][0] for t in result["trace"]])
+    x = np.array([t.x[0] for t in result["trace"]])
     assert result["evaluations"] >= 4 and np.all((x >= 0.001) & (x <= 1000.0))
 
 

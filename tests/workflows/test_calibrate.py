@@ -73,7 +73,7 @@ def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_pa
 def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
     d, result = synthetic
     files = sorted((d / "out/evaluations").glob("*.npz"))
-    assert len(files) == len({tuple(f"{v:.12g}" for v in t[0]) for t in result["trace"]})   # one per x
+    assert len(files) == len({tuple(f"{v:.12g}" for v in t.x) for t in result["trace"]})   # one per x
     for f in files[::3]:
         f.unlink()
     calls = []
