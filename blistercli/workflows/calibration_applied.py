@@ -122,6 +122,6 @@ def with_calibration(cal, raw, names, resolve):
     try:
         spec = resolve(merged)
     except InputError as exc:
-        raise InputError(f"--calibration ({cal.path.name}) with --config: {exc.field}", exc.problem, exc.fix) from None
+        raise InputError(f"--calibration ({cal.path.name}) with your keys: {exc.field}", exc.problem, exc.fix) from None
     check_applicable(cal, spec)
     return spec
