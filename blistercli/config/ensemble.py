@@ -223,18 +223,14 @@ def load_raw(path, field="config", _seen=()):
         if (value is None or value == {}) and isinstance(under.get(key), dict):
             raise InputError(key, f"is empty in {path.name}, which would drop the {key} section of its "
                              f"base {below.name}", f"remove '{key}:' to keep the base's, or give the keys it changes")
-    return _merge(under, raw)
+    return merge_under(under, raw)
 
 
 def merge_under(under, over):
     """``over`` merged over ``under``, section by section and key by key (as a base)."""
-    return _merge(under, over)
-
-
-def _merge(under, over):
     out = dict(under)
     for key, value in over.items():
-        out[key] = _merge(under[key], value) if isinstance(value, dict) and isinstance(under.get(key), dict) else value
+        out[key] = merge_under(under[key], value) if isinstance(value, dict) and isinstance(under.get(key), dict) else value
     return out
 
 

@@ -40,8 +40,8 @@ class Field:
         return f"a {self.kind.__name__}"
 
 
-# libyaml's parser where PyYAML was built with it (a 20000-observation file: 15 s -> 1 s);
-# the same safe constructors either way
+# libyaml's parser where PyYAML was built with it (several times faster on a long
+# observations file); the same safe constructors either way
 class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
     """SafeLoader that refuses a mapping with a repeated key (PyYAML keeps the last)."""
 

@@ -46,11 +46,12 @@ def fitted_model(cal):
                          "run blister calibrate again with this version") from None
 
 
-def check_applicable(cal, spec):
+def check_applicable(cal, spec, fit_model=None):
     """Refuse ``spec`` (a RunSpec, PhaseSpec or PVTableSpec with the calibration's values
     applied) where it differs from the model ``cal`` was fitted under, in any key both
-    hold, or where a key makes a fitted one inert."""
-    fit = _flat(fitted_model(cal))
+    hold, or where a key makes a fitted one inert. ``fit_model``: :func:`fitted_model`'s, if
+    the caller has it."""
+    fit = _flat(fit_model or fitted_model(cal))
     run = _flat(spec.resolved)
     differ = [k for k in sorted(fit) if k.startswith(DEPENDS_ON) and k not in cal.fitted and k in run
               and not _same(fit[k], run[k])]
@@ -107,21 +108,15 @@ def applied(cal, path, settings):
     return spec
 
 
-def fitted_sections(cal, names):
-    """The fit's resolved sections ``names`` (with its fitted values): the model a phase
-    diagram or P-V table of the calibration starts from, under the user's own keys."""
-    model = fitted_model(cal)
-    return {name: copy.deepcopy(model[name]) for name in names if name in model}
-
-
 def with_calibration(cal, raw, names, resolve):
     """``resolve`` of the user's raw config over the fit's sections ``names``, refused where
     the user's keys change what the fit depended on."""
     check_calibrated_yaml(cal)
-    merged = ensemble_config.merge_under(fitted_sections(cal, names), raw)
+    model = fitted_model(cal)                 # the phase diagram's or table's starting point
+    merged = ensemble_config.merge_under({n: copy.deepcopy(model[n]) for n in names if n in model}, raw)
     try:
         spec = resolve(merged)
     except InputError as exc:
         raise InputError(f"--calibration ({cal.path.name}) with your keys: {exc.field}", exc.problem, exc.fix) from None
-    check_applicable(cal, spec)
+    check_applicable(cal, spec, model)
     return spec

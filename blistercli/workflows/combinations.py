@@ -50,14 +50,18 @@ class Combination:
     boundary_rho_rel: tuple       # the lattice criterion's rho_c/rho0 at BOUNDARY_T_K (nan: none)
 
 
-def best_factor(spec, curve, obs, factors=41):
-    """The modulus factor (a log grid up to E = the range's top at every condition) meeting
-    the most statements by the lattice criterion, then with the largest worst margin:
-    (factor, statements met, the grid's top)."""
+def factor_top(spec, obs):
+    """The largest modulus factor that keeps E within the physical range at every condition."""
     rho = np.array([o[0] for o in obs]) * RHO0
     T = np.array([o[1] for o in obs])
-    e1 = float(np.max(spec.model.skin.modulus(rho, T)) / spec.model.skin.modulus_factor)
-    top = ranges.SKIN_MODULUS.high / e1
+    return ranges.SKIN_MODULUS.high * spec.model.skin.modulus_factor / float(np.max(spec.model.skin.modulus(rho, T)))
+
+
+def best_factor(spec, curve, obs, factors=41):
+    """The modulus factor (a log grid up to :func:`factor_top`) meeting the most statements
+    by the lattice criterion, then with the largest worst margin: (factor, statements met,
+    the grid's top)."""
+    top = factor_top(spec, obs)
     best = None
     for m in np.geomspace(top * 1e-4, top, factors):
         mg = margins(spec.model.with_values({"skin.modulus_factor": float(m)}), curve, spec.lattice, obs)
@@ -96,8 +100,7 @@ def scan(folder, n_jobs=None, sites=20, replicates=REPLICATES, factors=41):
     folder = Path(folder)
     base = {"seed": SEED, "replicates": replicates, "grid": GRID, "alpha": [], "read": {"at": "end"},
             "lattice": {"sites": sites}}
-    default = config.resolve(dict(base, name="default"))
-    top = best_factor(default, curves.master_curve(default.model.skin.curve_inputs()), obs, factors=2)[2]
+    top = factor_top(config.resolve(dict(base, name="default")), obs)
     out = [_evaluate(dict(base, name="default"), sections.GEL["chi_model"].default, "default", top,
                      folder / "default", obs, n_jobs)]
     for material, law, chi in itertools.product(("neo-hookean", "gent"), ("constant", "collapse"),

@@ -140,9 +140,9 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
                                    intervals=not quick)
 
     # every skin within physical bounds, and the default (the paper's folders are its own)
-    size = dict(sites=6, replicates=2, factors=9) if quick else {}
-    skins = combinations.table_lines(combinations.scan(out / "combinations", n_jobs=n_jobs, **size),
-                                     **{k: v for k, v in size.items() if k != "factors"})
+    size = dict(sites=6, replicates=2) if quick else dict(sites=20, replicates=combinations.REPLICATES)
+    scanned = combinations.scan(out / "combinations", n_jobs=n_jobs, factors=9 if quick else 41, **size)
+    skins = combinations.table_lines(scanned, **size)
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
     doc = comparison(curve, pd_spec, runs, fits, pred, quick, skins)
     write_text_atomic(out / "paper-comparison.md", doc)

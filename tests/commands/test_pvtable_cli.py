@@ -126,5 +126,5 @@ def test_a_case_in_the_old_flat_layout_says_where_its_keys_went(tmp_path):
 
 @pytest.mark.parametrize("args, option", [(["--T-K", "40"], "--T-K"), (["--R0-m", "-1"], "--R0-m")])
 def test_a_bad_option_is_named_as_typed(tmp_path, args, option):
-    """Issue 35: it blamed cases[0].T_K, a key the user never wrote."""
+    """The error names the option typed, not cases[0].T_K, a key the user never wrote."""
     assert_one_line_error(invoke("pv-table", *args, "--out", tmp_path / "t.h5", cwd=tmp_path), option, "out of range")

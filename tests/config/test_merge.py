@@ -1,5 +1,5 @@
 """A merge that says what it does: base chains, empty sections and --set never change a
-parameter without a word (issue 34: each test failed on 0.9.0)."""
+parameter without a word (issue 34)."""
 import pytest
 import yaml
 

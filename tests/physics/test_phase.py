@@ -263,7 +263,7 @@ def test_conditions_off_the_grid_are_said_and_observations_are_refused_for_a_dia
 
 
 def test_a_diagram_of_other_inputs_is_not_replaced_without_force(tmp_path):
-    """Issue 35: a re-run with other inputs replaced the file and left the old figures."""
+    """A diagram of other inputs, whose figures lie beside it, is replaced only when asked."""
     out = tmp_path / "pd.h5"
     invoke("phase-diagram", "--rho-points", "4", "--T-points", "3", "--out", out, cwd=tmp_path, check=True)
     before = out.stat().st_mtime_ns

@@ -583,7 +583,7 @@ def test_the_search_budget_is_the_users_to_set(tmp_path):
 
 
 def test_the_number_of_parameter_sets_is_the_users_to_set(tmp_path):
-    """Issue 35: predictions drew a fixed 8 sets; --parameter-sets sets it (its help names the default)."""
+    """--parameter-sets sets how many sets a prediction draws (its help names the default)."""
     import h5py
 
     from blistercli.workflows.calibrate import PARAMETER_SETS

@@ -182,7 +182,7 @@ def test_a_calibration_is_refused_where_its_fit_meant_something_else(synthetic, 
 
 
 def test_set_of_a_fitted_key_with_its_calibration_is_refused(synthetic, tmp_path):
-    """Issue 35: it replaced the value in every parameter set while the run still claimed
+    """Setting a fitted key would replace it in every parameter set while the run claimed
     the calibration's uncertainty."""
     cal, cfg = _copy_of(synthetic, tmp_path)
     proc = invoke("ensemble", cfg, "--calibration", cal, "--set", "site.l_over_lc=0.5", "--out", tmp_path / "p",
