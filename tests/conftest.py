@@ -53,3 +53,25 @@ def ref_curve():
     """A tighter reference: more nodes, same volumes."""
     from blistercli.physics import master
     return master.build_master_curve(nodes=64, tol=1e-13)
+
+
+@pytest.fixture(autouse=True)
+def figures_pass_review(monkeypatch):
+    """Every figure a test makes the tool save is reviewed as a journal would
+    (blistercli.viz.layout): the test fails, naming each figure and its defects, if any
+    has one."""
+    from blistercli.viz import common, layout
+    save, found = common.save, []
+
+    def reviewed(fig, path, style=None):
+        defects = layout.layout_defects(fig, common.saved_canvas(fig))
+        written = save(fig, path, style)
+        if written.suffix == ".png":
+            defects += layout.border_ink(written)
+        if defects:
+            found.append(f"{written.name}: " + "; ".join(defects))
+        return written
+    monkeypatch.setattr(common, "save", reviewed)
+    yield
+    if found:
+        pytest.fail("figures a reviewer would send back:\n" + "\n".join(found), pytrace=False)
