@@ -2,7 +2,15 @@
 from dataclasses import dataclass
 from pathlib import Path
 
-FORMATS = ("png", "pdf", "svg")
+from blistercli.constants import FIGURE_FORMATS as FORMATS
+from blistercli.viz import figure_data
+
+# the symbols every figure writes the same way (mathtext)
+RHO0 = r"$\rho_0$"
+PER_MM2 = r"mm$^{-2}$"
+RHO_AXIS = r"crosslink density $\rho/\rho_0$ [-]"
+T_AXIS = r"temperature $T$ [K]"
+DENSITY_AXIS = r"blister density $n$ [mm$^{-2}$]"
 
 
 # every figure names its maker in its metadata, so a file at a figure's path that does not
@@ -56,21 +64,39 @@ def save(fig, path, style=None):
                          "choose another --out stem, or pass --force to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
     key = "Creator" if style.format in ("pdf", "svg") else "Software"
-    # ink past the canvas (a long title, a tick label, a legend outside the axes) would be
+    data_path = path.with_suffix(".csv")
+    if style.keep_foreign and data_path.exists() and not figure_data.written_here(data_path):
+        from blistercli.errors import InputError
+        pyplot.close(fig)
+        raise InputError("--out", f"{data_path} exists and blistercli did not write it",
+                         "choose another --out stem, or pass --force to replace it")
+    canvas = saved_canvas(fig)
+    # ink past the figure (a long title, a tick label, a legend outside the axes) would be
     # cut: the canvas then grows to hold it, and only then (a journal's width is kept otherwise)
-    extra = {"bbox_inches": "tight", "pad_inches": 0.04} if _runs_off(fig) else {}
+    extra = {} if canvas is fig.bbox else {"bbox_inches": "tight", "pad_inches": PAD_INCHES}
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=style.dpi, format=style.format, metadata={key: CREATOR}, **extra)
+    # the numbers drawn, beside the figure, so a user can redraw it in their own style
+    from blistercli import __version__
+    with atomic_path(data_path) as tmp:
+        Path(tmp).write_text(figure_data.csv_text(fig, path.name, __version__), encoding="utf-8")
     pyplot.close(fig)
     return path
 
 
-def _runs_off(fig):
-    """Whether anything drawn on ``fig`` lies outside its canvas."""
+PAD_INCHES = 0.04
+
+
+def saved_canvas(fig):
+    """The area ``save`` writes, in display pixels: the figure, or, when something drawn
+    lies outside it, the tight box around all ink plus PAD_INCHES."""
+    from matplotlib.transforms import Bbox
     fig.canvas.draw()
     ink = fig.get_tightbbox(fig.canvas.get_renderer())
     w, h = fig.get_size_inches()
-    return ink.x0 < 0 or ink.y0 < 0 or ink.x1 > w or ink.y1 > h
+    if ink.x0 >= 0 and ink.y0 >= 0 and ink.x1 <= w and ink.y1 <= h:
+        return fig.bbox
+    return Bbox(ink.padded(PAD_INCHES).get_points() * fig.dpi)
 
 
 def inset(ax, box, x, y, xlabel, ylabel):

@@ -26,6 +26,14 @@ def _drawing_code_key():
     return digest.hexdigest()[:16]
 
 
+def _move(figure, target):
+    """A figure and the CSV of its numbers, moved together."""
+    figure.replace(target)
+    data = figure.with_suffix(".csv")
+    if data.exists():
+        data.replace(target.with_suffix(".csv"))
+
+
 def paper_figures(paper):
     """Every figure of ``paper`` (a workflows.paper.PaperRuns) into ``paper.out/figures``;
     returns their paths."""
@@ -58,7 +66,7 @@ def paper_figures(paper):
     def draw_phase():
         for p in phase.phase_figures(phase_file.read(paper.phase_path), paper.phase_spec.model, curve,
                                      paper.out / "phase-diagram"):
-            p.replace(figs.folder / p.name.replace("phase-diagram-", ""))
+            _move(p, figs.folder / p.name.replace("phase-diagram-", ""))
     draw(["fig5a.png", "fig6a.png", "fig6bc.png"],
          {"config": paper.phase_spec.resolved, "h5": file_key(paper.phase_path)}, draw_phase)
 
@@ -67,7 +75,7 @@ def paper_figures(paper):
         for p in ensemble.ensemble_figures(ensemble_store.read_results(folder), figs.folder / "ensemble",
                                            titles=TITLES, names=NAMES, description=paper.descriptions[key],
                                            specimen_m=spec.specimen_m, **kw):
-            p.replace(figs.folder / p.name.replace("ensemble-", ""))
+            _move(p, figs.folder / p.name.replace("ensemble-", ""))
     f8 = paper.runs["fig8"][1]
     draw(["fig8c.png", "fig8d.png"], {"h5": file_key(f8 / "results.h5")},
          lambda: draw_ensemble("fig8"))
