@@ -13,3 +13,6 @@ T_PREPARATION = 293.0               # swollen reference temperature [K] (Sec. 2.
 # Documented validity ranges of the inputs (checked by the config loader).
 T_RANGE_K = (273.15, 373.15)        # liquid water
 RHO_REL_RANGE = (0.01, 100.0)       # rho / rho0
+
+# the formats every figure-drawing command writes
+FIGURE_FORMATS = ("png", "pdf", "svg")

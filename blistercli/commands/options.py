@@ -4,6 +4,8 @@ import sys
 
 import click
 
+from blistercli.constants import FIGURE_FORMATS
+
 log = logging.getLogger("blistercli")
 
 
@@ -35,3 +37,11 @@ def verbosity(fn):
 
 def quiet(ctx):
     return ctx.find_root().ensure_object(dict).get("quiet", False)
+
+
+def figure_format(fn):
+    """--format and --dpi of every command that draws figures (imports no matplotlib)."""
+    fn = click.option("--dpi", type=click.IntRange(30, 1200), default=150, show_default=True,
+                      help="Resolution of png output.")(fn)
+    return click.option("--format", "fmt", type=click.Choice(FIGURE_FORMATS), default="png",
+                        show_default=True, help="File format: png, or pdf/svg (vector) for publication.")(fn)

@@ -3,7 +3,7 @@ import logging
 
 import click
 
-from blistercli.commands.options import verbosity
+from blistercli.commands.options import figure_format, verbosity
 from blistercli.physics.gel import CHI_MODELS
 from blistercli.physics.skin import MATERIALS, MODULUS_LAWS
 
@@ -22,11 +22,12 @@ log = logging.getLogger("blistercli")
 @click.option("--T-points", "T_points", type=int, help="grid.T_points.")
 @click.option("--calibration", "calibration_dir", type=click.Path(),
               help="A blister calibrate folder: the diagram of its fitted model (its skin, gel, site, lattice and specimen).")
-@click.option("--plot", is_flag=True, help="Also write PNG analogues of Figs. 5a and 6a-c.")
+@click.option("--plot", is_flag=True, help="Also write analogues of Figs. 5a and 6a-c (in --format).")
+@figure_format
 @click.option("--force", is_flag=True, help="Recompute even if the file matches its inputs; replace a file blistercli did not write.")
 @verbosity
 def command(out, config_path, chi_model, modulus_law, material, extensibility, rho_points, T_points, calibration_dir,
-            plot, force):
+            plot, fmt, dpi, force):
     """beta(rho, T), the beta = 1 boundary and the eq. 5 coefficients."""
     from blistercli.config import phase as config
     from blistercli.config.schema import load_yaml
@@ -62,7 +63,9 @@ def command(out, config_path, chi_model, modulus_law, material, extensibility, r
     if plot:
         from blistercli.store import curves
         from blistercli.store import phase as phase_file
+        from blistercli.viz.common import FigureStyle
         from blistercli.viz.phase import phase_figures
         d = d or phase_file.read(path)
-        for p in phase_figures(d, spec.model, curves.master_curve(spec.model.skin.curve_inputs()), path.with_suffix(""), spec.conditions):
+        for p in phase_figures(d, spec.model, curves.master_curve(spec.model.skin.curve_inputs()), path.with_suffix(""),
+                               spec.conditions, style=FigureStyle(fmt, dpi)):
             click.echo(str(p))

@@ -4,8 +4,7 @@ from pathlib import Path
 
 import click
 
-from blistercli.commands.options import verbosity
-from blistercli.viz.common import FORMATS
+from blistercli.commands.options import figure_format, verbosity
 
 log = logging.getLogger("blistercli")
 
@@ -94,13 +93,17 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
         from blistercli.store.calibration import read_comparison, read_profiles
         from blistercli.viz.calibration import observations_figure, profile_figure
         profiles, fitted = _read(folder, read_profiles, "calibration")
-        drawn = [observations_figure(*_read(folder, read_comparison, "calibration"), folder / "observations.png",
-                                     title=folder.name, style=style)]
+        observed, conditions, density, replicates = _read(folder, read_comparison, "calibration")
+        drawn = [observations_figure(observed, conditions, density, folder / "observations.png",
+                                     title=folder.name, style=style, replicates=replicates)]
         if not profiles:
             log.warning("%s holds no profiles (a calibration without intervals): only the observations "
                         "figure is drawn", path)
             return drawn
-        return [profile_figure(profiles, fitted, folder / "profiles.png", title=folder.name, style=style)] + drawn
+        from blistercli.commands.describe import key_rows
+        units = {key: f.unit for key, f in key_rows()}
+        return [profile_figure(profiles, fitted, folder / "profiles.png", title=folder.name, style=style,
+                               units=units)] + drawn
     raise InputError("RUN", f"{path} is a {kind} file, which has no standard figures",
                      "give an ensemble folder, a pv-table or a phase-diagram file")
 
@@ -108,9 +111,7 @@ def plot_output(path, out_stem=None, style=None, observations_path=None):
 @click.command("plot")
 @click.argument("run_path", metavar="RUN")
 @click.option("--out", help="Stem of the figure files (default beside the input).")
-@click.option("--format", "fmt", type=click.Choice(FORMATS), default="png", show_default=True,
-              help="File format: png, or pdf/svg (vector) for publication.")
-@click.option("--dpi", type=click.IntRange(30, 1200), default=150, show_default=True, help="Resolution of png output.")
+@figure_format
 @click.option("--observations", "observations_path", type=click.Path(),
               help="An observations file (as for blister calibrate) to draw over an ensemble's densities.")
 @click.option("--force", is_flag=True, help="Replace files at the --out stem that blistercli did not write.")

@@ -155,6 +155,13 @@ class SkinParams:
         """Gent's J_m of this skin [-]; inf for the neo-Hookean material."""
         return float(self.extensibility) if self.material == "gent" else np.inf
 
+    def describe(self):
+        """The skin in words, as every figure titles it."""
+        law = ("given E" if self.E_Pa is not None
+               else f"{self.modulus_law} skin law, modulus factor {self.modulus_factor:g}")
+        return (f"gent skin (J_m = {self.extensibility:g}), {law}" if self.material == "gent"
+                else f"neo-Hookean skin, {law}")
+
     def curve_inputs(self):
         """The master curve's inputs (physics.master.master_inputs) for this skin's material."""
         from blistercli.physics.master import master_inputs

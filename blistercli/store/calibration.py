@@ -121,6 +121,9 @@ def write_trace(path, inputs, result):
         dens = np.array([[v[0].mean() for v in t.values] for t in trace])
         hdf5.add_dataset(f, "density_mean_per_mm2", dens, "1/mm^2",
                          "model density at each condition (attribute conditions) at each evaluation")
+        best = _nearest(np.array([t.x for t in trace]).reshape(len(trace), len(keys)), [result["fit"][k] for k in keys])
+        hdf5.add_dataset(f, "best_replicates_per_mm2", np.array([v[0] for v in trace[best].values], float),
+                         "1/mm^2", "each replicate's density at each condition at the fitted values")
         for key, prof in result.get("profiles", {}).items():
             g = f.create_group(f"profiles/{key}")
             hdf5.add_dataset(g, "log_value", prof.grid, "log(config units)", f"the profile's grid of log {key}")
@@ -170,10 +173,17 @@ class Calibration:
         """{path, input_hash}: what a run that applies it records."""
         return {"path": str(self.path.resolve()), "input_hash": self.input_hash}
 
+    best_replicates: np.ndarray = None   # [conditions, replicates] at the fitted values; None before 0.12
+
     def best_density(self):
         """The model's density at each condition at the fitted values."""
-        best = int(np.argmin(np.max(np.abs(np.log(self.x) - np.log([self.fitted[k] for k in self.fit_keys])), axis=1)))
-        return self.density_per_mm2[best]
+        return self.density_per_mm2[_nearest(self.x, [self.fitted[k] for k in self.fit_keys])]
+
+
+def _nearest(x, values):
+    """The row of the trace ``x`` [evaluations, keys] nearest ``values`` in log space: the
+    evaluation at the fitted values."""
+    return int(np.argmin(np.max(np.abs(np.log(x) - np.log(values)), axis=1)))
 
 
 def calibration_path(where, field="--calibration"):
@@ -217,6 +227,7 @@ def read_calibration(where, field="--calibration"):
             has_intervals = "profiles" in f
             samples = f["samples"][()] if "samples" in f else None
             input_hash = str(f.attrs.get("input_hash", ""))
+            replicates = f["best_replicates_per_mm2"][()] if "best_replicates_per_mm2" in f else None
     except InputError:
         raise
     except (OSError, KeyError, ValueError, TypeError) as exc:
@@ -237,7 +248,10 @@ def read_calibration(where, field="--calibration"):
     if not all(np.isfinite(v) and v > 0 for v in fitted.values()):
         raise damaged("a fitted value is not finite and positive")
     rows = () if samples is None else tuple({k: float(v) for k, v in zip(keys, row)} for row in samples)
-    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals, input_hash)
+    if replicates is not None and (replicates.ndim != 2 or len(replicates) != len(conditions)):
+        raise damaged(f"its best replicates have shape {replicates.shape}, for {len(conditions)} conditions")
+    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals, input_hash,
+                       best_replicates=replicates)
 
 
 def read_fit(folder):
@@ -274,7 +288,8 @@ def read_profiles(folder):
 
 def read_comparison(folder):
     """(observations, conditions [(rho_rel, T_K)], the model's density [1/mm^2] at each
-    condition at the fitted values) of the calibration in ``folder``: what its
-    observations figure draws."""
+    condition at the fitted values, each replicate's there [conditions, replicates] or
+    None) of the calibration in ``folder``: what its observations figure draws."""
     cal = read_calibration(folder)
-    return cal.inputs["observations"], [tuple(c) for c in cal.conditions], cal.best_density()
+    return (cal.inputs["observations"], [tuple(c) for c in cal.conditions], cal.best_density(),
+            cal.best_replicates)

@@ -58,39 +58,38 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
 
     alpha = sorted((c for c in cases if c.kind == "alpha"), key=lambda c: c.alpha)
     if alpha:
-        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        fig, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
         a = np.array([c.alpha for c in alpha])
         n, lo, hi = np.array([_band(c) for c in alpha]).T
         ax.errorbar(a, n, yerr=[n - lo, hi - n], fmt="o-", capsize=3, label="blister density n (bars: 16-84 %)")
         _ceiling(ax, cap)
-        ax.set_xlabel("alpha = q_G l / (kappa P_c) [-]")
-        ax.set_ylabel("n [1/mm^2]")
+        ax.set_xlabel(r"$\alpha = q_G l/(\kappa P_c)$ [-]")
+        ax.set_ylabel(common.DENSITY_AXIS)
         ax.set_ylim(bottom=0)
         ax2 = ax.twinx()
         ax2.plot(a, [c.summary["mean_volume_mm3"] or np.nan for c in alpha], "s--", color="tab:orange",
-                 label="mean inflated volume")
-        ax2.set_ylabel("mean inflated volume [mm^3]")
+                 label="mean inflated volume (right axis)")
+        ax2.set_ylabel(r"mean inflated volume [mm$^3$]")
         ax2.set_yscale("log")
         ax.set_title(titles.get("alpha", "Blister density and mean volume against alpha") + sub, fontsize=9)
-        fig.legend(loc="lower right", fontsize=7)
-        fig.tight_layout()
+        fig.legend(loc="outside lower center", fontsize=7, ncol=2, frameon=False)
         paths.append(common.save(fig, f"{out_stem}-{names['alpha']}", style))
-        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        fig, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
         for c in alpha[:: max(1, len(alpha) // 4)]:
             h = c.replicates[0].history
-            ax.plot(h.V_star, h.n_inflated / area, label=f"alpha = {c.alpha:g}")
+            ax.plot(h.V_star, h.n_inflated / area, label=rf"$\alpha$ = {c.alpha:g}")
         _ceiling(ax, cap)
-        ax.set_xlabel("V* (the fraction of the gel's water injected) [-]")
-        ax.set_ylabel("n [1/mm^2]")
+        ax.set_xlabel(r"$V^*$, the fraction of the gel's water injected [-]")
+        ax.set_ylabel(common.DENSITY_AXIS)
         ax.set_title(titles.get("history", "Blister density during inflation (first replicate)") + sub, fontsize=9)
-        ax.legend(fontsize=7)
-        fig.tight_layout()
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
         paths.append(common.save(fig, f"{out_stem}-{names['history']}", style))
     rhot = [c for c in cases if c.kind == "rho-T"]
     if rhot:
         paths.append(_density_figure(plt, rhot, cap, predictions, observations,
                                      titles.get("rho-T", "Blister density against crosslink density") + sub,
-                                     f"{out_stem}-{names['rho-T']}", style))
+                                     f"{out_stem}-{names['rho-T']}", style,
+                                     read_at=(results.config.get("read") or {}).get("at", "end")))
         chosen = surface_cases or [c.label for c in rhot]
         paths.append(surface_figure([c for c in rhot if c.label in chosen], results.sites, results.spacing_m,
                                     f"{out_stem}-{names['surface']}", order=chosen,
@@ -100,45 +99,76 @@ def ensemble_figures(results, out_stem, surface_cases=None, predictions=None, ob
 
 
 def _ceiling(ax, cap):
-    ax.axhline(cap, color="0.4", ls=":", lw=1, label=f"every defect inflated (1/l^2 = {cap:.3g} /mm^2)")
+    ax.axhline(cap, color="0.4", ls=":", lw=1, label=f"every defect inflated ($1/l^2$ = {cap:.3g} {common.PER_MM2})")
 
 
-def _density_figure(plt, rhot, cap, predictions, observations, title, path, style):
-    fig, ax = plt.subplots(figsize=(7.0, 5.6))
-    temps = sorted({c.T_K for c in rhot} | {o["T_K"] for o in observations})
-    colours = {T: f"C{i}" for i, T in enumerate(temps)}
-    # statements at one rho but several T would hide one another at n = 0: spread them
+# a series is joined by lines only between neighbouring cases at most this many times the
+# series' smallest rho step apart, and only with this many cases: a wider gap (across the
+# transition) has nothing computed in it
+DENSE_STEP, DENSE_CASES = 2.0, 4
+
+
+def _dense_segments(rho):
+    """Index pairs (i, i + 1) of a sorted series close enough to be joined by a line."""
+    rho = np.asarray(rho, float)
+    if len(rho) < DENSE_CASES:
+        return []
+    steps = np.diff(rho)
+    return [(i, i + 1) for i, d in enumerate(steps) if d <= DENSE_STEP * steps.min()]
+
+
+def _density_figure(plt, rhot, cap, predictions, observations, title, path, style, read_at="end"):
+    """n against rho at each T: the count at ``read_at`` with its replicates' 16-84 %
+    band, the count at the other read point as an open mark, eq. 11 dashed, the
+    observations on the curves' colour scale of temperature."""
+    from matplotlib.colors import Normalize
+    fig, ax = plt.subplots(figsize=(7.0, 5.8), layout="constrained")
+    curve_temps = sorted({c.T_K for c in rhot})
+    temps = sorted(set(curve_temps) | {o["T_K"] for o in observations})
+    # one colour scale of temperature for curves and observations: a measurement at 318 K
+    # sits in colour between the 315 and 325 K curves
+    scale = Normalize(min(temps), max(temps)) if len(temps) > 1 else Normalize(temps[0] - 1, temps[0] + 1)
+    # plasma from its dark blue to its orange: no pale middle that vanishes on white
+    colour = {T: plt.cm.plasma(0.85 * scale(T)) for T in temps}
     span = max(c.rho_rel for c in rhot) - min(c.rho_rel for c in rhot) or 1.0
     shift = {T: 0.012 * span * (i - (len(temps) - 1) / 2) for i, T in enumerate(temps)}
-    for T in sorted({c.T_K for c in rhot}):
+    other = "stall" if read_at == "end" else "late"
+    other_words = "at the stall" if read_at == "end" else "at the end state"
+    for T in curve_temps:
         cs = sorted((c for c in rhot if c.T_K == T), key=lambda c: c.rho_rel)
-        rho = [c.rho_rel for c in cs]
+        rho = np.array([c.rho_rel for c in cs])
         n, lo, hi = np.array([_band(c) for c in cs]).T
-        col = colours[T]
-        ax.errorbar(rho, n, yerr=[n - lo, hi - n], fmt="o-", capsize=3, color=col, label=f"T = {T:g} K, model")
-        ax.fill_between(rho, n, [c.summary["density_late_mean_per_mm2"] for c in cs], color=col, alpha=0.15, lw=0)
+        col = colour[T]
+        ax.errorbar(rho, n, yerr=[n - lo, hi - n], fmt="o", capsize=3, color=col, label=f"T = {T:g} K, model")
+        for i, j in _dense_segments(rho):
+            ax.plot(rho[[i, j]], n[[i, j]], "-", color=col, lw=1)
+        later = np.array([c.summary.get(f"density_{other}_mean_per_mm2") for c in cs], dtype=float)
+        if np.any(np.isfinite(later) & (np.abs(later - n) > 1e-12)):
+            ax.plot(rho, later, "o", mfc="none", mec=col, ms=7, mew=1,
+                    label=f"T = {T:g} K, the count read {other_words}")
         if predictions and T in predictions:
             ax.plot(*predictions[T], "--", color=col, lw=1, label=f"T = {T:g} K, eq. 11 (scaling estimate)")
     _ceiling(ax, cap)
     said = set()
     for o in observations:
-        col = colours[o["T_K"]]
+        T = o["T_K"]
+        col = colour[T]
+        own = "" if T in curve_temps else f" at {T:g} K"        # no curve of its temperature
         if o.get("density_per_mm2") is not None:
+            label = f"measured density{own}"
             ax.errorbar(o["rho_rel"], o["density_per_mm2"], yerr=o.get("std_per_mm2") or 0.0, fmt="D",
-                        color=col, mec="k", capsize=3, ms=6, zorder=5,
-                        label=None if "density" in said else "measured density")
-            said.add("density")
+                        color=col, mec="k", capsize=3, ms=6, zorder=5, label=None if label in said else label)
         else:
-            kind = "blisters" if o["blisters"] else "none"
-            ax.plot(o["rho_rel"] + shift[o["T_K"]], 0.0, "^" if o["blisters"] else "x", color=col, ms=8, mew=2,
-                    clip_on=False, zorder=5, label=None if kind in said else f"experiment: {kind} (at n = 0)")
-            said.add(kind)
-    ax.set_xlabel("crosslink density rho / rho0 [-]")
-    ax.set_ylabel("n [1/mm^2]")
+            label = f"experiment: {'blisters' if o['blisters'] else 'none'} (at n = 0){own}"
+            ax.plot(o["rho_rel"] + shift[T], 0.0, "^" if o["blisters"] else "x", color=col, ms=8, mew=2,
+                    clip_on=False, zorder=5, label=None if label in said else label)
+        said.add(label)
+    ax.set_xlabel(common.RHO_AXIS)
+    ax.set_ylabel(common.DENSITY_AXIS)
     ax.set_ylim(bottom=-0.02 * cap, top=1.08 * cap)
-    ax.set_title(title + "\n(bars: 16-84 % of the replicates; shaded: to the later read point)", fontsize=9)
-    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, frameon=False)
-    fig.tight_layout()
+    joined = "lines join neighbouring cases only where they are dense"
+    ax.set_title(title + f"\n(bars: 16-84 % of the replicates; {joined})", fontsize=9)
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
     return common.save(fig, path, style)
 
 
@@ -166,9 +196,20 @@ def _specimen_panel(ax, specimen_m, patch_mm):
     ax.tick_params(labelsize=6)
     ax.set_xlabel("around [mm]", fontsize=7)
     ax.set_ylabel("along [mm]", fontsize=7)
-    share = patch_mm**2 / (width * L)
-    ax.set_title(f"the specimen, {d:g} x {L:g} mm, unrolled; blue: one\n{patch_mm:.3g} mm patch"
-                 + (f", {share:.2g} x this surface (drawn clipped)" if patch_mm > min(width, L) else ""), fontsize=7)
+    ax.set_title(f"the specimen, {d:g} x {L:g} mm,\nunrolled; blue: one {patch_mm:.3g} mm patch"
+                 + (" (clipped)" if patch_mm > min(width, L) else ""), fontsize=7)
+
+
+def _patch_beyond_specimen(patch_mm, specimen_m):
+    """A sentence when the simulated patch is larger than the specimen's side surface."""
+    if not (specimen_m and specimen_m[0]):
+        return ""
+    surface = np.pi * specimen_m[0] * 1e3 * specimen_m[1] * 1e3
+    share = patch_mm**2 / surface
+    if share <= 1.0 and patch_mm <= min(np.pi * specimen_m[0] * 1e3, specimen_m[1] * 1e3):
+        return ""
+    return (f"the {patch_mm:.3g} x {patch_mm:.3g} mm patch is {share:.2g} x the specimen's side surface: "
+            "a periodic sample of its statistics, not its picture")
 
 
 def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated surfaces", specimen_m=None,
@@ -191,20 +232,20 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
         neck = r.neck_radius_m if r.neck_radius_m is not None else r.defect_radius_m
         heights.append(np.where(r.inflated > 0, cap_height(r.volume_m3, neck), 0.0) * 1e3)
     norm = Normalize(0.0, max([float(np.max(h)) for h in heights] + [1e-6]))
-    cols = min(4, max(len(cases), 1))
     panels = len(cases) + (1 if specimen_m and specimen_m[0] else 0)
-    rows = int(np.ceil(panels / cols)) or 1
-    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols + 0.8, 3.4 * rows), squeeze=False)
+    rows = int(np.ceil(panels / 4)) or 1
+    cols = int(np.ceil(panels / rows)) or 1
+    # constrained layout keeps the colour bar beside the panels and the titles inside
+    fig, axes = plt.subplots(rows, cols, figsize=(2.9 * cols + 1.0, 3.2 * rows + 0.7), squeeze=False,
+                             layout="constrained")
+    patch_mm = n_side * l_mm
+    larger = _patch_beyond_specimen(patch_mm, specimen_m)
     heading = (f"{title}\n(first replicate of each case, seen from above: each blister a dome over its "
-               "neck, to scale; grey: every defect)")
-    # room above the panels for the heading's lines and the panels' three-line titles [in],
-    # made before the colour bar takes its share
-    room = 0.17 * (heading.count("\n") + 1) + 0.55
-    fig.subplots_adjust(top=1.0 - room / fig.get_size_inches()[1], hspace=0.6)
-    for ax in axes.flat[len(cases):]:
-        ax.set_axis_off()
+               "neck, to scale; grey: every defect)" + (f"\n{larger}" if larger else ""))
+    for ax in axes.flat[panels:]:
+        fig.delaxes(ax)
     if panels > len(cases):
-        _specimen_panel(axes.flat[len(cases)], specimen_m, n_side * l_mm)
+        _specimen_panel(axes.flat[len(cases)], specimen_m, patch_mm)
     for ax, c, r, h in zip(axes.flat, cases, first, heights):
         neck = (r.neck_radius_m if r.neck_radius_m is not None else r.defect_radius_m) * 1e3
         ax.add_collection(EllipseCollection(2 * r.defect_radius_m * 1e3, 2 * r.defect_radius_m * 1e3, 0.0,
@@ -223,11 +264,11 @@ def surface_figure(cases, n_side, spacing_m, path, order=None, title="Simulated 
         shown = float(np.sum(r.inflated > 0)) / (n_side * l_mm) ** 2
         n, _, _ = _band(c)
         which = "prediction median" if c.summary.get("prediction_q50_per_mm2") is not None else "mean"
-        ax.set_title(f"{c.rho_rel:g} rho0, {c.T_K:g} K\nthis replicate: n = {shown:.3g} /mm^2\n"
-                     f"case {which}: {n:.3g} /mm^2", fontsize=7)
-    for ax in axes.flat[:len(cases)]:
-        ax.set_xlabel("mm", fontsize=7)
+        ax.set_title(f"{c.rho_rel:g} {common.RHO0}, {c.T_K:g} K\nthis replicate: n = {shown:.3g} {common.PER_MM2}\n"
+                     f"case {which}: {n:.3g} {common.PER_MM2}", fontsize=7)
+        ax.set_xlabel("x [mm]", fontsize=7, labelpad=1)
+        ax.set_ylabel("y [mm]", fontsize=7, labelpad=1)
     sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
-    fig.colorbar(sm, ax=axes.ravel().tolist(), label="blister height [mm]", shrink=0.8)
+    fig.colorbar(sm, ax=[ax for ax in axes.flat[:len(cases)]], label="blister height [mm]", shrink=0.9)
     fig.suptitle(heading, fontsize=9)
     return common.save(fig, path, style)

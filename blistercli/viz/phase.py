@@ -24,26 +24,37 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
         paths.append(common.save(fig, Path(f"{stem}-{name}.png"), style))
     temps = [float(T) for T in bT]
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6), layout="constrained")
+    from matplotlib.lines import Line2D
     vs = np.linspace(1e-4, 0.999, 2000)
     J_s = float(sb.swelling_reference(model, RHO0)[0])
     vs = vs[vs < 1 - 1 / J_s]
-    for T, c in zip(temps[:3], ("tab:blue", "tab:red", "tab:green")):
-        ax.plot(vs, sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3, c, label=f"forcing P_g, {T:g} K")
-        ax.plot(vs, sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3,
-                c, ls="--", label=f"resisting P, {T:g} K")
-        for v, stable in sb.equilibria(model, curve, RHO0, T):
-            ax.plot(v, sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c)
     top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, max(temps[:3]))[1])) / 1e3
+    marks = set()
+    for T, c in zip(temps[:3], ("tab:blue", "tab:red", "tab:green")):
+        # cut where a curve leaves the axes, so it does not come back as a vertical line
+        forcing = sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3
+        resisting = sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3
+        ax.plot(vs, np.where(forcing <= top, forcing, np.nan), c, label=f"forcing $P_g$, {T:g} K")
+        ax.plot(vs, np.where(resisting <= top, resisting, np.nan), c, ls="--", label=f"resisting $P$, {T:g} K")
+        for v, stable in sb.equilibria(model, curve, RHO0, T):
+            p = sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3
+            if p <= top:
+                ax.plot(v, p, "o" if stable else "x", color=c, ms=6, mew=1.5)
+                marks.add(stable)
     ax.set_ylim(-0.2 * top, top)
-    ax.set_xlabel("reduced volume V* = V/V_g [-]")
+    ax.set_xlabel(r"reduced volume $V^* = V/V_g$ [-]")
     ax.set_ylabel("pressure [kPa]")
-    ax.set_title("Fig. 5a: forcing and resisting pressure (rho = rho0; o stable, x unstable)")
-    ax.legend(fontsize=7)
+    ax.set_title(f"Fig. 5a: forcing and resisting pressure ($\\rho = \\rho_0$)\n{model.skin.describe()}; "
+                 f"curves cut at 3 $P_c$ = {top:.0f} kPa; at right the forcing falls steeply as the gel collapses",
+                 fontsize=9)
+    handles = ax.get_legend_handles_labels()[0]
+    handles += [Line2D([], [], ls="", marker=m, color="k", label=words) for stable, m, words in
+                ((True, "o", "equilibrium, stable"), (False, "x", "equilibrium, unstable")) if stable in marks]
+    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=3, frameon=False)
     save(fig, "fig5a")
 
-    fig, ax = plt.subplots(figsize=(6.6, 5.4))
-    from matplotlib.lines import Line2D
+    fig, ax = plt.subplots(figsize=(6.6, 5.6), layout="constrained")
     # coloured by the criterion that decides whether one blister inflates: gamma (beta, the
     # paper's, is drawn as a line; docs/model.md, Sec. 6)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -68,8 +79,10 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
                                                    "everywhere on the map"))
     inside = (b_lattice >= rho_rel[0]) & (b_lattice <= rho_rel[-1])
     if np.any(inside):
-        handles += ax.plot(np.asarray(bT)[inside], b_lattice[inside], "ks-", ms=5, lw=0.8,
-                           label="lattice: the first blister appears below")
+        # the lattice boundary is computed at a few temperatures: joined only when they are many
+        style_ = "ks-" if np.sum(inside) >= 5 else "ks"
+        handles += ax.plot(np.asarray(bT)[inside], b_lattice[inside], style_, ms=5, lw=0.8,
+                           label=f"lattice: the first blister appears below (at {int(np.sum(inside))} T)")
     outside = [f"{T:g} K" for T, r in zip(bT, b_lattice) if not (rho_rel[0] <= r <= rho_rel[-1])]
     if outside:
         handles.append(Line2D([], [], ls="", label=f"lattice boundary beyond the range at {', '.join(outside)}"))
@@ -78,30 +91,31 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
                            mec="k", ms=7, mew=1.2, label="your conditions")
     ax.set_xlim(T_K[0], T_K[-1])
     ax.set_ylim(rho_rel[0], rho_rel[-1])
-    fig.colorbar(m, ax=ax, label="log gamma, one blister (> 0: it inflates; clipped to +-1)")
-    ax.set_xlabel("T [K]")
-    ax.set_ylabel("rho / rho0 [-]")
-    ax.set_title("Fig. 6a: phase diagram (blisters below each line),\ncoloured by the "
-                 "single-blister criterion gamma", fontsize=9)
-    ax.legend(handles=handles, fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+    fig.colorbar(m, ax=ax, label=r"$\log\gamma$, one blister [-] (> 0: it inflates; clipped to $\pm$1)")
+    ax.set_xlabel(common.T_AXIS)
+    ax.set_ylabel(common.RHO_AXIS)
+    ax.set_title("Fig. 6a: phase diagram (blisters below each line), coloured by\nthe "
+                 f"single-blister criterion $\\gamma$; {model.skin.describe()}", fontsize=9)
+    ax.legend(handles=handles, fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2,
               frameon=False)
-    fig.tight_layout()
     save(fig, "fig6a")
 
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-    for T in temps:
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.4), layout="constrained")
+    # lines that may coincide are told apart by their dashes and markers
+    looks = [dict(ls="-", marker="o"), dict(ls="--", marker="s"), dict(ls=":", marker="^"), dict(ls="-.", marker="D")]
+    for T, look in zip(temps, looks * 3):
         j = int(np.argmin(np.abs(T_K - T)))
-        a1.plot(rho_rel, V_eq[:, j], label=f"T = {T_K[j]:.0f} K")
-    for r in (0.54, 1.0, 2.23):
+        a1.plot(rho_rel, V_eq[:, j], label=f"T = {T_K[j]:.0f} K", markevery=max(1, len(rho_rel) // 8), ms=4, **look)
+    for r, look in zip((0.54, 1.0, 2.23), looks):
         i = int(np.argmin(np.abs(rho_rel - r)))
-        a2.plot(T_K, V_eq[i, :], label=f"rho = {rho_rel[i]:.2f} rho0")
-    a1.set_xlabel("rho / rho0 [-]")
-    a2.set_xlabel("T [K]")
+        a2.plot(T_K, V_eq[i, :], label=rf"$\rho$ = {rho_rel[i]:.2f} $\rho_0$", markevery=max(1, len(T_K) // 8),
+                ms=4, **look)
+    a1.set_xlabel(common.RHO_AXIS)
+    a2.set_xlabel(common.T_AXIS)
     for a in (a1, a2):
-        a.set_ylabel("equilibrium V* [-]")
-        a.legend()
-    a1.set_title("Fig. 6b: blister volume against crosslink density")
-    a2.set_title("Fig. 6c: blister volume against temperature")
-    fig.tight_layout()
+        a.set_ylabel(r"equilibrium volume $V^*$ [-]")
+        a.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, frameon=False)
+    a1.set_title("Fig. 6b: blister volume against crosslink density", fontsize=10)
+    a2.set_title("Fig. 6c: blister volume against temperature", fontsize=10)
     save(fig, "fig6bc")
     return paths

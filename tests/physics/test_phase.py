@@ -199,6 +199,15 @@ def test_phase_diagram_command(tmp_path):
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
     for fig in ("fig5a", "fig6a", "fig6bc"):
         assert (tmp_path / f"pd-{fig}.png").stat().st_size > 10000
+    # the numbers of the map, beside its figure: one row per cell, the criterion clipped as drawn
+    import csv
+    rows = list(csv.DictReader(line for line in (tmp_path / "pd-fig6a.csv").open() if not line.startswith("#")))
+    cells = [r for r in rows if r["series"].startswith("map")]
+    assert len(cells) == 20 * 16 and all(-1.0 <= float(r["value"]) <= 1.0 for r in cells if r["value"])
+    # vector output on request (issue 36: --plot wrote PNG only)
+    out = invoke("phase-diagram", "--out", out, "--rho-points", "20", "--T-points", "16", "--plot", "--format", "svg",
+                 "--modulus-law", "constant", "--material", "neo-hookean", cwd=tmp_path, check=True).stdout
+    assert sum(line.endswith(".svg") for line in out.splitlines()) == 3
 
 
 @pytest.mark.parametrize("yaml_text, words", [

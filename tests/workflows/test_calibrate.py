@@ -408,4 +408,4 @@ def test_many_observations_at_one_condition_cost_what_their_conditions_do(tmp_pa
     from blistercli.viz.calibration import observations_figure
     import matplotlib.image
     path = observations_figure(many, conditions, [0.05, 0.0], tmp_path / "obs.png")
-    assert matplotlib.image.imread(path).shape[1] <= 5.0 * 150 + 1
+    assert matplotlib.image.imread(path).shape[1] <= 5.5 * 150 + 1          # the narrowest figure

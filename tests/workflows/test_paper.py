@@ -93,7 +93,7 @@ def test_a_users_run_is_plotted_for_publication(tmp_path, monkeypatch):
         assert words in density, words
     assert "Fig. 9a" not in density
     surface = (tmp_path / paths[1]).read_text()
-    assert "blister height [mm]" in surface and "0.6 rho0, 325 K" in surface
+    assert "blister height [mm]" in surface and ", 325 K" in surface
     png = invoke("plot", "mine", "--dpi", "80", cwd=tmp_path, check=True).stdout.split()
     import matplotlib.image
     low = matplotlib.image.imread(tmp_path / png[0])

@@ -148,9 +148,6 @@ def pooled(densities_per_set):
 
 def describe_run(spec):
     """What a figure of an ensemble run should say about it, in one line."""
-    skin = spec.model.skin
-    law = "given E" if skin.E_Pa is not None else f"{skin.modulus_law} skin law, modulus factor {skin.modulus_factor:g}"
-    if skin.material == "gent":
-        law = f"gent skin (J_m = {skin.extensibility:g}), {law}"
+    law = spec.model.skin.describe()
     return (f"{spec.lattice.sites} x {spec.lattice.sites} patch at l = {spec.lattice.spacing_m * 1e3:.3g} mm, "
             f"{spec.replicates} replicates per case, {law}, l/l_c = {spec.l_over_lc:g}")
