@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed-stamp
 # one BLAS thread per process: tests and benchmarks run two processes on two cores
 PIN    := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: venv run test test-quick bench sensitivity combinations paper check-install clean distclean
+.PHONY: venv run test test-quick bench sensitivity combinations paper figures check-install clean distclean
 
 $(STAMP): pyproject.toml
 	@echo "making $(VENV): blistercli with its test, plot and dask extras (about a minute)"
@@ -53,6 +53,10 @@ combinations: $(STAMP)
 paper: $(STAMP)
 	$(BIN)/blister paper --out runs/paper
 	cp runs/paper/paper-comparison.md docs/paper-comparison.md
+
+## figures: docs/figures.md, one small image of every figure kind with how to read it
+figures: $(STAMP)
+	$(PIN) $(BIN)/python benchmarks/gallery.py
 
 ## check-install: `pip install .` into a fresh venv, then every command from an empty folder
 check-install:
