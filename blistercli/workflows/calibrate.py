@@ -234,8 +234,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                 bar.total = bar.n
                 bar.close()
         if not found.converged and not checked:
-            log.warning("calibrate: the search stopped at its budget of %d evaluations before converging (%s)%s; "
-                        "raise it with --max-evaluations", budget, found.message,
+            log.warning("calibrate: the search %s%s; raise the budget with --max-evaluations", found.message,
                         "" if checked is False else ", and no profile checked the optimum")
         if checked is False:
             log.warning("calibrate: the profiles kept finding better points (three restarts); the optimum "
