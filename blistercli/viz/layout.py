@@ -21,7 +21,8 @@ UNIT = re.compile(r"\[[^\]]+\]")
 def layout_defects(fig, canvas=None):
     """Defects of ``fig`` in words (an empty list: none). ``canvas``: the saved area as a
     matplotlib Bbox in display pixels (default the figure; viz.common.save passes the tight
-    box it saves when something runs past the figure)."""
+    box it saves when something runs past the figure). The figure is drawn again here: a
+    constrained layout settles over two draws, and savefig's is the second."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     canvas = canvas or fig.bbox
