@@ -29,25 +29,26 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
     vs = np.linspace(1e-4, 0.999, 2000)
     J_s = float(sb.swelling_reference(model, RHO0)[0])
     vs = vs[vs < 1 - 1 / J_s]
-    top = 3 * float(np.nanmax(sb.critical_point(model, curve, RHO0, max(temps[:3]))[1])) / 1e3
-    marks = set()
+    p_c = float(np.nanmax(sb.critical_point(model, curve, RHO0, max(temps[:3]))[1])) / 1e3
+    marks, tops = set(), []
     for T, c in zip(temps[:3], ("tab:blue", "tab:red", "tab:green")):
-        # cut where a curve leaves the axes, so it does not come back as a vertical line
         forcing = sb.forcing_pressure(model, vs, RHO0, T, J_s) / 1e3
         resisting = sb.resisting_pressure(model, curve, vs * model.gel_volume_m3, RHO0, T) / 1e3
-        ax.plot(vs, np.where(forcing <= top, forcing, np.nan), c, label=f"forcing $P_g$, {T:g} K")
-        ax.plot(vs, np.where(resisting <= top, resisting, np.nan), c, ls="--", label=f"resisting $P$, {T:g} K")
+        tops.append(float(np.nanmax(forcing)))
+        ax.plot(vs, forcing, c, label=f"forcing $P_g$, {T:g} K")
+        ax.plot(vs, resisting, c, ls="--", label=f"resisting $P$, {T:g} K")
         for v, stable in sb.equilibria(model, curve, RHO0, T):
-            p = sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3
-            if p <= top:
-                ax.plot(v, p, "o" if stable else "x", color=c, ms=6, mew=1.5)
-                marks.add(stable)
-    ax.set_ylim(-0.2 * top, top)
+            ax.plot(v, sb.forcing_pressure(model, v, RHO0, T, J_s) / 1e3, "o" if stable else "x", color=c, ms=6,
+                    mew=1.5)
+            marks.add(stable)
+    # the gel's drive and the skin's resistance can lie decades apart (a physical skin's
+    # P_c is kPa, the drive MPa): a symmetric log axis shows both, and the collapse below 0
+    ax.set_yscale("symlog", linthresh=p_c, linscale=2.0)     # room for the ticks by 0
+    ax.set_ylim(-p_c, 1.5 * max(tops + [p_c]))
     ax.set_xlabel(r"reduced volume $V^* = V/V_g$ [-]")
     ax.set_ylabel("pressure [kPa]")
-    ax.set_title(f"Fig. 5a: forcing and resisting pressure ($\\rho = \\rho_0$)\n{model.skin.describe()}; "
-                 f"curves cut at 3 $P_c$ = {top:.0f} kPa; at right the forcing falls steeply as the gel collapses",
-                 fontsize=9)
+    ax.set_title(f"Fig. 5a: forcing and resisting pressure ($\\rho = \\rho_0$)\n{model.skin.describe()};\n"
+                 f"linear within $\\pm P_c$ = {p_c:.3g} kPa; at right the gel collapses", fontsize=9)
     handles = ax.get_legend_handles_labels()[0]
     handles += [Line2D([], [], ls="", marker=m, color="k", label=words) for stable, m, words in
                 ((True, "o", "equilibrium, stable"), (False, "x", "equilibrium, unstable")) if stable in marks]
