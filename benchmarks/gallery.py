@@ -1,6 +1,7 @@
 """docs/figures.md and docs/figures/: one small PNG of every figure kind the tool draws,
 each with how to read it (make figures). The images are made here from small seeded runs
 through the command line, never edited by hand; a second run leaves them unchanged."""
+import os
 import shutil
 import sys
 import tempfile
@@ -62,7 +63,6 @@ PAPER = [("fig2b-paper.png", "Fig. 2b: the gel's pressure against its reduced vo
 
 def _blister(*args, cwd):
     from blistercli.commands.main import main
-    import os
     old = os.getcwd()
     os.chdir(cwd)
     try:

@@ -164,6 +164,7 @@ class Calibration:
     density_per_mm2: np.ndarray   # [evaluations, conditions] the model's density at each
     has_intervals: bool
     input_hash: str = ""       # the hash of its inputs, as its stamp records it
+    best_replicates: np.ndarray = None   # [conditions, replicates] at the fitted values; None before 0.12
 
     @property
     def folder(self):
@@ -172,8 +173,6 @@ class Calibration:
     def reference(self):
         """{path, input_hash}: what a run that applies it records."""
         return {"path": str(self.path.resolve()), "input_hash": self.input_hash}
-
-    best_replicates: np.ndarray = None   # [conditions, replicates] at the fitted values; None before 0.12
 
     def best_density(self):
         """The model's density at each condition at the fitted values."""

@@ -57,19 +57,15 @@ def save(fig, path, style=None):
     style = style or FigureStyle()
     pyplot = plt()
     path = Path(path).with_suffix(f".{style.format}")
-    if style.keep_foreign and path.exists() and not written_here(path):
-        from blistercli.errors import InputError
-        pyplot.close(fig)
-        raise InputError("--out", f"{path} exists and blistercli did not write it",
-                         "choose another --out stem, or pass --force to replace it")
+    data_path = path.with_suffix(".csv")
+    for target, ours in ((path, written_here), (data_path, figure_data.written_here)):
+        if style.keep_foreign and target.exists() and not ours(target):
+            from blistercli.errors import InputError
+            pyplot.close(fig)
+            raise InputError("--out", f"{target} exists and blistercli did not write it",
+                             "choose another --out stem, or pass --force to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
     key = "Creator" if style.format in ("pdf", "svg") else "Software"
-    data_path = path.with_suffix(".csv")
-    if style.keep_foreign and data_path.exists() and not figure_data.written_here(data_path):
-        from blistercli.errors import InputError
-        pyplot.close(fig)
-        raise InputError("--out", f"{data_path} exists and blistercli did not write it",
-                         "choose another --out stem, or pass --force to replace it")
     canvas = saved_canvas(fig)
     # ink past the figure (a long title, a tick label, a legend outside the axes) would be
     # cut: the canvas then grows to hold it, and only then (a journal's width is kept otherwise)

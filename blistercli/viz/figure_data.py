@@ -14,6 +14,8 @@ import io
 
 import numpy as np
 
+from blistercli.viz.layout import is_colorbar
+
 COLUMNS = ("panel", "series", "x", "y", "y_low", "y_high", "value", "x_label", "y_label")
 # the first line of every such CSV: how the tool knows a file at a figure's path is its own
 HEADER = "# the numbers drawn in {name}, by blistercli {version}; one row per drawn point"
@@ -24,7 +26,7 @@ def drawn_rows(fig):
     from matplotlib.collections import LineCollection, PathCollection, QuadMesh
     from matplotlib.container import ErrorbarContainer
     rows = []
-    for k, ax in enumerate(a for a in fig.axes if a.get_visible() and not _is_colorbar(a)):
+    for k, ax in enumerate(a for a in fig.axes if a.get_visible() and not is_colorbar(a)):
         title = (ax.get_title() or ax.get_title(loc="left") or f"panel {k + 1}").split("\n")[0]
         labels = {"x_label": ax.get_xlabel(), "y_label": ax.get_ylabel()}
 
@@ -72,10 +74,6 @@ def drawn_rows(fig):
                     for seg in segs:
                         add(f"contour at {level:g}", seg[:, 0], seg[:, 1])
     return rows
-
-
-def _is_colorbar(ax):
-    return hasattr(ax, "_colorbar")
 
 
 def _series(label, i, kind="line"):

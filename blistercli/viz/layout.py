@@ -20,8 +20,8 @@ UNIT = re.compile(r"\[[^\]]+\]")
 
 def layout_defects(fig, canvas=None):
     """Defects of ``fig`` in words (an empty list: none). ``canvas``: the saved area as a
-    matplotlib Bbox in display pixels (default the figure; viz.common.save passes the tight
-    box it saves when something runs past the figure). The figure is drawn again here: a
+    matplotlib Bbox in display pixels (default the figure; viz.common.saved_canvas gives the
+    tight box save writes when something runs past the figure). The figure is drawn again here: a
     constrained layout settles over two draws, and savefig's is the second."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
@@ -82,7 +82,7 @@ def _boxes(fig, renderer):
     """(name, display box) of every legend and colour bar."""
     found = [(f"legend {_first_entry(leg)!r}", leg.get_window_extent(renderer)) for leg in _legends(fig)]
     for ax in fig.axes:
-        if _is_colorbar(ax):
+        if is_colorbar(ax):
             found.append(("colour bar", ax.get_tightbbox(renderer)))
     return found
 
@@ -92,7 +92,8 @@ def _first_entry(legend):
     return texts[0].get_text()[:30] if texts else ""
 
 
-def _is_colorbar(ax):
+def is_colorbar(ax):
+    """Whether ``ax`` is a colour bar's axes (not a panel of data)."""
     return hasattr(ax, "_colorbar") or ax.get_label() == "<colorbar>"
 
 
@@ -101,32 +102,25 @@ def _outside(box, canvas, slack=TOUCH_PX):
             or box.x1 > canvas.x1 + slack or box.y1 > canvas.y1 + slack)
 
 
+def _overlap(a, b):
+    """Whether two display boxes overlap by more than a touch."""
+    return (min(a.x1, b.x1) - max(a.x0, b.x0) > TOUCH_PX) and (min(a.y1, b.y1) - max(a.y0, b.y0) > TOUCH_PX)
+
+
 def _overlaps(texts):
-    defects = []
-    for i, (a, box_a) in enumerate(texts):
-        for b, box_b in texts[i + 1:]:
-            dx = min(box_a.x1, box_b.x1) - max(box_a.x0, box_b.x0)
-            dy = min(box_a.y1, box_b.y1) - max(box_a.y0, box_b.y0)
-            if dx > TOUCH_PX and dy > TOUCH_PX:
-                defects.append(f"{a} overlaps {b}")
-    return defects
+    return [f"{a} overlaps {b}" for i, (a, box_a) in enumerate(texts) for b, box_b in texts[i + 1:]
+            if _overlap(box_a, box_b)]
 
 
 def _legends_over_texts(fig, renderer, texts):
     """A legend over a title, a label or a tick label."""
-    defects = []
-    for leg in _legends(fig):
-        box = leg.get_window_extent(renderer)
-        for name, other in texts:
-            dx = min(box.x1, other.x1) - max(box.x0, other.x0)
-            dy = min(box.y1, other.y1) - max(box.y0, other.y0)
-            if dx > TOUCH_PX and dy > TOUCH_PX:
-                defects.append(f"the legend {_first_entry(leg)!r} covers {name}")
-    return defects
+    boxes = [(leg, leg.get_window_extent(renderer)) for leg in _legends(fig)]
+    return [f"the legend {_first_entry(leg)!r} covers {name}" for leg, box in boxes for name, other in texts
+            if _overlap(box, other)]
 
 
 def _data_axes(fig):
-    return [ax for ax in fig.axes if ax.get_visible() and ax.axison and not _is_colorbar(ax)]
+    return [ax for ax in fig.axes if ax.get_visible() and ax.axison and not is_colorbar(ax)]
 
 
 def _covered(ax, renderer, figure_legends=()):
@@ -145,7 +139,7 @@ def _covered(ax, renderer, figure_legends=()):
     defects = []
     for name, box in covers:
         for line in [line for a in _with_twins(ax) for line in a.get_lines()]:
-            xy = _display_vertices(line, ax)
+            xy = _display_vertices(line)
             if xy is None:
                 continue
             shown = _inside(xy, view)
@@ -161,7 +155,7 @@ def _covered(ax, renderer, figure_legends=()):
                 defects.append(f"{name} covers {under.sum()} of {shown.sum()} points of "
                                f"{_line_name(line)}")
         for coll in ax.collections:
-            offsets = _display_offsets(coll, ax)
+            offsets = _display_offsets(coll)
             if offsets is None:
                 continue
             under = _inside(offsets, box) & _inside(offsets, view)
@@ -173,7 +167,7 @@ def _covered(ax, renderer, figure_legends=()):
 def _with_twins(ax):
     """``ax`` and the axes drawn over it (twinx/twiny): a legend over either's lines covers data."""
     return [ax, *(a for a in ax.figure.axes if a is not ax and a.bbox.bounds == ax.bbox.bounds
-                  and not _is_colorbar(a))]
+                  and not is_colorbar(a))]
 
 
 def _axes_name(ax):
@@ -186,7 +180,7 @@ def _line_name(line):
     return f"line {label[:30]!r}" if label and not label.startswith("_") else "a line"
 
 
-def _display_vertices(line, ax):
+def _display_vertices(line):
     xy = np.asarray(line.get_xydata(), float)
     if xy.ndim != 2 or len(xy) == 0:
         return None
@@ -196,7 +190,7 @@ def _display_vertices(line, ax):
     return line.get_transform().transform(xy)
 
 
-def _display_offsets(coll, ax):
+def _display_offsets(coll):
     from matplotlib.collections import PathCollection
     if not isinstance(coll, PathCollection):
         return None                  # meshes and fills are areas; a legend over them is fine
