@@ -19,7 +19,8 @@ def bench_calibrate(lines):
     from blistercli.workflows import calibrate as cal
     from blistercli.workflows.ensemble.runner import joblib_map
     obs_path = shipped("observations/paper-experiment.yaml")
-    base, fit, observations, trends = obs.load_observations(obs_path)
+    read = obs.load_observations(obs_path)
+    base, fit, observations, trends = read.base, read.fit, read.observations, read.trends
     conditions = obs.conditions_of(observations, trends)
     spec = obs.run_at(base, [], [], conditions)
     curve = curves.master_curve(spec.model.skin.curve_inputs())       # calibration.yaml's skin
@@ -44,7 +45,7 @@ def bench_calibrate(lines):
               f"{spec.lattice.sites} lattice per evaluation of the objective, 2 joblib workers.", "",
               "| what | time [s] |", "|---|---:|",
               f"| one evaluation of the objective (median of 3) | {statistics.median(times):.2f} |",
-              f"| a one-parameter fit (skin.modulus_factor, {result['evaluations']} evaluations) | {fit_time:.1f} |",
+              f"| a one-parameter fit (skin.modulus_factor, {result.evaluations} evaluations) | {fit_time:.1f} |",
               ""]
     two, predict = _with_intervals(obs_path, conditions, curve, mapper)
     lines += ["`blister calibrate` on the shipped file as it is (skin.modulus_factor and site.l_over_lc) "
@@ -52,12 +53,12 @@ def bench_calibrate(lines):
               "(20 replicates each) carrying the fit's uncertainty: the central run and one sub-run per "
               "parameter set.", "",
               "| what | evaluations or runs | time [s] |", "|---|---:|---:|",
-              f"| a two-parameter fit with 68/95 % intervals | {two['evaluations']} | {two['seconds']:.1f} |",
+              f"| a two-parameter fit with 68/95 % intervals | {two.evaluations} | {two.seconds:.1f} |",
               f"| a prediction with propagated uncertainty, 12 conditions | {predict['runs']} runs | "
               f"{predict['seconds']:.1f} |", "",
-              "The fit: " + "; ".join(f"`{k}` = {v:.4g} (95 %: {a:.4g} - {b:.4g}, constrained: {two['constrained'][k]})"
-                                       for k, v in two["fit"].items()
-                                       for a, b in [two["intervals"][k]["95"][:2]]) + ".", ""]
+              "The fit: " + "; ".join(f"`{k}` = {v:.4g} (95 %: {a:.4g} - {b:.4g}, constrained: {two.constrained[k]})"
+                                       for k, v in two.fit.items()
+                                       for a, b in [(two.intervals[k]["95"].low, two.intervals[k]["95"].high)]) + ".", ""]
 
 
 def _with_intervals(obs_path, conditions, curve, mapper):
@@ -74,7 +75,7 @@ def _with_intervals(obs_path, conditions, curve, mapper):
         d = Path(d)
         t = time.perf_counter()
         two = cal.calibrate(obs_path, d / "fit", curve=curve, mapper=mapper)
-        two["seconds"] = time.perf_counter() - t
+        two.seconds = time.perf_counter() - t
         cfg = d / "predict.yaml"
         cfg.write_text(yaml.safe_dump({"name": "predict", "replicates": 20, "n_jobs": 2,
                                        "cases": [{"rho_rel": r, "T_K": T} for r, T in conditions]}))

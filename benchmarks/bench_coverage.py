@@ -69,8 +69,8 @@ def bench_coverage(lines, draws=20):
             fit = cal.calibrate(tmp / "obs.yaml", tmp / "out", mapper=serial_map, curve=curve,
                                 start=np.array([15.0, 2.5]), max_evaluations=40)
         lo, hi = np.log([10.0, 0.01]), np.log([1000.0, 3.0])
-        best = np.log([fit["fit"][k] for k in KEYS])
-        sets = np.exp(draw_sets(best, [fit["profiles"][k] for k in KEYS], fit["correlation"], lo, hi, SETS, seed=d))
+        best = np.log([fit.fit[k] for k in KEYS])
+        sets = np.exp(draw_sets(best, [fit.profiles[k] for k in KEYS], fit.correlation, lo, hi, SETS, seed=d))
         predicted = np.array([_means(at(x, 9000 + 50 * d + k, HELD_OUT), curve, serial_map)
                               for k, x in enumerate(sets)])          # [set, held-out condition]
         for j, cond in enumerate(HELD_OUT):

@@ -52,16 +52,17 @@ def bench_recovery(lines):
                                 start=np.array([15.0, 2.5]), max_evaluations=40)
             seconds = time.perf_counter() - started
         for key, value in zip(KEYS, truth):
-            a, b, open_lo, open_hi = fit["intervals"][key]["95"]
-            pa, pb, _, _ = fit["profile_intervals"][key]["95"]
-            best = fit["fit"][key]
-            said = fit["constrained"][key]
+            iv, own = fit.intervals[key]["95"], fit.profile_intervals[key]["95"]
+            a, b, open_lo, open_hi = iv.low, iv.high, iv.open_low, iv.open_high
+            pa, pb = own.low, own.high
+            best = fit.fit[key]
+            said = fit.constrained[key]
             inside = a <= value <= b
             recovered = inside and (abs(best / value - 1) <= 0.1 if said == "yes" else said == "one side")
             rows.append(f"| {truth[0]:g}, {truth[1]:g} | `{key}` | {value:g} | {best:.4g} | {100 * (best / value - 1):+.1f} % | "
                         f"{'<' if open_lo else ''}{a:.4g} - {b:.4g}{'>' if open_hi else ''} | {pa:.4g} - {pb:.4g} | "
                         f"{said} | {'yes' if recovered else '**no**'} | "
-                        f"{fit['evaluations']} | {seconds:.0f} |")
+                        f"{fit.evaluations} | {seconds:.0f} |")
     lines += ["## Recovering known parameters", "",
               "Two-parameter fits from a far start (15, 2.5) on densities the tool made at each truth "
               "with other seeds (benchmarks/bench_recovery.py; 6 x 6 patch, 4 fit replicates, 8 "

@@ -11,12 +11,15 @@ ROOT = Path(__file__).parents[1] / "blistercli"
 ALLOWED = {
     "physics": set(),
     "lattice": {"physics", "store.cache", "store.stamps", "store.atomic"},
-    "config": {"physics", "lattice", "store.stamps"},
+    "config": {"physics", "lattice", "store.stamps", "calibration.objective"},
     "store": {"physics", "lattice"},
     "calibration": {"physics"},
-    "workflows": {"physics", "lattice", "config", "store", "calibration"},
+    "workflows": {"physics", "lattice", "config", "store", "calibration", "reports"},
     "viz": {"physics", "lattice", "store"},
+    # rendering from result records: never a workflow (whose computing it would run)
+    "reports": {"physics", "calibration"},
 }
+RENDERING = ("viz", "reports")
 # config sections, as a dict read below the config layer would name them
 SECTIONS = {"skin", "gel", "site", "lattice", "specimen", "integrator", "read", "grid", "alpha_reference"}
 
@@ -118,7 +121,22 @@ def test_each_layer_imports_only_what_is_below_it(layer):
     assert wrong == []
 
 
-@pytest.mark.parametrize("layer", ["physics", "lattice", "store", "workflows", "viz"])
+@pytest.mark.parametrize("layer", RENDERING)
+def test_the_rendering_modules_import_no_workflow_however_indirectly(layer):
+    """A report or a figure renders records: following every import from it, no workflow
+    is reached (so rendering never runs a computation)."""
+    reached = set()
+    todo = [m for m in GRAPH if _layer(m) == layer]
+    while todo:
+        m = todo.pop()
+        for d in GRAPH[m]:
+            if d not in reached:
+                reached.add(d)
+                todo.append(d)
+    assert todo == [] and sorted(d for d in reached if _layer(d) == "workflows") == []
+
+
+@pytest.mark.parametrize("layer", ["physics", "lattice", "store", "workflows", "viz", "reports"])
 def test_no_config_section_is_read_as_a_dict_below_the_config_layer(layer):
     """x["skin"], cfg["lattice"][...]: the physics, the lattice, the store, the workflows
     and the figures take resolved objects, never the dict."""

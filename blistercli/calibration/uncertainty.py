@@ -15,12 +15,34 @@ from dataclasses import dataclass
 import numpy as np
 
 LEVELS = {"68": 1.0, "95": 3.84}
+# a point this much better (chi^2) than the search's, met on a profile, restarts the profiles
+REPROFILE_GAIN = 0.5
+
+
+@dataclass(frozen=True)
+class Interval:
+    """Where a key's profile stays within a level of its minimum: [low, high], each end
+    open where it reached the bound before the level (the data do not bound that side)."""
+
+    low: float
+    high: float
+    open_low: bool = False
+    open_high: bool = False
+
+    @property
+    def constrained(self):
+        """"yes", "one side" or "no": whether the data bound the key at this level."""
+        return "no" if self.open_low and self.open_high else "one side" if self.open_low or self.open_high else "yes"
+
+    def mapped(self, to_value):
+        """The same interval with its ends through ``to_value`` (search coordinates to config units)."""
+        return Interval(float(to_value(self.low)), float(to_value(self.high)), self.open_low, self.open_high)
 
 
 @dataclass
 class Profile:
     """One key's profile: grid [search coordinates], the profile values, the other keys'
-    conditional best at each grid value, and the intervals per level (lo, hi, open_lo, open_hi)."""
+    conditional best at each grid value, and the :class:`Interval` per level."""
 
     grid: np.ndarray
     values: np.ndarray
@@ -29,8 +51,7 @@ class Profile:
 
     def constrained(self, level="95"):
         """"yes", "one side" or "no": whether the data bound the key at ``level``."""
-        _, _, open_lo, open_hi = self.intervals[level]
-        return "no" if open_lo and open_hi else "one side" if open_lo or open_hi else "yes"
+        return self.intervals[level].constrained
 
 
 # the profile walks out from the optimum by these multiples of its first step, each side
@@ -139,7 +160,7 @@ def most_evaluations(n_keys, inner_budget=4):
 
 
 def interval(grid, values, level):
-    """(lo, hi, open_lo, open_hi) where ``values`` stay within ``level`` of their minimum;
+    """The :class:`Interval` where ``values`` stay within ``level`` of their minimum;
     open: no crossing before the grid's end. A crossing is interpolated linearly in
     sqrt(values - minimum), which is linear in the key where chi^2 is quadratic (so
     exact for a Gaussian likelihood, and monotone between any two points)."""
@@ -160,7 +181,7 @@ def interval(grid, values, level):
         if root[k + 1] > edge:
             hi_x, open_hi = crossing(k, k + 1), False
             break
-    return float(lo_x), float(hi_x), open_lo, open_hi
+    return Interval(float(lo_x), float(hi_x), open_lo, open_hi)
 
 
 def weighted_correlation(points):
@@ -198,9 +219,9 @@ def draw_sets(best_u, profiles, correlation, lo, hi, n, seed=0):
     z = rng.standard_normal((n, k)) @ chol.T
     out = np.empty((n, k))
     for j, prof in enumerate(profiles):
-        a, b, open_lo, open_hi = prof.intervals["68"]
-        left = (best_u[j] - (lo[j] if open_lo else a))
-        right = ((hi[j] if open_hi else b) - best_u[j])
+        iv = prof.intervals["68"]
+        left = best_u[j] - (lo[j] if iv.open_low else iv.low)
+        right = (hi[j] if iv.open_high else iv.high) - best_u[j]
         floor = 1e-3 * (hi[j] - lo[j])                 # a point interval still spreads a little
         out[:, j] = best_u[j] + np.where(z[:, j] < 0, max(left, floor), max(right, floor)) * z[:, j]
     return np.clip(out, lo, hi)
@@ -237,15 +258,15 @@ def resampled_optima(points, chi2, n=200, seed=0, window=50.0):
 
 
 def widened(intervals, best_u, optima, lo, hi):
-    """``intervals`` ({level: (lo, hi, open_lo, open_hi)} of one key, search coordinates)
+    """``intervals`` ({level: Interval} of one key, search coordinates)
     with the resampled optima's spread (a 1-d array) added in quadrature on each side: the
     observations' part and the seeds' part are independent. An end that reaches the bound
     is open."""
     out = {}
-    for level, (a, b, open_lo, open_hi) in intervals.items():
+    for level, iv in intervals.items():
         p_lo, p_hi = np.percentile(optima, PERCENTILES[level])
-        left = np.hypot(best_u - a, max(0.0, best_u - p_lo))
-        right = np.hypot(b - best_u, max(0.0, p_hi - best_u))
-        a2, b2 = max(lo, best_u - left), min(hi, best_u + right)
-        out[level] = (float(a2), float(b2), bool(open_lo or a2 <= lo), bool(open_hi or b2 >= hi))
+        left = np.hypot(best_u - iv.low, max(0.0, best_u - p_lo))
+        right = np.hypot(iv.high - best_u, max(0.0, p_hi - best_u))
+        a, b = max(lo, best_u - left), min(hi, best_u + right)
+        out[level] = Interval(float(a), float(b), bool(iv.open_low or a <= lo), bool(iv.open_high or b >= hi))
     return out

@@ -19,11 +19,11 @@ log = logging.getLogger("blistercli")
               help="Local processes (joblib) or a Dask cluster for the replicates of each evaluation.")
 @click.option("--scheduler", help="Dask scheduler address (default: start a local cluster).")
 @click.option("--max-evaluations", type=click.IntRange(4, 100000),
-              help="The search's budget (default 30 for one key, 40 per key for more); the intervals' "
-                   "profiles are evaluated on top of it.")
+              help="The search's budget (overrides budget.max_evaluations; default 30 for one key, "
+                   "40 per key for more); the intervals' profiles are evaluated on top of it.")
 @click.option("--parameter-sets", type=click.IntRange(2, 1000),
               help="Parameter sets drawn from the intervals for predictions, each a sub-run of a "
-                   "--calibration run (default 8).")
+                   "--calibration run (overrides budget.parameter_sets, whose default is 8).")
 @verbosity
 @click.pass_context
 def command(ctx, observations_path, config_path, out, n_jobs, force, backend, scheduler, max_evaluations,
@@ -54,7 +54,7 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
         try:
             result = calibrate(path, folder, base_override=config_path, n_jobs=n_jobs, progress=not quiet(ctx),
                                force=force, mapper=mapper, max_evaluations=max_evaluations,
-                               **({"parameter_sets": parameter_sets} if parameter_sets else {}))
+                               parameter_sets=parameter_sets)
         finally:
             if mapper is not None:
                 mapper.close()
@@ -62,12 +62,11 @@ def command(ctx, observations_path, config_path, out, n_jobs, force, backend, sc
         click.echo(f"interrupted: the evaluations made are kept in {folder}/evaluations; "
                    "run the same command again to resume", err=True)
         raise SystemExit(130)
-    for key, value in result["fit"].items():
+    for key, value in result.fit.items():
         log.info("%s = %.6g", key, value)
-    log.info("objective %.4g after %d evaluations (%.1f s)", result["objective"], result["evaluations"],
-             result["seconds"])
+    log.info("objective %.4g after %d evaluations (%.1f s)", result.objective, result.evaluations, result.seconds)
     click.echo(str(folder / "report.md"))
-    if result.get("trace"):
+    if result.trace:
         try:
             from blistercli.commands.plot import plot_output
             for p in plot_output(folder / "calibration.h5"):

@@ -11,6 +11,9 @@ The format (fixed, so users can write their own)::
       - {rho_rel: 1.0, T_K: 320, density_per_mm2: 0.12, std_per_mm2: 0.02}
     trends:                          # optional: density orderings, fitted as penalties
       - {density: rises_with_T, rho_rel: [0.54, 1.0, 1.58]}
+    budget:                          # optional: how much the fit may spend
+      max_evaluations: null          # the search's (null: 30 for one key, 40 per key)
+      parameter_sets: 8              # drawn from the intervals for predictions
 
 :func:`run_at` gives the :class:`RunSpec` of the base config with the fitted keys at
 given values and the observed conditions as its cases: the one place a calibration
@@ -18,8 +21,10 @@ touches a config.
 """
 import copy
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
+from blistercli.calibration.objective import trend_pairs
 from blistercli.config import ensemble as ensemble_config
 from blistercli.config import sections
 from blistercli.config.schema import Field, check_value, load_yaml, validate
@@ -38,12 +43,41 @@ TREND = {
     "T_K": Field(list, optional=True, items=sections.T_K),
     "note": Field(str, optional=True),
 }
+PARAMETER_SETS = 8
+BUDGET = {
+    "max_evaluations": Field(int, optional=True, low=4, high=100000, unit="evaluations",
+                             help="the search's budget (null: 30 for one key, 40 per key for more); the "
+                                  "intervals' profiles are evaluated on top of it"),
+    "parameter_sets": Field(int, default=PARAMETER_SETS, low=2, high=1000, unit="sets",
+                            help="parameter sets drawn from the intervals for predictions, each a "
+                                 "sub-run of an ensemble run with --calibration"),
+}
 FILE = {
     "base": Field(str, optional=True, help="ensemble config to start from (relative to this file)"),
     "fit": Field(dict, items={}, help="dotted config keys to fit, each with [low, high] (checked apart)"),
     "observations": Field(list, items=OBSERVATION),
     "trends": Field(list, default=[], items=TREND),
+    "budget": Field(dict, default={}, items=BUDGET, help="how much the fit may spend"),
 }
+
+
+@dataclass(frozen=True)
+class ObservationsFile:
+    """An observations file, checked: the base config as written (validated, so that what
+    it leaves to be derived is derived again for every fitted value), the keys to fit
+    with their bounds, the observations and trends, and the budget."""
+
+    base: dict
+    fit: dict                  # {dotted key: (low, high)} [config units]
+    observations: list
+    trends: list
+    max_evaluations: int = None
+    parameter_sets: int = PARAMETER_SETS
+
+    @property
+    def inputs(self):
+        """What the fit's result depends on (its hash names the calibration)."""
+        return {"base": self.base, "fit": self.fit, "observations": self.observations, "trends": self.trends}
 
 
 def fit_fields():
@@ -83,9 +117,7 @@ def measurements(path, field="--observations"):
 
 
 def load_observations(path, base_override=None):
-    """(base, fit {key: (low, high)}, observations, trends) of a file; ``base`` is the base
-    config as written (validated), so that what it leaves to be derived (the spacing, V_g)
-    is derived again for every fitted value."""
+    """The :class:`ObservationsFile` at ``path``; ``base_override`` replaces its base:."""
     import difflib
     path = Path(path)
     raw = load_yaml(path, "OBSERVATIONS.yaml")
@@ -127,18 +159,9 @@ def load_observations(path, base_override=None):
     except InputError as exc:
         where = base_path.name if base_path else "the defaults"
         raise InputError(f"{field} ({where}): {exc.field}", exc.problem, exc.fix) from None
-    return base, fit, data["observations"], data["trends"]
-
-
-def trend_pairs(trend, conditions):
-    """The (lower, higher) condition pairs a trend orders by density: for rises_with_T,
-    each rho's consecutive temperatures; for falls_with_rho, each T's consecutive rho
-    (higher rho first). Lists not given are every observed value."""
-    rhos = sorted(trend["rho_rel"] or {r for r, _ in conditions})
-    Ts = sorted(trend["T_K"] or {T for _, T in conditions})
-    if trend["density"] == "rises_with_T":
-        return [((r, a), (r, b)) for r in rhos for a, b in zip(Ts, Ts[1:])]
-    return [((b, T), (a, T)) for T in Ts for a, b in zip(rhos, rhos[1:])]
+    budget = data["budget"]
+    return ObservationsFile(base, fit, data["observations"], data["trends"], budget["max_evaluations"],
+                            budget["parameter_sets"])
 
 
 def conditions_of(observations, trends=()):

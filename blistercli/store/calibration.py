@@ -5,7 +5,6 @@ import json
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 
@@ -97,22 +96,13 @@ class Evaluations:
                          x=np.asarray(x, float), **arrays)
 
 
-class TraceEntry(NamedTuple):
-    """One evaluation of a fit, as the search made it and calibration.h5 stores it."""
-
-    x: np.ndarray               # the fitted keys' values [config units]
-    objective: float
-    terms: np.ndarray           # each observation's term, then each trend's
-    worst_margin: float         # the worst yes/no margin (log gamma_L, signed)
-    values: list                # per condition: (densities, late densities, margins) per replicate
-
-
 def write_trace(path, inputs, result):
-    keys = list(result["fit"])
+    """calibration.h5 of a finished fit (calibration.result.FitResult ``result``)."""
+    keys = list(result.fit)
     with hdf5.atomic_h5(path, inputs, "calibration") as f:
-        trace = result["trace"]
-        hdf5.add_dataset(f, "x", np.array([t.x for t in trace]).reshape(len(trace), len(keys)), "config units",
-                         "parameter values evaluated, columns in the order of attribute fit_keys")
+        trace = result.trace
+        x = np.array([t.x for t in trace]).reshape(len(trace), len(keys))
+        hdf5.add_dataset(f, "x", x, "config units", "parameter values evaluated, columns in the order of attribute fit_keys")
         hdf5.add_dataset(f, "objective", [t.objective for t in trace], "1", "objective at each evaluation")
         hdf5.add_dataset(f, "terms", np.array([t.terms for t in trace]), "1",
                          "each observation's term, then each trend's, at each evaluation, in the file's order")
@@ -121,32 +111,32 @@ def write_trace(path, inputs, result):
         dens = np.array([[v[0].mean() for v in t.values] for t in trace])
         hdf5.add_dataset(f, "density_mean_per_mm2", dens, "1/mm^2",
                          "model density at each condition (attribute conditions) at each evaluation")
-        best = _nearest(np.array([t.x for t in trace]).reshape(len(trace), len(keys)), [result["fit"][k] for k in keys])
+        best = _nearest(x, [result.fit[k] for k in keys])
         hdf5.add_dataset(f, "best_replicates_per_mm2", np.array([v[0] for v in trace[best].values], float),
                          "1/mm^2", "each replicate's density at each condition at the fitted values")
-        for key, prof in result.get("profiles", {}).items():
+        for key, prof in result.profiles.items():
             g = f.create_group(f"profiles/{key}")
             hdf5.add_dataset(g, "log_value", prof.grid, "log(config units)", f"the profile's grid of log {key}")
             hdf5.add_dataset(g, "chi2", prof.values, "1", "the objective minimised over the other keys")
-            for level, (a, b, open_lo, open_hi) in result["intervals"][key].items():
-                g.attrs[f"interval_{level}"] = [a, b]
-                g.attrs[f"interval_{level}_open"] = [bool(open_lo), bool(open_hi)]
-            g.attrs["constrained"] = result["constrained"][key]
-        if result.get("correlation") is not None:
-            hdf5.add_dataset(f, "correlation", result["correlation"], "1",
+            for level, iv in result.intervals[key].items():
+                g.attrs[f"interval_{level}"] = [iv.low, iv.high]
+                g.attrs[f"interval_{level}_open"] = [bool(iv.open_low), bool(iv.open_high)]
+            g.attrs["constrained"] = result.constrained[key]
+        if result.correlation is not None:
+            hdf5.add_dataset(f, "correlation", result.correlation, "1",
                              "correlation of the fitted keys' log values (likelihood-weighted evaluations)")
-        if result.get("samples") is not None:
-            hdf5.add_dataset(f, "samples", result["samples"], "config units",
+        if result.samples is not None:
+            hdf5.add_dataset(f, "samples", result.samples, "config units",
                              "parameter sets drawn from the intervals and the correlation: what predictions run")
-        f.attrs["converged"] = bool(result.get("converged", False))
-        f.attrs["search"] = result.get("search", "")
-        if result.get("optimum_checked") is not None:       # the profiles found no better point
-            f.attrs["optimum_checked"] = bool(result["optimum_checked"])
+        f.attrs["converged"] = bool(result.converged)
+        f.attrs["search"] = result.search
+        if result.optimum_checked is not None:       # the profiles found no better point
+            f.attrs["optimum_checked"] = bool(result.optimum_checked)
         f.attrs["fit_keys"] = json.dumps(keys)
-        f.attrs["conditions"] = json.dumps(result["conditions"])
-        f.attrs["fitted"] = json.dumps(result["fit"])
-        f.attrs["best_objective"] = result["objective"]
-        f.attrs["seconds"] = result["seconds"]
+        f.attrs["conditions"] = json.dumps(result.conditions)
+        f.attrs["fitted"] = json.dumps(result.fit)
+        f.attrs["best_objective"] = result.objective
+        f.attrs["seconds"] = result.seconds
 
 
 @dataclass(frozen=True)

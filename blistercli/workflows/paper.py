@@ -27,7 +27,7 @@ from blistercli.store import ensemble as ensemble_store
 from blistercli.store.atomic import write_text_atomic
 from blistercli.store.stamps import config_hash
 from blistercli.workflows import combinations, phasediagram
-from blistercli.workflows.calibrate import calibrate, trend_checks
+from blistercli.workflows.calibrate import calibrate
 from blistercli.workflows.ensemble.runner import run_ensemble
 from blistercli.workflows.ensemble.summary import alpha_fit, describe_run
 
@@ -308,8 +308,8 @@ def comparison(curve, pd_spec, runs, fits, pred, quick=False, skins=()):
         f"| needed by the statements: below 2.23/1.58 | {ratio_needed:.2f} | {ratio_needed:.2f} |",
         f"| best compromise by the lattice criterion: skin.modulus_factor, worst margin | {compromise[P][0]:.1f}, {compromise[P][1]:.3f} | {compromise[C][0]:.1f}, {compromise[C][1]:.3f} |",
         f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
-        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits['constant', P]['fit']['skin.modulus_factor']:.1f} | {fits['constant', C]['fit']['skin.modulus_factor']:.1f} |",
-        f"| ... worst margin, statements missed | {fits['constant', P]['worst_margin']:.3f}, {_missed(fits['constant', P])} | {fits['constant', C]['worst_margin']:.3f}, {_missed(fits['constant', C])} |",
+        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits['constant', P].fit['skin.modulus_factor']:.1f} | {fits['constant', C].fit['skin.modulus_factor']:.1f} |",
+        f"| ... worst margin, statements missed | {fits['constant', P].worst_margin:.3f}, {_missed(fits['constant', P])} | {fits['constant', C].worst_margin:.3f}, {_missed(fits['constant', C])} |",
         f"| ... 95 % intervals (profile likelihood, widened by the seeds' spread) | {_intervals(fits['constant', P])} | {_intervals(fits['constant', C])} |",
         "",
         "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
@@ -382,14 +382,14 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits, quick=False):
         best, margins, _ = quasistatic.best_compromise(model, curve, lattice, statements, bounds)
         coef = single_blister.fit_eq5(*_beta_grid(model, curve))[0]
         fit = fits[law, "paper"]
-        trends = trend_checks(fit)
+        trends = fit.trend_checks()
         rows[law] = {
             "criterion": int(np.sum(quasistatic.margins(model, curve, lattice, statements) > 0)),
             "compromise": f"{best.skin.modulus_factor:.1f}, {margins.min():+.3f}",
             "runs": _met_by_runs(runs["fig9" if law == "constant" else "fig9collapse"][1], statements),
             "fit": fit, "T0": scaling.boundary_T0(coef),
-            "trends": f"{sum(ok for _, ok, _ in trends)} of {len(trends)}",
-            "met": f"{sum(fit['met'])} of {len(fit['met'])}", "chi2": fit["objective"],
+            "trends": f"{sum(t.met for t in trends)} of {len(trends)}",
+            "met": f"{sum(fit.met)} of {len(fit.met)}", "chi2": fit.objective,
             "defaults": f"{model.skin.modulus_factor:g}, {spec.l_over_lc:g}"}
     c, k = rows["constant"], rows["collapse"]
     delta = c["chi2"] - k["chi2"]
@@ -439,18 +439,18 @@ def _laws_section(curve, lattice, statements, bounds, runs, fits, quick=False):
 
 
 def _best(fit):
-    return ", ".join(f"{v:.4g}" for v in fit["fit"].values())
+    return ", ".join(f"{v:.4g}" for v in fit.fit.values())
 
 
 def _intervals(fit):
     """The 95 % interval of every fitted key, with whether the data constrain it."""
-    if not fit.get("intervals"):
+    if not fit.intervals:
         return "not computed (--quick)"
     out = []
-    for key, ivs in fit["intervals"].items():
-        a, b, open_lo, open_hi = ivs["95"]
-        out.append(f"{key.split('.')[-1]} {'<' if open_lo else ''}{a:.3g} - {b:.3g}{'>' if open_hi else ''} "
-                   f"(constrained: {fit['constrained'][key]})")
+    for key, ivs in fit.intervals.items():
+        iv = ivs["95"]
+        out.append(f"{key.split('.')[-1]} {'<' if iv.open_low else ''}{iv.low:.3g} - {iv.high:.3g}"
+                   f"{'>' if iv.open_high else ''} (constrained: {fit.constrained[key]})")
     return "; ".join(out)
 
 
@@ -474,5 +474,5 @@ def _met_by_runs(folder, statements):
 
 
 def _missed(fit):
-    out = [f"{o['rho_rel']:g} rho0 {o['T_K']:g} K" for o, ok in zip(fit["observations"], fit["met"]) if not ok]
+    out = [f"{o['rho_rel']:g} rho0 {o['T_K']:g} K" for o, ok in zip(fit.observations, fit.met) if not ok]
     return ", ".join(out) or "none"

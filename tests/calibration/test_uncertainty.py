@@ -29,7 +29,8 @@ def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
     for j in range(2):
         prof = profile(chi2, mu, lo, hi, j)
         for name, level in LEVELS.items():
-            a, b, open_lo, open_hi = prof.intervals[name]
+            iv = prof.intervals[name]
+            a, b, open_lo, open_hi = iv.low, iv.high, iv.open_low, iv.open_high
             half = np.sqrt(level * cov[j, j])
             assert (a, b) == pytest.approx((mu[j] - half, mu[j] + half), rel=1e-3, abs=1e-3 * half)
             assert not (open_lo or open_hi)
@@ -40,9 +41,10 @@ def test_profile_intervals_are_those_of_a_gaussian_likelihood(correlation, sd):
 
 def test_an_interval_reaching_a_bound_is_open_and_a_flat_profile_unconstrained():
     grid = np.linspace(0.0, 1.0, 11)
-    a, b, open_lo, open_hi = interval(grid, (grid - 0.9) ** 2 / 0.01, 1.0)
-    assert b == 1.0 and open_hi and not open_lo and a == pytest.approx(0.8)
-    assert interval(grid, np.zeros_like(grid), 3.84)[2:] == (True, True)
+    iv = interval(grid, (grid - 0.9) ** 2 / 0.01, 1.0)
+    assert iv.high == 1.0 and iv.open_high and not iv.open_low and iv.low == pytest.approx(0.8)
+    flat = interval(grid, np.zeros_like(grid), 3.84)
+    assert flat.open_low and flat.open_high and flat.constrained == "no"
 
 
 def test_three_keys_profile_within_two_per_cent_of_a_gaussian_and_within_the_bar():
@@ -58,4 +60,4 @@ def test_three_keys_profile_within_two_per_cent_of_a_gaussian_and_within_the_bar
         assert len(calls) - before <= most_evaluations(3)
         for name, level in LEVELS.items():
             half = np.sqrt(level * cov[j, j])
-            assert prof.intervals[name][:2] == pytest.approx((mu[j] - half, mu[j] + half), abs=0.03 * half)
+            assert (prof.intervals[name].low, prof.intervals[name].high) == pytest.approx((mu[j] - half, mu[j] + half), abs=0.03 * half)

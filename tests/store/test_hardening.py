@@ -431,8 +431,8 @@ def small_fit(tmp_path_factory, default_curve):
 
 def test_bounds_at_a_keys_documented_range_are_accepted_and_kept(small_fit):
     _, _, result = small_fit
-    x = np.array([t.x[0] for t in result["trace"]])
-    assert result["evaluations"] >= 4 and np.all((x >= 0.001) & (x <= 1000.0))
+    x = np.array([t.x[0] for t in result.trace])
+    assert result.evaluations >= 4 and np.all((x >= 0.001) & (x <= 1000.0))
 
 
 @pytest.mark.parametrize("damage", ["another x", "truncated"])
@@ -460,7 +460,7 @@ def test_a_stored_evaluation_is_checked_against_its_x_and_reported(small_fit, tm
         logging.getLogger("blistercli").removeHandler(handler)
     said = [r.getMessage() for r in records if files[1].name in r.getMessage()]
     assert len(said) == 1 and ("holds x" if damage == "another x" else "damaged") in said[0]
-    assert again["fit"] == result["fit"] and again["objective"] == pytest.approx(result["objective"])
+    assert again.fit == result.fit and again.objective == pytest.approx(result.objective)
 
 
 def test_a_folder_holding_another_calibration_is_refused(small_fit, tmp_path):
@@ -586,10 +586,56 @@ def test_the_number_of_parameter_sets_is_the_users_to_set(tmp_path):
     """--parameter-sets sets how many sets a prediction draws (its help names the default)."""
     import h5py
 
-    from blistercli.workflows.calibrate import PARAMETER_SETS
+    from blistercli.config.observations import PARAMETER_SETS
     obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
     invoke("calibrate", obs, "--out", tmp_path / "f", "--max-evaluations", "4", "--parameter-sets", "3",
            "--n-jobs", "1", "-q", cwd=tmp_path, check=True)
     with h5py.File(tmp_path / "f" / "calibration.h5") as f:
         assert f["samples"].shape[0] == 3
-    assert f"(default {PARAMETER_SETS})" in invoke("calibrate", "--help").stdout.replace("\n", " ").replace("  ", " ")
+    assert f"budget.parameter_sets, whose default is {PARAMETER_SETS})" in invoke("calibrate", "--help").stdout.replace("\n", " ").replace("  ", " ")
+
+
+def test_the_observations_files_budget_sets_both_budgets_and_the_warning_names_its_key(tmp_path):
+    """Issue 35: budget.max_evaluations and budget.parameter_sets in the file reach the
+    search and the samples; the terminal's warning says which key to raise; a bad value is
+    refused in one line naming the key."""
+    import h5py
+    import yaml
+    obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
+    raw = yaml.safe_load(obs.read_text())
+    obs.write_text(yaml.safe_dump(dict(raw, budget={"max_evaluations": 5, "parameter_sets": 3})))
+    out = invoke("calibrate", obs, "--out", tmp_path / "f", "--n-jobs", "1", cwd=tmp_path, check=True)
+    assert "stopped at the budget of 5 evaluations" in (tmp_path / "f" / "report.md").read_text()
+    assert "raise budget.max_evaluations" in out.stderr
+    with h5py.File(tmp_path / "f" / "calibration.h5") as f:
+        assert f["samples"].shape[0] == 3
+    obs.write_text(yaml.safe_dump(dict(raw, budget={"max_evaluations": 2})))
+    assert_one_line_error(invoke("calibrate", obs, "--out", tmp_path / "g", cwd=tmp_path), "budget.max_evaluations")
+    obs.write_text(yaml.safe_dump(dict(raw, budget={"evaluations": 20})))
+    assert_one_line_error(invoke("calibrate", obs, "--out", tmp_path / "g", cwd=tmp_path), "budget.evaluations")
+
+
+def test_the_calibrate_progress_bar_only_moves_on_and_ends_full(tmp_path, default_curve, monkeypatch):
+    """Issue 35: the bar over the search and the profiles never falls back when its label
+    changes, and ends at 100 %."""
+    import tqdm
+
+    from blistercli.workflows import calibrate as cal
+    from blistercli.workflows.ensemble.runner import serial_map
+    seen = []
+
+    class Recording(tqdm.tqdm):
+        def refresh(self, *a, **k):
+            seen.append((self.n / self.total, self.desc))
+            return super().refresh(*a, **k)
+
+        def update(self, n=1):
+            super().update(n)
+            seen.append((self.n / self.total, self.desc))
+    monkeypatch.setattr(tqdm, "tqdm", Recording)
+    obs = _observations(tmp_path, {"site.l_over_lc": [0.01, 10.0]})
+    cal.calibrate(obs, tmp_path / "f", mapper=serial_map, curve=default_curve, max_evaluations=4, progress=True)
+    fractions = [f for f, _ in seen]
+    assert {d for _, d in seen} >= {"calibrate: search", "calibrate: profiles"}
+    assert all(b >= a for a, b in zip(fractions, fractions[1:])), seen
+    assert fractions[-1] == 1.0

@@ -1,13 +1,18 @@
 """`blister calibrate`: recovers known parameters, resumes, refuses bad files in one line."""
+import dataclasses
+
 import h5py
 import numpy as np
 import pytest
 import yaml
 
+from blistercli.calibration.objective import objective
 from blistercli.calibration.synthetic import observed_densities
+from blistercli.calibration.uncertainty import REPROFILE_GAIN, Interval
 from blistercli.config import observations
 from blistercli.config.ensemble import resolve_dict
 from blistercli.config.resources import shipped
+from blistercli.reports.calibration import report
 from blistercli.workflows import calibrate as cal
 from blistercli.workflows.ensemble.runner import serial_map
 from helpers import assert_one_line_error, invoke, neo_hookean
@@ -39,41 +44,42 @@ def synthetic(tmp_path_factory, curve):
 
 def test_it_recovers_a_parameter_from_densities_it_made(synthetic):
     _, result = synthetic
-    assert result["fit"]["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
-    assert all(result["met"])
+    assert result.fit["site.l_over_lc"] == pytest.approx(TRUTH, rel=0.05)
+    assert all(result.met)
     from blistercli.calibration.uncertainty import most_evaluations
-    assert result["evaluations"] <= 30 + most_evaluations(1)      # the search's budget and the profile's
-    a, b, open_lo, open_hi = result["intervals"]["site.l_over_lc"]["95"]
+    assert result.evaluations <= 30 + most_evaluations(1)      # the search's budget and the profile's
+    iv = result.intervals["site.l_over_lc"]["95"]
+    a, b, open_lo, open_hi = iv.low, iv.high, iv.open_low, iv.open_high
     assert a <= TRUTH <= b and not (open_lo and open_hi)
 
 
 def test_it_writes_a_config_ensemble_runs_a_report_and_a_trace(synthetic, tmp_path):
     d, result = synthetic
     calibrated = yaml.safe_load((d / "out/calibrated.yaml").read_text())
-    assert calibrated["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"])
+    assert calibrated["site"]["l_over_lc"] == pytest.approx(result.fit["site.l_over_lc"])
     # the observed conditions, and those the trend compares (2.23 rho0 at 320 K)
     assert [(c["rho_rel"], c["T_K"]) for c in calibrated["cases"]] == CONDITIONS + [(2.23, 310.0), (2.23, 320.0)]
     # complete and resolved, but for V_g, left to the specimen and spacing that derive it
     assert calibrated["site"]["gel_volume_m3"] is None
     again = resolve_dict(calibrated)
-    assert again["site"]["gel_volume_m3"] == pytest.approx(result["spec"].resolved["site"]["gel_volume_m3"])
+    assert again["site"]["gel_volume_m3"] == pytest.approx(result.spec.resolved["site"]["gel_volume_m3"])
     assert again == dict(calibrated, site=again["site"]) and dict(again["site"], gel_volume_m3=None) == calibrated["site"]
     invoke("ensemble", d / "out/calibrated.yaml", "--out", tmp_path / "e", "-q", cwd=tmp_path, check=True)
     report = (d / "out/report.md").read_text()
     assert "site.l_over_lc" in report and report.count("| 1 | 320 |") == 1 and "## Not met" in report
     with h5py.File(d / "out/calibration.h5") as f:
-        assert f["x"].shape == (result["evaluations"], 1) and f["terms"].shape[1] == 5   # 4 obs + 1 trend
+        assert f["x"].shape == (result.evaluations, 1) and f["terms"].shape[1] == 5   # 4 obs + 1 trend
         assert f["objective"].attrs["units"] and f.attrs["input_hash"]
         # the fit is the point the profiles are centred on: no evaluation beats it by REPROFILE_GAIN
-        assert result["objective"] - cal.REPROFILE_GAIN <= np.min(f["objective"][()]) <= result["objective"]
-        assert f.attrs["optimum_checked"] == result["optimum_checked"] is True
+        assert result.objective - REPROFILE_GAIN <= np.min(f["objective"][()]) <= result.objective
+        assert f.attrs["optimum_checked"] == result.optimum_checked is True
     assert "found no point better by more than" in report
 
 
 def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
     d, result = synthetic
     files = sorted((d / "out/evaluations").glob("*.npz"))
-    assert len(files) == len({tuple(f"{v:.12g}" for v in t.x) for t in result["trace"]})   # one per x
+    assert len(files) == len({tuple(f"{v:.12g}" for v in t.x) for t in result.trace})   # one per x
     for f in files[::3]:
         f.unlink()
     calls = []
@@ -82,18 +88,19 @@ def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
         calls.append(1)
         return serial_map(fn, args)
     again = cal.calibrate(d / "obs.yaml", d / "out", mapper=counting, curve=curve)
-    assert again["fit"] == result["fit"] and len(calls) == len(files[::3])
+    assert again.fit == result.fit and len(calls) == len(files[::3])
     # the report says its time is this run's, with how many evaluations it read back
-    assert result["reused"] == 0 and again["reused"] == len(files) - len(files[::3])
-    assert f"({again['reused']} of them read back from an earlier run" in (d / "out/report.md").read_text()
+    assert result.reused == 0 and again.reused == len(files) - len(files[::3])
+    assert f"({again.reused} of them read back from an earlier run" in (d / "out/report.md").read_text()
 
 
 def test_the_shipped_observation_files_hold_what_they_say():
-    base, fit, obs, trends = observations.load_observations(shipped("observations/paper-experiment.yaml"))
+    read = observations.load_observations(shipped("observations/paper-experiment.yaml"))
+    base, fit, obs, trends = read.base, read.fit, read.observations, read.trends
     assert len(obs) == 12 and all(o["note"] and "Sec. 2.1" in o["note"] for o in obs)
     assert {(o["rho_rel"], o["T_K"]) for o in obs if o["blisters"] is False} == {(2.23, T) for T in (310., 320., 330.)}
     assert set(fit) == {"skin.modulus_factor", "site.l_over_lc"} and len(trends) == 2
-    _, _, model_claims, _ = observations.load_observations(shipped("observations/paper-model-fig5a.yaml"))
+    model_claims = observations.load_observations(shipped("observations/paper-model-fig5a.yaml")).observations
     assert all("Fig. 5a" in o["note"] for o in model_claims)
 
 
@@ -132,10 +139,10 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
     cfg.write_text(yaml.safe_dump(dict(BASE, name="predict", cases=[{"rho_rel": 0.8, "T_K": 325.0}])))
     invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", "-q", cwd=tmp_path, check=True)
     used = yaml.safe_load((tmp_path / "p" / "config.yaml").read_text())
-    assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
+    assert used["site"]["l_over_lc"] == pytest.approx(result.fit["site.l_over_lc"], rel=1e-12)
     (row,) = read_summary(tmp_path / "p")
     sets = sorted((tmp_path / "p" / "parameter-samples").iterdir())
-    assert row["prediction_parameter_sets"] == len(sets) == len(result["samples"])
+    assert row["prediction_parameter_sets"] == len(sets) == len(result.samples)
     pooled = np.concatenate([[r.inflated.sum() / read_results(s).area_mm2 for r in read_results(s).case("rho0.80_T325K").replicates]
                              for s in sets])
     assert row["prediction_q50_per_mm2"] == pytest.approx(np.median(pooled))
@@ -146,7 +153,7 @@ def test_a_calibration_is_applied_to_other_conditions_with_its_uncertainty(synth
         assert read_results(tmp_path / "p").calibration == {"path": str((d / "out" / "calibration.h5").resolve()),
                                                              "input_hash": f.attrs["input_hash"]}
     assert [(o["rho_rel"], o["T_K"]) for o in read_results(tmp_path / "p").observations] == \
-        [(o["rho_rel"], o["T_K"]) for o in result["observations"]]
+        [(o["rho_rel"], o["T_K"]) for o in result.observations]
     again = invoke("ensemble", cfg, "--calibration", d / "out", "--out", tmp_path / "p", cwd=tmp_path, check=True)
     assert again.stderr.count("up to date") == len(sets) + 1
     assert_one_line_error(invoke("ensemble", cfg, "--calibration", tmp_path, cwd=tmp_path), "--calibration")
@@ -200,7 +207,7 @@ def test_the_phase_diagram_and_pv_table_of_a_fitted_model_are_one_flag_away(synt
     invoke("phase-diagram", "--calibration", d / "out", "--rho-points", "4", "--T-points", "3",
            "--out", tmp_path / "pd.h5", cwd=tmp_path, check=True)
     used = phase_file.read(tmp_path / "pd.h5").config
-    assert used["site"]["l_over_lc"] == pytest.approx(result["fit"]["site.l_over_lc"], rel=1e-12)
+    assert used["site"]["l_over_lc"] == pytest.approx(result.fit["site.l_over_lc"], rel=1e-12)
     assert used["skin"]["material"] == "neo-hookean" and used["skin"]["modulus_law"] == "collapse"
     assert used["lattice"]["sites"] == BASE["lattice"]["sites"]
     assert_one_line_error(invoke("phase-diagram", "--calibration", d / "out", "--modulus-law", "constant",
@@ -304,18 +311,19 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
                            start=np.array([15.0, 2.5]), max_evaluations=40)
     said = {}
     for key, value in zip(truth_keys, truth):
-        a, b, open_lo, open_hi = result["intervals"][key]["95"]
+        iv = result.intervals[key]["95"]
+        a, b, open_lo, open_hi = iv.low, iv.high, iv.open_low, iv.open_high
         assert a <= value <= b, key
-        said[key] = result["constrained"][key]
+        said[key] = result.constrained[key]
         if said[key] == "yes":
-            assert result["fit"][key] == pytest.approx(value, rel=0.1), key
-            a, b, _, _ = result["intervals"][key]["68"]
-            assert a <= result["fit"][key] <= b, key                   # the best inside its own
+            assert result.fit[key] == pytest.approx(value, rel=0.1), key
+            a, b = result.intervals[key]["68"].low, result.intervals[key]["68"].high
+            assert a <= result.fit[key] <= b, key                   # the best inside its own
         else:
             assert said[key] == "one side", key
-            assert (b if open_hi else a) == pytest.approx(result["bounds"][key][1 if open_hi else 0]), key
-        own = result["profile_intervals"][key]["95"]                   # the resampling only widens
-        assert own[0] >= result["intervals"][key]["95"][0] and own[1] <= result["intervals"][key]["95"][1]
+            assert (b if open_hi else a) == pytest.approx(result.bounds[key][1 if open_hi else 0]), key
+        own = result.profile_intervals[key]["95"]                   # the resampling only widens
+        assert own.low >= result.intervals[key]["95"].low and own.high <= result.intervals[key]["95"].high
     assert said == ({"skin.modulus_factor": "yes", "site.l_over_lc": "yes"} if truth == (100.0, 0.2) else
                     {"skin.modulus_factor": "yes", "site.l_over_lc": "one side"})
     report = (tmp_path / "out" / "report.md").read_text()
@@ -351,21 +359,21 @@ def test_resampling_the_replicates_widens_an_interval_the_seeds_pin():
     chi2 = lambda v: (v[0][0].mean(axis=-1) - target) ** 2 / 0.01  # noqa: E731  (batched resamples)
     optima = resampled_optima(points, chi2, n=300, seed=1)
     assert optima.shape == (300, 1) and np.ptp(optima) > 0.1
-    narrow = {"68": (0.47, 0.5, False, False), "95": (0.46, 0.5, False, False)}
+    narrow = {"68": Interval(0.47, 0.5), "95": Interval(0.46, 0.5)}
     wide = widened(narrow, 0.48, optima[:, 0], 0.0, 1.0)
     for level in ("68", "95"):
-        assert wide[level][0] <= narrow[level][0] and wide[level][1] >= narrow[level][1]
-    assert wide["95"][1] - wide["95"][0] > 2 * (narrow["95"][1] - narrow["95"][0])
-    assert wide["95"][0] <= wide["68"][0] and wide["95"][1] >= wide["68"][1]
+        assert wide[level].low <= narrow[level].low and wide[level].high >= narrow[level].high
+    assert wide["95"].high - wide["95"].low > 2 * (narrow["95"].high - narrow["95"].low)
+    assert wide["95"].low <= wide["68"].low and wide["95"].high >= wide["68"].high
 
 
 def test_a_report_says_when_every_measured_density_is_at_the_cap(synthetic):
     d, result = synthetic
-    full = result["spec"].full_density_per_mm2
-    at_cap = dict(result, observations=[dict(o, density_per_mm2=full) if o["density_per_mm2"] is not None else o
-                                        for o in result["observations"]])
-    assert "Every measured density is at the cap" in cal.report(at_cap, "x.yaml")
-    assert "Every measured density is at the cap" not in cal.report(result, "x.yaml")
+    full = result.spec.full_density_per_mm2
+    at_cap = dataclasses.replace(result, observations=[dict(o, density_per_mm2=full) if o["density_per_mm2"] is not None
+                                                      else o for o in result.observations])
+    assert "Every measured density is at the cap" in report(at_cap, "x.yaml")
+    assert "Every measured density is at the cap" not in report(result, "x.yaml")
 
 
 def test_a_base_with_a_grid_is_evaluated_at_the_observed_conditions_only():
@@ -378,12 +386,12 @@ def test_the_objective_of_a_batch_of_resamples_is_that_of_each(synthetic):
     the objective of each draw (observations, a statement and a trend)."""
     _, result = synthetic
     rng = np.random.default_rng(0)
-    args = (result["observations"], result["conditions"], result["trends"], result["spec"].full_density_per_mm2)
-    draws = [rng.integers(0, len(v[0]), (7, len(v[0]))) for v in result["values"]]
-    batch = [tuple(a[i] for a in v) for v, i in zip(result["values"], draws)]
-    total, terms, worst = cal.objective(batch, *args)
+    args = (result.observations, result.conditions, result.trends, result.spec.full_density_per_mm2)
+    draws = [rng.integers(0, len(v[0]), (7, len(v[0]))) for v in result.values]
+    batch = [tuple(a[i] for a in v) for v, i in zip(result.values, draws)]
+    total, terms, worst = objective(batch, *args)
     for b in range(7):
-        one = cal.objective([tuple(a[b] for a in v) for v in batch], *args)
+        one = objective([tuple(a[b] for a in v) for v in batch], *args)
         assert total[b] == pytest.approx(one[0], abs=1e-12) and worst[b] == one[2]
         assert terms[:, b] == pytest.approx(one[1], abs=1e-12)
 
@@ -398,9 +406,9 @@ def test_many_observations_at_one_condition_cost_what_their_conditions_do(tmp_pa
     conditions = [(1.0, 320.0), (2.23, 310.0)]
     one = [{"rho_rel": 1.0, "T_K": 320.0, "density_per_mm2": 0.05, "std_per_mm2": 0.01, "blisters": None},
            {"rho_rel": 2.23, "T_K": 310.0, "density_per_mm2": None, "std_per_mm2": None, "blisters": False}]
-    total1, terms1, worst1 = cal.objective(values, one, conditions)
+    total1, terms1, worst1 = objective(values, one, conditions)
     many = [one[0]] * 20000 + [one[1]]
-    total, terms, worst = cal.objective(values, many, conditions)
+    total, terms, worst = objective(values, many, conditions)
     np.testing.assert_allclose(terms[:20000], np.broadcast_to(terms1[0], (20000, 3)), rtol=1e-14)
     np.testing.assert_allclose(terms[-1], terms1[1], rtol=1e-14)
     np.testing.assert_allclose(worst, worst1)
