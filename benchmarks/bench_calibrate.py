@@ -20,7 +20,7 @@ def bench_calibrate(lines):
     from blistercli.workflows.ensemble.runner import joblib_map
     obs_path = shipped("observations/paper-experiment.yaml")
     read = obs.load_observations(obs_path)
-    base, fit, observations, trends = read.base, read.fit, read.observations, read.trends
+    base, observations, trends = read.base, read.observations, read.trends
     conditions = obs.conditions_of(observations, trends)
     spec = obs.run_at(base, [], [], conditions)
     curve = curves.master_curve(spec.model.skin.curve_inputs())       # calibration.yaml's skin

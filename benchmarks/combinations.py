@@ -4,12 +4,13 @@ bounds and the default (blistercli/workflows/combinations.py), printed as the se
 import sys
 import tempfile
 
+from blistercli.reports.paper import skins_section
 from blistercli.workflows import combinations
 
 
 def main():
     with tempfile.TemporaryDirectory() as tmp:
-        print("\n".join(combinations.table_lines(combinations.scan(tmp, n_jobs=2))))
+        print("\n".join(skins_section(combinations.scan(tmp, n_jobs=2))))
 
 
 if __name__ == "__main__":

@@ -71,11 +71,11 @@ def main(n_side, solver):
         kernel.solve(lu, 0.0, b, out, net)
     t_solve = (time.perf_counter() - t) / (reps * 5)
     print(json.dumps({"N": n_side, "solver": solver, "run_s": t_run, "analysis_s": t_analysis,
-                      "steps": res.steps, "analysis_bytes": nbytes(analysis),
-                      "workspace_bytes": nbytes(lu) - nbytes(analysis[1]),
+                      "steps": res.steps, "analysis_bytes": nbytes(analysis.arrays()),
+                      "workspace_bytes": nbytes(lu) - (nbytes(analysis.arrays()) - nbytes(analysis.net)),
                       "newton": res.newton_iterations, "factorisations": res.factorisations,
                       "linear_iterations": res.linear_iterations,
-                      "factor_s": t_factor, "solve_s": t_solve, "nnz_L": int(analysis[1][6].size),
+                      "factor_s": t_factor, "solve_s": t_solve, "nnz_L": int(analysis.Li.size),
                       "rss_kib": peak, "base_kib": base}))
 
 

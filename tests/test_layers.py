@@ -155,3 +155,20 @@ def test_the_rules_see_the_imports_they_judge():
     """The checker itself: a function-level import is an edge, and a known edge is there."""
     assert "blistercli.store.curves" in GRAPH["blistercli.workflows.ensemble.runner"]
     assert "blistercli.physics.master" in GRAPH["blistercli.store.curves"]
+
+
+def test_every_test_file_the_sources_and_docs_name_exists():
+    """A comment or a doc pointing at a test (tests/physics/test_gel.py::test_eq1_by_hand)
+    names a file and a test that are there."""
+    import re
+    top = ROOT.parent
+    named = []
+    for path in [*ROOT.rglob("*.py"), *(top / "docs").glob("*.md"), top / "README.md", *(top / "benchmarks").glob("*.py")]:
+        for m in re.finditer(r"\btests/[\w/]+\.py(?:::(\w+))?", path.read_text()):
+            named.append((path.relative_to(top), m.group(0)))
+    missing = []
+    for where, ref in named:
+        file, _, test = ref.partition("::")
+        if not (top / file).is_file() or (test and f"def {test}(" not in (top / file).read_text()):
+            missing.append(f"{where}: {ref}")
+    assert len(named) > 5 and missing == []

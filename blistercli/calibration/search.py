@@ -85,5 +85,8 @@ def minimise(f, lo, hi, start=None, budget=60, design=None, refine_from=2, xatol
         message = (f"converged: the local search shrank below {xatol:g} (log units) with the objective "
                    f"changing by less than {fatol:g}")
     else:
-        message = f"stopped at the budget of {budget} evaluations before converging ({messages[0] if messages else ''})"
+        over = (f"; it made {len(points)}, as the design takes at least 8 and each refinement 4"
+                if len(points) > budget else "")
+        message = (f"stopped at the budget of {budget} evaluations before converging "
+                   f"({messages[0] if messages else ''}{over})")
     return SearchResult(best_u, best, len(points), ok, message, points)

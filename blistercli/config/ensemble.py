@@ -132,7 +132,7 @@ def resolve_dict(raw):
     # the resolved config names the solver run (as it names the method)
     it["linear_solver"] = linear_solver_for(cfg["lattice"]["sites"] ** 2, it["linear_solver"])
     if it["method"] == "bdf" and it["rtol"] > BDF_MAX_RTOL:
-        # its low orders let the count drift at loose tolerances (tests/test_lattice.py)
+        # its low orders let the count drift at loose tolerances (tests/lattice/test_lattice.py)
         raise InputError("integrator.rtol", f"{it['rtol']:g} is too loose for method bdf",
                          f"give rtol <= {BDF_MAX_RTOL:g}, or use method tr-bdf2")
     if not cfg["cases"] and not cfg["alpha"]:

@@ -21,7 +21,8 @@ from blistercli.errors import InputError
 from blistercli.constants import DEFECT_RADIUS, RHO_REL_RANGE, SKIN_THICKNESS, T_PREPARATION, T_RANGE_K
 from blistercli.lattice.network import DIAGONALS
 from blistercli.physics.gel import CHI_MODELS, ELASTIC_PREFACTORS, REFERENCE_SWELLINGS
-from blistercli.physics.skin import MATERIALS, MODULUS_LAWS, RUBBER_EXTENSIBILITY, SEMIDILUTE_EXPONENT
+from blistercli.physics.skin import (DEFAULT_MATERIAL, DEFAULT_MODULUS_LAW, MATERIALS, MODULUS_LAWS,
+                                     RUBBER_EXTENSIBILITY, SEMIDILUTE_EXPONENT)
 
 # The null modulus_factor and l_over_lc, per (material, modulus law). The neo-Hookean
 # skin's are calibrations (docs/model.md, "Calibration"): fitted by `blister calibrate
@@ -33,13 +34,6 @@ CALIBRATED = {("neo-hookean", "constant"): {"modulus_factor": 121.0, "l_over_lc"
               ("neo-hookean", "collapse"): {"modulus_factor": 87.0, "l_over_lc": 0.1},
               ("gent", "constant"): {"modulus_factor": 1.0, "l_over_lc": 0.79},
               ("gent", "collapse"): {"modulus_factor": 1.0, "l_over_lc": 0.79}}
-# The defaults: the physical skin (docs/model.md, "The Gent skin"): Gent's at rubber's J_m,
-# the paper's own E = 3 rho R T and l/l_c, nothing fitted; moduli in a polymer's range,
-# stretches below the lock, a count that settles. It meets no fewer of the statements than
-# any skin within physical bounds (docs/paper-comparison.md). The paper's neo-Hookean skin,
-# with its calibrations out of that range, is `skin.material: neo-hookean`.
-DEFAULT_MODULUS_LAW = "constant"
-DEFAULT_MATERIAL = "gent"
 
 
 def calibration_of(skin):

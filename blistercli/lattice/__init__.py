@@ -8,6 +8,6 @@ the skip rule.
 """
 from blistercli.lattice.integrate import (BDF_NEWTON_TOL, METHODS, NEWTON_TOL, Feed, Result, SiteModel,  # noqa: F401
                         draw_radii, integrate, warm_up)
-from blistercli.lattice.network import (LINEAR_SOLVERS, Lattice, factor_workspace, iterative_analysis,  # noqa: F401
+from blistercli.lattice.network import (LINEAR_SOLVERS, Lattice, LatticeAnalysis, factor_workspace, iterative_analysis,  # noqa: F401
                       linear_solver_for, neighbour_matrix, pair_matrix,
                       supernode_analysis, symbolic_analysis)

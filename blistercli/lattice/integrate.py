@@ -158,8 +158,8 @@ NEWTON_TOL = 0.01                    # Newton's default tolerance, x rtol
 # bdf's, at rtol <= 1e-4 (where configs allow bdf). Its f comes from the accepted iterate,
 # not from a stage equation, so Newton's error does not enter its error estimate over c
 # as it enters TR-BDF2's. Looser saves iterations at the same errors in that range
-# (tests/test_lattice.py measures it); at rtol 1e-2 it moved the delamination test
-# lattice's count (tests/test_stress.py), hence the limit.
+# (tests/lattice/test_lattice.py measures it); at rtol 1e-2 it moved the delamination test
+# lattice's count (tests/lattice/test_stress.py), hence the limit.
 BDF_NEWTON_TOL = 0.03
 BDF_NEWTON_TOL_MAX_RTOL = 1e-4
 
@@ -225,7 +225,7 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
     if newton_tol is None:
         loose = method == "bdf" and rtol <= BDF_NEWTON_TOL_MAX_RTOL
         newton_tol = (BDF_NEWTON_TOL if loose else NEWTON_TOL) * rtol
-    n = K.shape[0] if K is not None else analysis[0][0].size - 1     # K may be left out with its analysis
+    n = K.shape[0] if K is not None else analysis.n_sites     # K may be left out with its analysis
     v = np.zeros(n) if v0 is None else np.array(v0, float)
     neck = np.ones(n) if neck0 is None else np.array(neck0, float)    # a restart keeps its peeled necks
     if analysis is None and linear_solver == "iterative":

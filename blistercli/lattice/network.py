@@ -60,6 +60,45 @@ class Lattice:
         return cached_analysis(self.sites, self.diagonal_weight)
 
 
+@dataclass(frozen=True, kw_only=True)
+class LatticeAnalysis:
+    """What the kernels need to solve with K, computed once per lattice and shared,
+    read-only, by every replicate: K for the kernels (``net``: kernels.records.Net's
+    arrays), K's rows, columns and lower-triangle entries with their places in L, K's
+    largest column sum, L's pattern (empty for the iterative solve), the ordering, and
+    L's supernodes (start, Rp, Ri, Wpos, Woff: :func:`supernode_analysis`)."""
+
+    net: tuple
+    Krow: np.ndarray
+    Kcol: np.ndarray
+    Klow: np.ndarray
+    Kpos: np.ndarray
+    kmax: float
+    Lp: np.ndarray
+    Li: np.ndarray
+    perm: np.ndarray
+    supernodes: tuple
+
+    @property
+    def n_sites(self):
+        return self.net[0].size - 1
+
+    @property
+    def iterative(self):
+        """No L: the MINRES solve of iterative_analysis."""
+        return self.Lp.size == 0
+
+    def arrays(self):
+        """Every array it holds, in a fixed order."""
+        return (*self.net, self.Krow, self.Kcol, self.Klow, self.Kpos, self.Lp, self.Li, self.perm, *self.supernodes)
+
+    def frozen(self):
+        """Itself, with every array made read-only (shared between replicates)."""
+        for a in self.arrays():
+            a.flags.writeable = False
+        return self
+
+
 def neighbour_matrix(n_side, diagonal_weight=1.0):
     """Sparse symmetric weighted Laplacian K, (K p)_I = sum_J w_IJ (p_J - p_I).
 
@@ -90,21 +129,21 @@ def pair_matrix(weight=1.0):
 
 def factor_workspace(K, analysis=None):
     """Everything kernels.linear.factor and .solve need for I - c (K diag(dp) + diag(dq)):
-    (net, lu) with fresh numeric arrays; ``analysis`` = :func:`symbolic_analysis` (K).
+    (net, lu) with fresh numeric arrays; ``analysis``: the :class:`LatticeAnalysis` of K
+    (default: :func:`symbolic_analysis` (K)).
     """
-    net, sym = analysis or symbolic_analysis(K)
-    Krow, Kcol, Klow, Kpos, kmax, Lp, Li, perm, supernodes = sym
-    n = perm.size
-    if Lp.size:
-        values = np.zeros(Li.size)       # L's
+    a = analysis or symbolic_analysis(K)
+    n = a.perm.size
+    if not a.iterative:
+        values = np.zeros(a.Li.size)     # L's
     else:                                # iterative (iterative_analysis): MINRES's vectors
         from blistercli.lattice.kernels.krylov import KRYLOV_VECTORS
         values = np.zeros(KRYLOV_VECTORS * n)
     from blistercli.lattice.kernels.records import Net, Supernodes, Workspace
-    lu = Workspace(Krow, Kcol, Klow, Kpos, kmax, Lp, Li, values, pivots=np.zeros(n), scale=np.zeros(n),
-                   perm=perm, w=np.zeros(n), work=np.zeros(n), sn=Supernodes(*supernodes, acc=np.zeros(n)),
+    lu = Workspace(a.Krow, a.Kcol, a.Klow, a.Kpos, a.kmax, a.Lp, a.Li, values, pivots=np.zeros(n), scale=np.zeros(n),
+                   perm=a.perm, w=np.zeros(n), work=np.zeros(n), sn=Supernodes(*a.supernodes, acc=np.zeros(n)),
                    memory=np.array([0.0, 1.0, 0.0, 0.0]))
-    return Net(*net), lu
+    return Net(*a.net), lu
 
 
 def iterative_analysis(K, side=0):
@@ -119,14 +158,12 @@ def iterative_analysis(K, side=0):
     none = np.zeros(0, i64)
     if side and (side < 3 or side * side != n):
         raise ValueError(f"a stencil needs a side of 3 or more with side^2 = {n} sites")
-    # Krow: [the stencil's side, 0 for none] (the direct solver's K rows are not needed)
-    sym = (np.array([side], i64), none, none, none, kmax, none, none, np.arange(n, dtype=i64),
-           (none, none, none, np.zeros(0, np.int32), none))
+    # Krow: [the stencil's side, 0 for none] (the direct solver's K rows are not needed);
     # read-only as symbolic_analysis's are: the same array types, so the kernels compiled
     # for the direct solver serve this one too (no second specialisation to load)
-    for a in net + sym[:4] + sym[5:-1] + sym[-1]:
-        a.flags.writeable = False
-    return net, sym
+    return LatticeAnalysis(net=net, Krow=np.array([side], i64), Kcol=none, Klow=none, Kpos=none, kmax=kmax,
+                           Lp=none, Li=none, perm=np.arange(n, dtype=i64),
+                           supernodes=(none, none, none, np.zeros(0, np.int32), none)).frozen()
 
 
 # From this many sites up, linear_solver "auto" solves iteratively: from about here it is
@@ -147,7 +184,8 @@ def linear_solver_for(n_sites, linear_solver="auto"):
 
 
 def symbolic_analysis(K):
-    """K as kernel arrays, and the ordering and the pattern of L for its Jacobians (read-only).
+    """The :class:`LatticeAnalysis` of K: K as kernel arrays, and the ordering and the
+    pattern of L for its Jacobians (read-only).
 
     The pattern never changes, so SuperLU runs once, on a diagonally dominant
     matrix of that pattern, for the ordering (MMD on A + A^T) and the pattern
@@ -196,12 +234,9 @@ def symbolic_analysis(K):
     # the entries of K that land in the lower triangle of P A P^T, and where in L
     rows, cols = perm[K.indices], perm[col]
     lower = np.nonzero(rows >= cols)[0]
-    sym = (K.indices.astype(i64), col.astype(i64), lower.astype(i64),
-           positions(rows[lower], cols[lower]), kmax, Lp, Li, perm,
-           supernode_analysis(Lp, Li, positions))
-    for a in net + sym[:4] + sym[5:-1] + sym[-1]:
-        a.flags.writeable = False        # shared between replicates
-    return net, sym
+    return LatticeAnalysis(net=net, Krow=K.indices.astype(i64), Kcol=col.astype(i64), Klow=lower.astype(i64),
+                           Kpos=positions(rows[lower], cols[lower]), kmax=kmax, Lp=Lp, Li=Li, perm=perm,
+                           supernodes=supernode_analysis(Lp, Li, positions)).frozen()
 
 
 def _kernel_form(K):
@@ -295,7 +330,7 @@ _ANALYSES = {}
 # 57 MB; N = 400: 250 MB, mostly the supernodes' update positions)
 CACHE_MAX_BYTES = 64 * 2**20
 _NET = ("indptr", "indices", "data", "row_cols", "row_weights")
-_SYM = ("Krow", "Kcol", "lower", "Kpos", "kmax", "Lp", "Li", "perm")
+_SYM = ("Krow", "Kcol", "Klow", "Kpos", "kmax", "Lp", "Li", "perm")
 _SN = ("start", "Rp", "Ri", "Wpos", "Woff")
 
 
@@ -325,21 +360,19 @@ def cached_analysis(n_side, diagonal_weight=1.0, cache_dir=None):
     path = Path(cache_dir or cache.cache_dir()) / f"lattice-{n_side}-{diagonal_weight:.17g}.npz"
     z = cache.read_arrays(path, "lattice-analysis", inputs, _check_analysis(key[0] ** 2))
     if z is not None:
-        sym = tuple(float(z["sym_kmax"]) if k == "kmax" else z[f"sym_{k}"] for k in _SYM)
-        analysis = tuple(z[f"net_{k}"] for k in _NET), sym + (tuple(z[f"sn_{k}"] for k in _SN),)
+        fields = {k: float(z["sym_kmax"]) if k == "kmax" else z[f"sym_{k}"] for k in _SYM}
+        analysis = LatticeAnalysis(net=tuple(z[f"net_{k}"] for k in _NET), supernodes=tuple(z[f"sn_{k}"] for k in _SN),
+                                   **fields).frozen()
     else:
         analysis = symbolic_analysis(neighbour_matrix(n_side, diagonal_weight))
-        net, sym = analysis
-        arrays = {f"net_{k}": a for k, a in zip(_NET, net)}
-        arrays.update({f"sym_{k}": a for k, a in zip(_SYM, sym[:-1])})
-        arrays.update({f"sn_{k}": a for k, a in zip(_SN, sym[-1])})
+        arrays = {f"net_{k}": a for k, a in zip(_NET, analysis.net)}
+        arrays.update({f"sym_{k}": getattr(analysis, k) for k in _SYM})
+        arrays.update({f"sn_{k}": a for k, a in zip(_SN, analysis.supernodes)})
         if sum(np.asarray(a).nbytes for a in arrays.values()) <= CACHE_MAX_BYTES:
             try:
                 cache.write_arrays(path, "lattice-analysis", inputs, arrays)
             except OSError:
                 pass                       # a read-only cache only costs the analysis again
-    for a in analysis[0] + tuple(x for x in analysis[1][:-1] if isinstance(x, np.ndarray)) + analysis[1][-1]:
-        a.flags.writeable = False          # shared between replicates
     _ANALYSES[key] = analysis
     return analysis
 

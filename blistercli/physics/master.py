@@ -63,7 +63,7 @@ class Hermite:
         return (3 * c0 * dx + 2 * c1) * dx + c2
 # Points per decade below and above V_KNEE: chosen so that a cubic spline
 # through (v, p) is within 1e-6 relative of the exact curve on [0.05, 8]
-# (tests/test_master.py measures it).
+# (tests/physics/test_master.py measures it).
 POINTS_PER_DECADE = (90, 30)
 
 

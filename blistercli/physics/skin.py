@@ -26,6 +26,14 @@ MATERIALS = ("neo-hookean", "gent")
 # Gent's own fit to rubber (Gent 1996, Rubber Chem. Technol. 69, 59): J_m = 97.2; the
 # collapsed skin is read as a dense rubbery network (docs/model.md, "The Gent skin")
 RUBBER_EXTENSIBILITY = 97.2
+# The defaults: the physical skin (docs/model.md, "The Gent skin"): Gent's at rubber's J_m,
+# the paper's own E = 3 rho R T and l/l_c, nothing fitted; moduli in a polymer's range,
+# stretches below the lock, a count that settles. It meets no fewer of the statements than
+# any skin within physical bounds (docs/paper-comparison.md). The paper's neo-Hookean skin,
+# with its calibrations out of that range, is `skin.material: neo-hookean`. The config's
+# defaults are these (config.sections).
+DEFAULT_MODULUS_LAW = "constant"
+DEFAULT_MATERIAL = "gent"
 # the least J_m at which the clamped membrane keeps a pressure maximum (bisected on the
 # master curve; tests/physics/test_gent.py), far above a free balloon's 18.2
 CLAMPED_CRITICAL_EXTENSIBILITY = 70.7
@@ -134,9 +142,9 @@ class SkinParams:
     G0_J_per_m2: float
     modulus_factor: float
     E_Pa: float = None
-    modulus_law: str = "constant"
+    modulus_law: str = DEFAULT_MODULUS_LAW
     collapse_exponent: float = SEMIDILUTE_EXPONENT
-    material: str = "neo-hookean"
+    material: str = DEFAULT_MATERIAL
     extensibility: float = RUBBER_EXTENSIBILITY
     gel: object = None
 

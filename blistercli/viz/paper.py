@@ -81,8 +81,8 @@ def paper_figures(paper):
          lambda: draw_ensemble("fig8"))
     f9 = paper.runs["fig9"][1]
     pred = paper.eq11
-    predictions = {T: (pred["rho_rel"], pred["n"][T]) for T in pred["n"]}
-    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred["key"]},
+    predictions = {T: (pred.rho_rel, pred.n[T]) for T in pred.n}
+    draw(["fig9a.png", "fig9b.png"], {"h5": file_key(f9 / "results.h5"), "pred": pred.key},
          lambda: draw_ensemble("fig9", surface_cases=paper.surface_labels, predictions=predictions,
                                observations=list(paper.statements)))
     return paths

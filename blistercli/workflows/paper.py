@@ -9,23 +9,26 @@ The experiments' statements (Sec. 2.1) and the paper's model results (Figs. 5-9)
 are kept apart in the table.
 """
 import logging
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from blistercli.calibration import quasistatic
+from blistercli.calibration.objective import statement_met
 from blistercli.config import ensemble as ensemble_config
 from blistercli.config import observations
 from blistercli.config import phase as phase_config
 from blistercli.config.resources import shipped
 from blistercli.config.schema import load_yaml
 from blistercli.constants import RHO0
-from blistercli.calibration import quasistatic
 from blistercli.physics import criteria, delamination, gel, scaling, single_blister
 from blistercli.store import curves
 from blistercli.store import ensemble as ensemble_store
 from blistercli.store.atomic import write_text_atomic
 from blistercli.store.stamps import config_hash
+from blistercli.reports.paper import comparison
 from blistercli.workflows import combinations, phasediagram
 from blistercli.workflows.calibrate import calibrate
 from blistercli.workflows.ensemble.runner import run_ensemble
@@ -40,11 +43,12 @@ FITS = (("constant", "paper"), ("constant", "cai-suo"), ("collapse", "paper"))  
 SURFACE_CASES = ((0.54, 330), (1.0, 330), (1.58, 330), (1.58, 320), (1.58, 310), (2.23, 320))
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class PaperRuns:
     """What ``blister paper`` computed: the figure configs, the phase diagram, the
-    ensemble runs ({name: (RunSpec, folder)}), the calibrations, eq. 11, Fig. 7's paths,
-    and the comparison table's path. viz.paper draws the figures from it."""
+    ensemble runs ({name: (RunSpec, folder)}), the calibrations ({(law, chi): FitResult}),
+    eq. 11, Fig. 7's paths, the comparison's numbers and its path. viz.paper draws the
+    figures from it."""
 
     out: Path
     curve: object
@@ -57,6 +61,7 @@ class PaperRuns:
     two_blisters: tuple
     surface_labels: list
     comparison_path: Path
+    numbers: object            # PaperNumbers: what reports.paper renders
     statements: list = ()      # the experiments' yes/no statements, as dicts (rho_rel, T_K, blisters)
     descriptions: dict = None  # {run: what its figures say about it}
 
@@ -141,15 +146,15 @@ def make_paper(out="runs/paper", quick=False, n_jobs=None):
 
     # every skin within physical bounds, and the default (the paper's folders are its own)
     size = dict(sites=6, replicates=2) if quick else dict(sites=20, replicates=combinations.REPLICATES)
-    scanned = combinations.scan(out / "combinations", n_jobs=n_jobs, factors=9 if quick else 41, **size)
-    skins = combinations.table_lines(scanned, **size)
+    skins = combinations.scan(out / "combinations", n_jobs=n_jobs, factors=9 if quick else 41, **size)
     pred = eq11(runs["fig9"][0], runs["fig8-specimen"][1], curve)
-    doc = comparison(curve, pd_spec, runs, fits, pred, quick, skins)
-    write_text_atomic(out / "paper-comparison.md", doc)
+    numbers = paper_numbers(curve, pd_spec, runs, fits, pred, quick, skins)
+    write_text_atomic(out / "paper-comparison.md", comparison(numbers))
     statements = [{"rho_rel": r, "T_K": t, "blisters": b} for r, t, b in observations.statements()]
-    return PaperRuns(out, curve, figure_configs, pd_spec, pd_path, runs, fits, pred, two,
-                     surface_labels(runs["fig9"][0]), out / "paper-comparison.md", statements,
-                     {key: describe_run(spec) for key, (spec, _) in runs.items()})
+    return PaperRuns(out=out, curve=curve, figure_configs=figure_configs, phase_spec=pd_spec, phase_path=pd_path,
+                     runs=runs, fits=fits, eq11=pred, two_blisters=two, surface_labels=surface_labels(runs["fig9"][0]),
+                     comparison_path=out / "paper-comparison.md", numbers=numbers, statements=statements,
+                     descriptions={key: describe_run(spec) for key, (spec, _) in runs.items()})
 
 
 
@@ -166,6 +171,22 @@ def surface_labels(spec):
 
 
 # ---------------------------------------------------------------------------- eq. 11
+
+@dataclass(frozen=True, kw_only=True)
+class Eq11Prediction:
+    """Eq. 11 on a lattice: its beta fit, S and l/l_c, and the densities it predicts."""
+
+    coef: tuple                  # beta0 [-], beta1 [mol/m^3], beta2 [mol/(m^3 K)] of eq. 5
+    S_per_mm2: float             # Fig. 8d's slope of the same lattice's alpha sweep
+    l_over_lc: float             # the run's
+    l_over_lc_geometric: float   # eq. 9's l / V_c^(1/3) at rho0, 320 K
+    cap_per_mm2: float           # every site inflated
+    rho_rel: np.ndarray          # the curves' rho/rho0
+    n: dict                      # {T [K]: density [1/mm^2] at each rho_rel}
+    at: dict                     # {(rho_rel, T_K): density [1/mm^2]} at Fig. 9a's conditions
+    T0_K: float                  # eq. 6's T0 of the beta fit
+    key: str                     # a hash of what the curves depend on (redraws the figure)
+
 
 def eq11(spec, alpha_folder, curve):
     """Eq. 11 for the lattice of ``spec``, from the model's own beta fit (eq. 5 on a grid,
@@ -184,8 +205,9 @@ def eq11(spec, alpha_folder, curve):
     rho_rel = np.linspace(0.4, 2.4, 101)
     n = {t: scaling.eq11_density(S, k, coef, rho_rel * RHO0, t, cap) for t in TEMPS}
     at = {(r, t): float(scaling.eq11_density(S, k, coef, r * RHO0, t, cap)) for r in RHOS for t in TEMPS}
-    return {"coef": coef, "S": S, "k": k, "k_geometric": k_geometric, "cap": cap, "rho_rel": rho_rel, "n": n, "at": at,
-            "T0": scaling.boundary_T0(coef), "key": config_hash([list(coef), S, k])}
+    return Eq11Prediction(coef=tuple(float(c) for c in coef), S_per_mm2=float(S), l_over_lc=float(k),
+                          l_over_lc_geometric=float(k_geometric), cap_per_mm2=float(cap), rho_rel=rho_rel, n=n,
+                          at=at, T0_K=float(scaling.boundary_T0(coef)), key=config_hash([list(coef), S, k]))
 
 
 # ---------------------------------------------------------------------------- the table
@@ -197,13 +219,9 @@ def _gel_numbers(chi_model, prefactor="paper", T_ref=293.0):
     J = {T: gel.swelling_equilibrium(T, RHO0, m, c) for T in (300.0, 310.0, 330.0)}
     Ts = np.arange(295.0, 320.0, 0.05)
     vs = np.array([1 - gel.swelling_equilibrium(T, RHO0, m, c) / J_s for T in Ts])
-    return {"chi300": m.chi(300.0, 1 / J[300.0]), "chi310": m.chi(310.0, 1 / J[310.0]),
-            "V300": 1 - J[300.0] / J_s, "V310": 1 - J[310.0] / J_s, "V330": 1 - J[330.0] / J_s,
-            "ratio": J[300.0] / J[310.0], "T_transition": float(Ts[np.argmax(np.diff(vs))] + 0.025)}
-
-
-def _fmt(xs, spec=".2f"):
-    return " / ".join(format(x, spec) for x in xs)
+    return GelNumbers(float(m.chi(300.0, 1 / J[300.0])), float(m.chi(310.0, 1 / J[310.0])), float(1 - J[300.0] / J_s),
+                      float(1 - J[310.0] / J_s), float(1 - J[330.0] / J_s), float(J[300.0] / J[310.0]),
+                      float(Ts[np.argmax(np.diff(vs))] + 0.025))
 
 
 def _density_at(folder, x):
@@ -224,234 +242,220 @@ def _density_at(folder, x):
     return out
 
 
-def comparison(curve, pd_spec, runs, fits, pred, quick=False, skins=()):
+@dataclass(frozen=True)
+class GelNumbers:
+    """Eq. 1's swelling at rho0 against Sec. 2.1 and Fig. 2 (J_s at T_ref = 293 K)."""
+
+    chi_300K: float
+    chi_310K: float
+    V_star_300K: float           # 1 - J/J_s [-]
+    V_star_310K: float
+    V_star_330K: float
+    drop_300_to_310K: float      # J(300 K)/J(310 K) [-]
+    T_transition_K: float        # where V* rises fastest
+
+
+@dataclass(frozen=True, kw_only=True)
+class ChiModelNumbers:
+    """The paper's model with one chi model: one blister, the statements, the boundary and
+    the calibration."""
+
+    gel: GelNumbers
+    single_V_star: tuple         # one blister at rho0, (310 K, 320 K)
+    single_inflated: tuple
+    met_by_gamma: int            # statements met by one blister's criterion
+    met_by_lattice: int          # ... by the lattice criterion gamma_L
+    met_by_runs: int             # ... by Fig. 9a's integrated lattice (calibration.objective.statement_met)
+    boundary_lattice: tuple      # rho_c [rho0] at TEMPS, lattice criterion
+    boundary_gamma: tuple        # ... one blister's
+    T0_K: float                  # eq. 6's, from the model's own beta fit
+    chi_half_T_K: float          # where chi = 1/2 as phi -> 0
+    compromise_factor: float     # the lattice criterion's best skin.modulus_factor
+    compromise_worst_margin: float
+    compromise_missed: tuple     # the statements it misses, in words
+    fit: object                  # calibration.result.FitResult on the statements (constant law)
+
+
+@dataclass(frozen=True, kw_only=True)
+class LawNumbers:
+    """One modulus law on the statements (paper chi)."""
+
+    modulus_factor: float        # the run's default
+    l_over_lc: float
+    met_by_criterion: int
+    compromise_factor: float
+    compromise_worst_margin: float
+    met_by_runs: int
+    T0_K: float
+    fit: object                  # its own calibration (FitResult)
+
+
+@dataclass(frozen=True, kw_only=True)
+class AlphaSweepNumbers:
+    """Fig. 8 and Sec. 4: the alpha sweep under the paper's convention."""
+
+    sites: int
+    spacing_m: float
+    gel_volume_m3: float
+    replicates: int
+    fit: object                  # workflows.ensemble.summary.AlphaFit, or None (too few cases)
+    narrower: dict               # {alpha_max: AlphaFit or None}
+    at_half: object              # the fit to densities read at half the injection
+    inflated_at_3: float         # fraction of sites inflated at alpha = 3, or None
+    volume_slope: float          # d log(mean volume) / d log(alpha), alpha <= 1
+
+
+@dataclass(frozen=True)
+class Fig9Row:
+    """One of Fig. 9a's conditions [1/mm^2]; None where a run or a statement has none."""
+
+    rho_rel: float
+    T_K: float
+    blisters_observed: bool
+    mean: float
+    std: float
+    late_mean: float
+    late_std: float
+    eq11: float
+    cai_suo_mean: float
+    collapse_mean: float = None
+    collapse_std: float = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fig9Numbers:
+    sites: int
+    spacing_m: float
+    gel_volume_m3: float
+    replicates: int
+    stall_fraction: float
+    settle_max_tau: float
+    l_over_lc: float
+    rows: tuple                  # Fig9Row per condition
+
+
+@dataclass(frozen=True, kw_only=True)
+class PaperNumbers:
+    """Every number paper-comparison.md shows (reports.paper renders it)."""
+
+    quick: bool
+    temperatures: tuple          # TEMPS [K]
+    n_statements: int
+    lattice_sites: int
+    gel_volume_m3: float
+    p_max: float                 # the master curve's maximum, and where
+    v_at_max: float
+    onset_g0: float              # Fig. 4's g0 at rho0, 320 K, and its delamination onset
+    onset_v: float
+    onset_p: float
+    ratio_needed: float          # 2.23/1.58: what the statements need of rho_c(330)/rho_c(310)
+    chi: dict                    # {chi model: ChiModelNumbers}
+    laws: dict                   # {"constant" | "collapse": LawNumbers}
+    collapse_exponents: tuple    # ((label, statements met, worst margin), ...); () under --quick
+    coverage: float              # pi R0^2 / l^2
+    cap_per_mm2: float
+    blistering_fractions: tuple  # (least, largest) density / cap among cases that blister
+    alpha: AlphaSweepNumbers
+    fig9: Fig9Numbers
+    eq11: Eq11Prediction
+    skins: object = None         # workflows.combinations.SkinScan
+
+
+ONSET_G0 = 0.0091                # Fig. 4: G0 = 0.05 Pa m at rho0, 320 K, E = 3 rho R T, R0 = 1 mm
+
+
+def paper_numbers(curve, pd_spec, runs, fits, pred, quick=False, skins=None):
+    """:class:`PaperNumbers` of what ``make_paper`` ran."""
     lattice, model = pd_spec.lattice, pd_spec.model
     statements = observations.statements()
     bounds = {"skin.modulus_factor": observations.fit_bounds()["skin.modulus_factor"]}
-    g = {m: _gel_numbers(m) for m in CHI}
-    models = {m: model.with_values({"gel.chi": gel.CHI_MODELS[m]}) for m in CHI}
-    single, met, compromise, bnd = {}, {}, {}, {}
+    chi = {}
     for m in CHI:
-        v, inf = single_blister.reached_equilibrium(models[m], curve, np.array([RHO0, RHO0]),
-                                                    np.array([310.0, 320.0]))
-        single[m] = (v, inf)
-        for c in quasistatic.CRITERIA:
-            met[m, c] = int(np.sum(quasistatic.margins(models[m], curve, lattice, statements, criterion=c) > 0))
-        best, margins, _ = quasistatic.best_compromise(models[m], curve, lattice, statements, bounds)
-        failing = [f"{r:g} rho0 {t:g} K" for (r, t, _), mm in zip(statements, margins) if mm < 0]
-        Ts = np.array(TEMPS)
-        rc = criteria.boundary(best, curve, Ts, criterion="lattice", lattice=lattice) / RHO0
-        compromise[m] = (best.skin.modulus_factor, float(margins.min()), failing, rc)
-        for c in ("gamma", "lattice"):
-            bnd[m, c] = criteria.boundary(models[m], curve, TEMPS, criterion=c, lattice=lattice) / RHO0
-    T0 = {m: scaling.boundary_T0(single_blister.fit_eq5(*_beta_grid(models[m], curve))[0]) for m in CHI}
+        mm = model.with_values({"gel.chi": gel.CHI_MODELS[m]})
+        v, inflated = single_blister.reached_equilibrium(mm, curve, np.array([RHO0, RHO0]), np.array([310.0, 320.0]))
+        def met(criterion):
+            return int(np.sum(quasistatic.margins(mm, curve, lattice, statements, criterion=criterion) > 0))
 
-    spec8, folder8 = runs["fig8"]
-    rows8 = ensemble_store.read_summary(folder8)
-    fit8 = alpha_fit(rows8)
-    ranges8 = {top: alpha_fit(rows8, alpha_max=top) for top in (1.0, 0.3)}
-    half = alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in
-                              zip(rows8, _density_at(folder8, 0.5).values())])
-    a = np.array([r["alpha"] for r in rows8])
-    vol = np.array([np.nan if r["mean_volume_mm3"] is None else r["mean_volume_mm3"] for r in rows8])
-    frac3 = [r["inflated_fraction"] for r in rows8 if abs(r["alpha"] - 3.0) < 1e-9]
-    lin = a <= 1.0
-    vslope = np.polyfit(np.log(a[lin]), np.log(vol[lin]), 1)[0] if lin.sum() > 1 else np.nan
-    lat8 = spec8.lattice
-
-    def table(key):
-        return {(r["rho_rel"], r["T_K"]): r for r in ensemble_store.read_summary(runs[key][1])}
-    n9 = {"paper": table("fig9"), "cai-suo": table("fig9cs")}
-    n9_collapse = table("fig9collapse")
-    spec9 = runs["fig9"][0]
-    lat9 = spec9.lattice
-    P, C = CHI
-    ratio_needed = 2.23 / 1.58
-    lines = [
-        "# The paper's quoted numbers against blistercli", "",
-        "Written by `blister paper` (`make paper`)" + (" with --quick (small lattices, few seeds)" if quick else "")
-        + ". The paper's model: its neo-Hookean skin with the calibration of docs/model.md (the tool's "
-        "default skin is the last section's); T_ref = 293 K, eq. 1 as printed "
-        "(E = 3 rho R T), one as-prepared J_s for every rho, no delamination. Columns: the paper's "
-        "first-order chi (`paper`, the default) and Cai & Suo's chi(T, phi) (`cai-suo`, "
-        "everything else unchanged). The experiments' statements (Sec. 2.1) are "
-        "`configs/observations/paper-experiment.yaml`; the paper's model results are labelled as such.", "",
-        "## Gel, skin and one blister", "",
-        "| paper | quantity | quoted | tool, paper chi | tool, Cai-Suo chi | note |",
-        "|---|---|---|---|---|---|",
-        f"| Sec. 2.1 | chi at 300 K | 0.51 | {g[P]['chi300']:.3f} | {g[C]['chi300']:.3f} | chi0 + chi1 T gives 0.571: the quoted value does not follow from the quoted chi0, chi1; Cai-Suo's is at the equilibrium phi |",
-        f"| Sec. 2.1 | chi at 310 K | 0.92 | {g[P]['chi310']:.3f} | {g[C]['chi310']:.3f} | as above |",
-        f"| Fig. 2 | V* at 300 K | 0.06 | {g[P]['V300']:.3f} | {g[C]['V300']:.3f} | neither model keeps the gel swollen at 300 K when J_s is at 293 K; Cai-Suo is closer |",
-        f"| Fig. 2 | V* at 310 K | 0.93 | {g[P]['V310']:.3f} | {g[C]['V310']:.3f} | both near; Cai-Suo has already collapsed |",
-        f"| Fig. 2 | V* above the transition (330 K) | 0.98 | {g[P]['V330']:.3f} | {g[C]['V330']:.3f} | Cai-Suo settles near 0.98, as quoted |",
-        f"| Sec. 2.1 | volume drop 300 K -> 310 K | > 10-fold | {g[P]['ratio']:.1f}-fold | {g[C]['ratio']:.1f}-fold | only Cai-Suo gives the sharp transition |",
-        f"| Sec. 1 | LCST | 305.15 K | {g[P]['T_transition']:.1f} K (steepest) | {g[C]['T_transition']:.1f} K (jump) | Cai-Suo jumps between its three roots |",
-        f"| Sec. 3.1, Fig. 3d | P-V has a maximum P_c; larger neck: lower P_c at larger V | qualitative | p_max = {curve.p_max:.10f} at v = {curve.v_at_max:.10f}; P_c ~ 1/R, V_c ~ R^3 | same | exact by scaling |",
-        f"| Sec. 3.1, Fig. 4 | delamination at G = G0 = 0.05 Pa m; frozen shape after onset | qualitative | g0 = 0.0091 at rho0, 320 K, E = 3 rho R T: onset v = {delamination.onset_volume(curve, 0.0091):.3f}, p = {float(curve.pressure(delamination.onset_volume(curve, 0.0091))):.3f} (far below p_max) | same | frozen V/R^3 after onset, P ~ V^(-1/3) (tested); the calibrated defaults do not delaminate |",
-        f"| Fig. 5a (model) | single blister at rho0, 310 K: V*, inflated | 0.07, no | {single[P][0][0]:.3f}, {'yes' if single[P][1][0] else 'no'} | {single[C][0][0]:.3f}, {'yes' if single[C][1][0] else 'no'} | the paper's model result, not an experiment; V_g from the specimen ({model.gel_volume_m3 * 1e9:.2f} mm^3 per site) |",
-        f"| Fig. 5a (model) | single blister at rho0, 320 K: V*, inflated | 0.93, yes | {single[P][0][1]:.3f}, {'yes' if single[P][1][1] else 'no'} | {single[C][0][1]:.3f}, {'yes' if single[C][1][1] else 'no'} | |",
-        "", "## The experiments' statements (Sec. 2.1)", "",
-        f"Twelve conditions: none at 2.23 rho0 (\"fully hindered\"), blisters at the other nine "
-        f"(at 310 K read strictly: only 2.23 rho0 is said to have none). Counted as met by the single "
-        f"blister (gamma), by the lattice's quasi-static criterion (gamma_L, {lattice.sites} x "
-        f"{lattice.sites} sites), and by the integrated lattice (Fig. 9a's run below: met where "
-        f"every replicate agrees at the read point).", "",
-        "| | tool, paper chi | tool, Cai-Suo chi |", "|---|---|---|",
-        f"| met by one blister (gamma), of {len(statements)} | {met[P, 'gamma']} | {met[C, 'gamma']} |",
-        f"| met by the lattice criterion (gamma_L), of {len(statements)} | {met[P, 'lattice']} | {met[C, 'lattice']} |",
-        f"| met by the integrated lattice, of {len(statements)} | {_met_by_runs(runs['fig9'][1], statements)} | {_met_by_runs(runs['fig9cs'][1], statements)} |",
-        f"| lattice boundary rho_c at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'lattice'])} | {_fmt(bnd[C, 'lattice'])} |",
-        f"| one blister's boundary at 310 / 320 / 330 K (rho0) | {_fmt(bnd[P, 'gamma'])} | {_fmt(bnd[C, 'gamma'])} |",
-        f"| T0 of eq. 6, rho_c ~ (T - T0) [K] | {T0[P]:.1f} | {T0[C]:.1f} |",
-        f"| the temperature where chi = 1/2 (phi -> 0) [K] | {(0.5 - gel.CHI_MODELS[P].a0) / gel.CHI_MODELS[P].b0:.1f} | {(0.5 - gel.CHI_MODELS[C].a0) / gel.CHI_MODELS[C].b0:.1f} |",
-        f"| rho_c(330 K)/rho_c(310 K) = (330 - T0)/(310 - T0) | {(330 - T0[P]) / (310 - T0[P]):.2f} | {(330 - T0[C]) / (310 - T0[C]):.2f} |",
-        f"| needed by the statements: below 2.23/1.58 | {ratio_needed:.2f} | {ratio_needed:.2f} |",
-        f"| best compromise by the lattice criterion: skin.modulus_factor, worst margin | {compromise[P][0]:.1f}, {compromise[P][1]:.3f} | {compromise[C][0]:.1f}, {compromise[C][1]:.3f} |",
-        f"| ... statements it misses | {', '.join(compromise[P][2]) or 'none'} | {', '.join(compromise[C][2]) or 'none'} |",
-        f"| `blister calibrate` on the statements (ensembles): skin.modulus_factor | {fits['constant', P].fit['skin.modulus_factor']:.1f} | {fits['constant', C].fit['skin.modulus_factor']:.1f} |",
-        f"| ... worst margin, statements missed | {fits['constant', P].worst_margin:.3f}, {_missed(fits['constant', P])} | {fits['constant', C].worst_margin:.3f}, {_missed(fits['constant', C])} |",
-        f"| ... 95 % intervals (profile likelihood, widened by the seeds' spread) | {_intervals(fits['constant', P])} | {_intervals(fits['constant', C])} |",
-        "",
-        "No parameter of the skin meets every statement: the boundary of eq. 6, rho_c = (beta1 + "
-        "beta2 T)/(1 - beta0), grows as (T - T0) with T0 = -beta1/beta2 fixed by the gel alone "
-        "(for the paper's chi, near the temperature where chi = 1/2), so blisters at 1.58 rho0 and "
-        "310 K with none at 2.23 rho0 and 330 K would need the ratio above to be below "
-        f"{ratio_needed:.2f}. The calibration's reports: `runs/paper/calibrate-*/report.md`.",
-        *_laws_section(curve, lattice, statements, bounds, runs, fits, quick),
-        "", "## The lattice (Sec. 4, Fig. 8), under the paper's convention", "",
-        f"{lat8.sites} x {lat8.sites} sites on a 5 cm square (l = {lat8.spacing_m * 1e3:.2f} mm), each "
-        f"fed by the specimen's gel under it (V_g = {spec8.model.gel_volume_m3 * 1e9:.2f} mm^3); "
-        f"{spec8.replicates} seeded replicates per alpha, {spec9.replicates} per rho-T case.", "",
-        "| paper | quantity | quoted | tool | note |", "|---|---|---|---|---|",
-        (f"| Fig. 8d (model) | n = S alpha before saturation | S = 0.13 /mm^2 | S = {fit8.S_per_mm2:.3f} /mm^2 over alpha {fit8.alpha_min:g}-{fit8.alpha_max:g} ({fit8.cases} cases with at most 80 % of sites inflated), R^2 = {fit8.R2:.3f}, chi^2/dof = {fit8.line_chi2_per_dof:.3g} | read when the gel's water is in (V* = 1 of the injection); read at half of it S = {half.S_per_mm2:.3f} /mm^2 |"
-         if fit8 and half else "| Fig. 8d (model) | n = S alpha | 0.13 /mm^2 | too few cases | |"),
-        (f"| Fig. 8d (model) | ... S over a narrower range | | " + "; ".join(
-            f"alpha <= {top:g}: {f.S_per_mm2:.3f} /mm^2" for top, f in ranges8.items() if f) + " | n(alpha) is not a line, so S depends on the range fitted |"
-         if fit8 else None),
-        (f"| Fig. 8d (model) | n ~ alpha^p over the same cases | p = 1 (a line) | p = {fit8.exponent:.3f} +- {fit8.exponent_se:.3f}, chi^2/dof = {fit8.power_chi2_per_dof:.3g} (the line's: {fit8.line_chi2_per_dof:.3g}) | weighted by the seeds' standard errors |"
-         if fit8 and np.isfinite(fit8.exponent) else None),
-        (f"| Sec. 4 (model) | every site inflates at alpha = 3 | yes | {frac3[0] * 100:.0f} % of sites | |" if frac3 else None),
-        f"| Sec. 4 (model) | mean blister volume ~ 1/alpha | slope -1 | slope {vslope:.2f} (alpha <= 1) | |",
-        f"| Sec. 4 (model) | l / l_c that fits the experiments | 0.79 | {spec9.l_over_lc:g} (calibrated to the experiments' trends; eq. 9's l/V_c^(1/3): {pred['k_geometric']:.2f} on the default lattice) | |",
-        "", "## Fig. 9a: blister density at the twelve conditions [1/mm^2]", "",
-        f"On the default lattice ({lat9.sites} x {lat9.sites} patch at the default spacing, l = "
-        f"{lat9.spacing_m * 1e3:.2f} mm, V_g = {spec9.model.gel_volume_m3 * 1e9:.2f} mm^3, "
-        f"{spec9.replicates} seeded replicates): the lattice (paper chi) read when the gel stalls "
-        f"(influx below {spec9.read.stall_fraction:g} of its peak, after any plateau) and at its "
-        f"end state (integrated on until the count settles, or to {spec9.read.settle_max_tau:g} tau: "
-        f"a neo-Hookean count never settles and drains to about one blister a patch), mean +- seed "
-        f"standard deviation; eq. 11 from "
-        f"this model's own beta0, beta1, beta2 = {pred['coef'][0]:.4f}, {pred['coef'][1]:.1f} mol/m^3, "
-        f"{pred['coef'][2]:.3f} mol/(m^3 K) (T0 = {pred['T0']:.1f} K) and S = {pred['S']:.3f} /mm^2 "
-        f"of the same alpha sweep on this lattice, l/l_c = {pred['k']:g} (negative: 0, capped at "
-        f"every site, {pred['cap']:.3f} /mm^2); the Cai-Suo lattice at the read point; the lattice "
-        "under the collapse modulus law (its own calibration) at the read point; and what "
-        "the experiment says.", "",
-        "| rho/rho0 | T [K] | experiment | lattice, read point | lattice, end state | eq. 11 | lattice, Cai-Suo | lattice, collapse law |",
-        "|---:|---:|---|---:|---:|---:|---:|---:|"]
-    for r in RHOS:
-        for t in TEMPS:
-            row, cs, co = n9[P].get((r, t)), n9[C].get((r, t)), n9_collapse.get((r, t))
-            if row is None:
-                continue
-            seen = "none" if r == 2.23 else "blisters"
-            lines.append(f"| {r:g} | {t:g} | {seen} | {row['density_mean_per_mm2']:.3f} +- "
-                         f"{row['density_std_per_mm2']:.3f} | {row['density_late_mean_per_mm2']:.3f} +- "
-                         f"{row['density_late_std_per_mm2']:.3f} | {pred['at'][r, t]:.3f} | "
-                         f"{cs['density_mean_per_mm2'] if cs else float('nan'):.3f} | "
-                         + (f"{co['density_mean_per_mm2']:.3f} +- {co['density_std_per_mm2']:.3f} |" if co else "- |"))
-    lines += ["", "Reproduced: the balloon instability and its scaling; delamination with a frozen "
-              "shape; inflation favoured by T and hindered by rho (one blister and the lattice); the "
-              "two interaction regimes of Fig. 7; n rising with alpha and saturating with every site "
-              "inflated; mean volume falling with alpha. Not reproduced: the quoted chi values and "
-              "V* at 300 K (inconsistent with the quoted chi0, chi1); every experimental statement "
-              "at once (above); where eq. 11 and the lattice differ, the lattice is the model's "
-              "answer and eq. 11 its scaling estimate.", ""]
-    lines += list(skins) + ([""] if skins else [])
-    return "\n".join(line for line in lines if line is not None)
-
-
-def _laws_section(curve, lattice, statements, bounds, runs, fits, quick=False):
-    """The paper's constant modulus law beside the collapse law, on the same statements
-    (``quick``: without the scan over the collapse exponent)."""
-    laws = ("constant", "collapse")
-    rows = {}
-    for law in laws:
-        spec = runs["fig9" if law == "constant" else "fig9collapse"][0]
-        model = spec.model
-        best, margins, _ = quasistatic.best_compromise(model, curve, lattice, statements, bounds)
-        coef = single_blister.fit_eq5(*_beta_grid(model, curve))[0]
-        fit = fits[law, "paper"]
-        trends = fit.trend_checks()
-        rows[law] = {
-            "criterion": int(np.sum(quasistatic.margins(model, curve, lattice, statements) > 0)),
-            "compromise": f"{best.skin.modulus_factor:.1f}, {margins.min():+.3f}",
-            "runs": _met_by_runs(runs["fig9" if law == "constant" else "fig9collapse"][1], statements),
-            "fit": fit, "T0": scaling.boundary_T0(coef),
-            "trends": f"{sum(t.met for t in trends)} of {len(trends)}",
-            "met": f"{sum(fit.met)} of {len(fit.met)}", "chi2": fit.objective,
-            "defaults": f"{model.skin.modulus_factor:g}, {spec.l_over_lc:g}"}
-    c, k = rows["constant"], rows["collapse"]
-    delta = c["chi2"] - k["chi2"]
-    # which exponents of the collapse law can meet the statements (the criterion's best factor)
+        def boundary(criterion):
+            return tuple(float(x) for x in criteria.boundary(mm, curve, TEMPS, criterion=criterion, lattice=lattice) / RHO0)
+        best, margins, _ = quasistatic.best_compromise(mm, curve, lattice, statements, bounds)
+        chi_model = gel.CHI_MODELS[m]
+        chi[m] = ChiModelNumbers(
+            gel=_gel_numbers(m), single_V_star=tuple(float(x) for x in v), single_inflated=tuple(bool(x) for x in inflated),
+            met_by_gamma=met("gamma"), met_by_lattice=met("lattice"),
+            met_by_runs=_met_by_runs(runs["fig9" if m == "paper" else "fig9cs"][1], statements),
+            boundary_lattice=boundary("lattice"), boundary_gamma=boundary("gamma"),
+            T0_K=float(scaling.boundary_T0(single_blister.fit_eq5(*_beta_grid(mm, curve))[0])),
+            chi_half_T_K=float((0.5 - chi_model.a0) / chi_model.b0),
+            compromise_factor=float(best.skin.modulus_factor), compromise_worst_margin=float(margins.min()),
+            compromise_missed=tuple(f"{r:g} rho0 {t:g} K" for (r, t, _), x in zip(statements, margins) if x < 0),
+            fit=fits["constant", m])
+    laws = {law: _law_numbers(runs["fig9" if law == "constant" else "fig9collapse"], fits[law, "paper"], curve,
+                              lattice, statements, bounds) for law in ("constant", "collapse")}
     collapse_model = runs["fig9collapse"][0].model
-    exponents = ["not computed (--quick)"] if quick else []
+    exponents = []
     for nu, label in () if quick else ((1.0 / 3.0, "1/3 (affine)"), (2.0, "2"), (2.25, "9/4"), (2.5, "5/2"), (3.0, "3")):
         _, m, _ = quasistatic.best_compromise(collapse_model.with_values({"skin.collapse_exponent": nu}),
                                               curve, lattice, statements, bounds)
-        exponents.append(f"{label}: {int(np.sum(m > 0))} ({m.min():+.3f})")
-    spec9 = runs["fig9collapse"][0]
-    coverage = np.pi * spec9.model.skin.R0_m ** 2 / spec9.lattice.spacing_m ** 2
-    cap = spec9.full_density_per_mm2
+        exponents.append((label, int(np.sum(m > 0)), float(m.min())))
+    spec_c = runs["fig9collapse"][0]
+    cap = spec_c.full_density_per_mm2
     fractions = [r["density_mean_per_mm2"] / cap for r in ensemble_store.read_summary(runs["fig9collapse"][1])
                  if r["density_mean_per_mm2"] > 0]
-    n = len(statements)
-    lines = [
-        "", "## The two modulus laws on the same statements", "",
-        "The paper's skin has E = m 3 rho R T (`skin.modulus_law: constant`); the collapse law "
-        "stiffens it as its gel collapses, E = m 3 rho R T (phi_eq(T)/phi_eq(310 K))^(9/4) "
-        "(`collapse`, docs/model.md). Each law with its own calibration (paper chi, the same "
-        "observations, base and search); Fig. 9a's twelve cases run with each law's defaults.", "",
-        "| | constant (the paper's) | collapse |", "|---|---|---|",
-        f"| defaults: skin.modulus_factor, site.l_over_lc | {c['defaults']} | {k['defaults']} |",
-        f"| statements met by the lattice criterion (gamma_L) at the defaults, of {n} | {c['criterion']} | {k['criterion']} |",
-        f"| best compromise by the criterion: skin.modulus_factor, worst margin | {c['compromise']} | {k['compromise']} |",
-        f"| statements met by the integrated lattice at the defaults (every replicate), of {n} | {c['runs']} | {k['runs']} |",
-        f"| T0 of eq. 6 from the model's own beta fit [K] | {c['T0']:.1f} | {k['T0']:.1f} |",
-        f"| `blister calibrate`: observations met | {c['met']} | {k['met']} |",
-        f"| ... trends met | {c['trends']} | {k['trends']} |",
-        f"| ... best skin.modulus_factor, site.l_over_lc | {_best(c['fit'])} | {_best(k['fit'])} |",
-        f"| ... 95 % intervals | {_intervals(c['fit'])} | {_intervals(k['fit'])} |",
-        f"| ... minimum chi^2 | {c['chi2']:.4g} | {k['chi2']:.4g} |",
-        f"| the collapse exponent nu: statements met by the criterion at its best factor, of {n} (worst margin) | | {'; '.join(exponents)} |",
-        f"| defect coverage pi R0^2/l^2; densities that blister, as a fraction of the cap 1/l^2 = {cap:.3f} /mm^2 | {coverage:.2f} | {coverage:.2f}; {min(fractions):.2f} - {max(fractions):.2f} |", "",
-        f"Comparison: the collapse law's exponent counts as a parameter. The two keys fitted "
-        f"are the same, but nu = 9/4 was kept from a scan of five exponents (the row above: "
-        f"three of them miss a statement), so the collapse law has 3 parameters to the constant "
-        f"law's 2. Delta chi^2 = chi^2(constant) - chi^2(collapse) = {delta:.3g}; Akaike's "
-        f"criterion, 2 per parameter, gives Delta AIC = {delta - 2.0:.3g} in favour of "
-        f"{'collapse' if delta - 2.0 > 0 else 'constant'}. The yes/no terms are a convention "
-        "(a term of 1 at the criterion's boundary), so read it as a ranking, not a p-value. "
-        "Both laws here are the neo-Hookean skin's, calibrated to moduli above a polymer "
-        "skin's range (the next section); the default is the physical skin of that section, "
-        "and `blister paper` reproduces the paper's figures with the constant law."]
-    return lines
+    onset_v = float(delamination.onset_volume(curve, ONSET_G0))
+    return PaperNumbers(
+        quick=quick, temperatures=TEMPS, n_statements=len(statements), lattice_sites=lattice.sites,
+        gel_volume_m3=model.gel_volume_m3, p_max=curve.p_max, v_at_max=curve.v_at_max, onset_g0=ONSET_G0,
+        onset_v=onset_v, onset_p=float(curve.pressure(onset_v)), ratio_needed=2.23 / 1.58, chi=chi, laws=laws,
+        collapse_exponents=tuple(exponents), coverage=float(np.pi * spec_c.model.skin.R0_m ** 2 / spec_c.lattice.spacing_m ** 2),
+        cap_per_mm2=cap, blistering_fractions=(min(fractions, default=math.nan), max(fractions, default=math.nan)),
+        alpha=_alpha_numbers(*runs["fig8"]), fig9=_fig9_numbers(runs, pred, statements), eq11=pred, skins=skins)
 
 
-def _best(fit):
-    return ", ".join(f"{v:.4g}" for v in fit.fit.values())
+def _law_numbers(run, fit, curve, lattice, statements, bounds):
+    spec, folder = run
+    best, margins, _ = quasistatic.best_compromise(spec.model, curve, lattice, statements, bounds)
+    return LawNumbers(
+        modulus_factor=spec.model.skin.modulus_factor, l_over_lc=spec.l_over_lc,
+        met_by_criterion=int(np.sum(quasistatic.margins(spec.model, curve, lattice, statements) > 0)),
+        compromise_factor=float(best.skin.modulus_factor), compromise_worst_margin=float(margins.min()),
+        met_by_runs=_met_by_runs(folder, statements),
+        T0_K=float(scaling.boundary_T0(single_blister.fit_eq5(*_beta_grid(spec.model, curve))[0])), fit=fit)
 
 
-def _intervals(fit):
-    """The 95 % interval of every fitted key, with whether the data constrain it."""
-    if not fit.intervals:
-        return "not computed (--quick)"
-    out = []
-    for key, ivs in fit.intervals.items():
-        iv = ivs["95"]
-        out.append(f"{key.split('.')[-1]} {'<' if iv.open_low else ''}{iv.low:.3g} - {iv.high:.3g}"
-                   f"{'>' if iv.open_high else ''} (constrained: {fit.constrained[key]})")
-    return "; ".join(out)
+def _alpha_numbers(spec, folder):
+    rows = ensemble_store.read_summary(folder)
+    half = alpha_fit([dict(r, density_mean_per_mm2=n) for r, n in zip(rows, _density_at(folder, 0.5).values())])
+    a = np.array([r["alpha"] for r in rows])
+    vol = np.array([np.nan if r["mean_volume_mm3"] is None else r["mean_volume_mm3"] for r in rows])
+    at3 = [r["inflated_fraction"] for r in rows if abs(r["alpha"] - 3.0) < 1e-9]
+    lin = a <= 1.0
+    return AlphaSweepNumbers(
+        sites=spec.lattice.sites, spacing_m=spec.lattice.spacing_m, gel_volume_m3=spec.model.gel_volume_m3,
+        replicates=spec.replicates, fit=alpha_fit(rows), narrower={top: alpha_fit(rows, alpha_max=top) for top in (1.0, 0.3)},
+        at_half=half, inflated_at_3=at3[0] if at3 else None,
+        volume_slope=float(np.polyfit(np.log(a[lin]), np.log(vol[lin]), 1)[0]) if lin.sum() > 1 else math.nan)
+
+
+def _fig9_numbers(runs, pred, statements):
+    def table(key):
+        return {(r["rho_rel"], r["T_K"]): r for r in ensemble_store.read_summary(runs[key][1])}
+    paper_chi, cai_suo, collapse = table("fig9"), table("fig9cs"), table("fig9collapse")
+    said = {(r, t): b for r, t, b in statements}
+    rows = []
+    for r in RHOS:
+        for t in TEMPS:
+            row, cs, co = paper_chi.get((r, t)), cai_suo.get((r, t)), collapse.get((r, t))
+            if row is None:
+                continue
+            rows.append(Fig9Row(r, t, said.get((r, t)), row["density_mean_per_mm2"], row["density_std_per_mm2"],
+                                row["density_late_mean_per_mm2"], row["density_late_std_per_mm2"], pred.at[r, t],
+                                cs["density_mean_per_mm2"] if cs else math.nan,
+                                co["density_mean_per_mm2"] if co else None, co["density_std_per_mm2"] if co else None))
+    spec = runs["fig9"][0]
+    return Fig9Numbers(sites=spec.lattice.sites, spacing_m=spec.lattice.spacing_m, gel_volume_m3=spec.model.gel_volume_m3,
+                       replicates=spec.replicates, stall_fraction=spec.read.stall_fraction,
+                       settle_max_tau=spec.read.settle_max_tau, l_over_lc=spec.l_over_lc, rows=tuple(rows))
 
 
 def _beta_grid(model, curve):
@@ -462,17 +466,9 @@ def _beta_grid(model, curve):
 
 
 def _met_by_runs(folder, statements):
-    """Statements met by an ensemble run: every replicate agrees at the read point."""
-    counts = {(c.rho_rel, c.T_K): [int(rep.inflated.sum()) for rep in c.replicates]
-              for c in ensemble_store.read_results(folder).cases if c.kind == "rho-T"}
-    met = 0
-    for r, t, want in statements:
-        got = counts.get((r, t))
-        if got is not None:
-            met += all((n > 0) == want for n in got)
-    return met
+    """Statements an ensemble run meets at its read point (calibration.objective.statement_met)."""
+    fractions = {(c.rho_rel, c.T_K): float(np.mean([rep.inflated.sum() > 0 for rep in c.replicates]))
+                 for c in ensemble_store.read_results(folder).cases if c.kind == "rho-T"}
+    return sum(statement_met(want, fractions[r, t]) for r, t, want in statements if (r, t) in fractions)
 
 
-def _missed(fit):
-    out = [f"{o['rho_rel']:g} rho0 {o['T_K']:g} K" for o, ok in zip(fit.observations, fit.met) if not ok]
-    return ", ".join(out) or "none"

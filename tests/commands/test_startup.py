@@ -52,8 +52,9 @@ def test_the_cached_lattice_analysis_is_the_analysis(tmp_path, curve):
     network._ANALYSES.clear()
     again = network.cached_analysis(7, cache_dir=tmp_path)       # read back
     assert list(tmp_path.glob("lattice-7-*.npz"))
-    flat = lambda a: list(a[0]) + list(a[1][:-1]) + list(a[1][-1])
-    for x, y, z in zip(flat(fresh), flat(first), flat(again)):
+    assert fresh.kmax == first.kmax == again.kmax
+    assert all(not a.flags.writeable for a in again.arrays())            # shared: read-only
+    for x, y, z in zip(fresh.arrays(), first.arrays(), again.arrays(), strict=True):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(z))
         np.testing.assert_array_equal(np.asarray(y), np.asarray(z))
     network._ANALYSES.clear()

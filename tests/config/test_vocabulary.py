@@ -191,3 +191,15 @@ def test_the_papers_constant_law_is_one_key_away_with_its_own_calibration():
     assert given.resolved["cases"][0]["skin"] == {"modulus_law": other}
     assert pvtable_config.resolve({"skin": dict(skin, modulus_law=other), "cases": [case]}).cases[0].skin \
         .modulus_factor == own["modulus_factor"]
+
+
+def test_the_physics_records_defaults_are_the_configs():
+    """One default per parameter: SkinParams' field defaults are the skin section's."""
+    import dataclasses
+
+    from blistercli.physics.skin import SkinParams
+    from blistercli.config import sections
+    own = {f.name: f.default for f in dataclasses.fields(SkinParams) if f.default is not dataclasses.MISSING}
+    shared = {k: v for k, v in own.items() if k in sections.SKIN and v is not None}
+    assert set(shared) >= {"modulus_law", "material", "extensibility", "collapse_exponent"}
+    assert shared == {k: sections.SKIN[k].default for k in shared}

@@ -120,9 +120,9 @@ def test_refactorisation_and_solves_match_a_direct_solve(n_side, w):
 @pytest.mark.parametrize("n_side", [2, 5, 20])
 def test_supernodes_are_runs_of_one_pattern_and_their_updates_land_on_their_entries(n_side):
     """network.supernode_analysis against the definitions, column by column."""
-    _, sym = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
-    Lp, Li = sym[5], sym[6]
-    start, Rp, Ri, Wpos, Woff = sym[-1]
+    analysis = lattice.symbolic_analysis(lattice.neighbour_matrix(n_side))
+    Lp, Li = analysis.Lp, analysis.Li
+    start, Rp, Ri, Wpos, Woff = analysis.supernodes
     n = Lp.size - 1
     assert start[0] == 0 and start[-1] == n and np.all(np.diff(start) > 0)
     row_of = Li                                  # row and column of each stored entry of L

@@ -96,7 +96,7 @@ def test_it_resumes_from_the_evaluations_kept(synthetic, curve):
 
 def test_the_shipped_observation_files_hold_what_they_say():
     read = observations.load_observations(shipped("observations/paper-experiment.yaml"))
-    base, fit, obs, trends = read.base, read.fit, read.observations, read.trends
+    fit, obs, trends = read.fit, read.observations, read.trends
     assert len(obs) == 12 and all(o["note"] and "Sec. 2.1" in o["note"] for o in obs)
     assert {(o["rho_rel"], o["T_K"]) for o in obs if o["blisters"] is False} == {(2.23, T) for T in (310., 320., 330.)}
     assert set(fit) == {"skin.modulus_factor", "site.l_over_lc"} and len(trends) == 2
@@ -312,7 +312,7 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     said = {}
     for key, value in zip(truth_keys, truth):
         iv = result.intervals[key]["95"]
-        a, b, open_lo, open_hi = iv.low, iv.high, iv.open_low, iv.open_high
+        a, b, open_hi = iv.low, iv.high, iv.open_high
         assert a <= value <= b, key
         said[key] = result.constrained[key]
         if said[key] == "yes":
