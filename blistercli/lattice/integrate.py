@@ -137,7 +137,20 @@ class Integrator:
             raise ValueError(f"unknown integration method {self.method!r}; one of {', '.join(METHODS)}")
 
 
-@dataclass
+@dataclass(frozen=True)
+class EarlierRead:
+    """The state where the influx first fell below ``read_fraction`` of its peak (the gel
+    stalled): its time [tau], steps, V* [-], sites inflated, volumes [V_c] and necks."""
+
+    t: float
+    steps: int
+    V_star: float
+    n_inflated: int
+    v: np.ndarray
+    neck: np.ndarray
+
+
+@dataclass(frozen=True, kw_only=True)
 class Result:
     v: np.ndarray                 # final volumes [V_c]
     neck: np.ndarray              # final neck ratios R/R0
@@ -149,7 +162,7 @@ class Result:
     given: float                  # total water the gel gave [V_c]
     history: dict = field(default_factory=dict)   # t, V_star, n_inflated, injected, influx
     rejections: dict = field(default_factory=dict)  # newton / negative volume / error test
-    read: dict = None             # the state at the earlier read point (read_fraction), if reached
+    read: EarlierRead = None      # the state at the earlier read point (read_fraction), if reached
     linear_iterations: int = 0    # MINRES iterations (linear_solver "iterative"), over all solves
 
 
@@ -260,10 +273,11 @@ def integrate(model, K, feed, *, method, rtol, t_end=np.inf, stall_fraction=None
     history = {k: x[:kept].copy() for k, x in hist._asdict().items()}
     why = {"newton": int(counters[2]), "negative": int(counters[3]), "error": int(counters[4])}
     info = read.info
-    taken = None if info[0] == 0.0 else {"t": float(info[1]), "steps": int(info[2]), "V_star": float(info[3]),
-                                          "n_inflated": int(info[4]), "v": read.v, "neck": read.neck}
-    return Result(v, neck, t, steps, rejected, int(counters[0]), int(counters[1]), given, history, why,
-                  taken, int(work.memory[3]))
+    taken = None if info[0] == 0.0 else EarlierRead(float(info[1]), int(info[2]), float(info[3]), int(info[4]),
+                                                     read.v, read.neck)
+    return Result(v=v, neck=neck, t=t, steps=steps, rejected=rejected, newton_iterations=int(counters[0]),
+                  factorisations=int(counters[1]), given=given, history=history, rejections=why, read=taken,
+                  linear_iterations=int(work.memory[3]))
 
 
 def warm_up(methods=METHODS):

@@ -276,8 +276,8 @@ def solve_at_volume(v, grid=None, guess=None, tol=1e-11, max_iter=30, jm=np.inf)
     rhs = np.zeros(3 * n + 1)
     rhs[0] = 1.0
     dU_dv = lu_solve(lu, rhs, check_finite=False)
-    return SkinState(v, float(U[-1]), U[:n].copy(), U[n:2 * n].copy(),
-                     U[2 * n:3 * n].copy(), dU_dv, grid, jm)
+    return SkinState(v=v, p=float(U[-1]), a=U[:n].copy(), b=U[n:2 * n].copy(), psi=U[2 * n:3 * n].copy(),
+                     dU_dv=dU_dv, grid=grid, jm=jm)
 
 
 def outside(U, n, jm):

@@ -139,7 +139,7 @@ def write_trace(path, inputs, result):
         f.attrs["seconds"] = result.seconds
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Calibration:
     """What a finished ``blister calibrate`` recorded (its calibration.h5), read once and
     checked whole: every command that applies or draws a calibration reads this."""
@@ -239,7 +239,8 @@ def read_calibration(where, field="--calibration"):
     rows = () if samples is None else tuple({k: float(v) for k, v in zip(keys, row)} for row in samples)
     if replicates is not None and (replicates.ndim != 2 or len(replicates) != len(conditions)):
         raise damaged(f"its best replicates have shape {replicates.shape}, for {len(conditions)} conditions")
-    return Calibration(path, keys, fitted, rows, inputs, conditions, x, dens, has_intervals, input_hash,
+    return Calibration(path=path, fit_keys=keys, fitted=fitted, samples=rows, inputs=inputs, conditions=conditions,
+                       x=x, density_per_mm2=dens, has_intervals=has_intervals, input_hash=input_hash,
                        best_replicates=replicates)
 
 

@@ -85,7 +85,7 @@ class History:
         return np.column_stack([getattr(self, k) for k in HISTORY_COLUMNS])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ReplicateResult:
     """One replicate, as a part stores it. Volumes in the mean defect's V_c, radii in R0.
 

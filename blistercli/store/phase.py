@@ -29,7 +29,7 @@ BOUNDARY = {"T_K": ("K", "temperatures of the boundary points"),
 _STORED = {"rho_rel_gamma": "rho_rel"}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PhaseDiagram:
     """A phase diagram: the grid's arrays [rho_rel x T_K], the boundary per temperature,
     the eq. 5 fit beta = beta0 + beta1/rho + beta2 T/rho, and the config it came from."""

@@ -24,7 +24,7 @@ KIND = "pv-table"
 CASE_ATTRS = ("E_Pa", "g0", "V_c_m3", "P_c_Pa", "V_d_m3", "P_d_Pa")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PVCurve:
     """One dimensional case of a table: its inputs, P-V arrays [SI] and critical points."""
 
@@ -73,8 +73,8 @@ def read(path):
         cases = []
         for name in sorted(f.get("cases", {})):
             g = f["cases"][name]
-            cases.append(PVCurve(json.loads(g.attrs["inputs"]), g["V_m3"][()], g["P_Pa"][()],
-                                 g["neck_radius_m"][()], *(float(g.attrs[k]) for k in CASE_ATTRS)))
+            cases.append(PVCurve(inputs=json.loads(g.attrs["inputs"]), V_m3=g["V_m3"][()], P_Pa=g["P_Pa"][()],
+                                 neck_radius_m=g["neck_radius_m"][()], **{k: float(g.attrs[k]) for k in CASE_ATTRS}))
         return PVTable(json.loads(f.attrs["inputs"]), curves.read_group(f["master"]), cases)
 
 

@@ -219,9 +219,10 @@ def _gel_numbers(chi_model, prefactor="paper", T_ref=293.0):
     J = {T: gel.swelling_equilibrium(T, RHO0, m, c) for T in (300.0, 310.0, 330.0)}
     Ts = np.arange(295.0, 320.0, 0.05)
     vs = np.array([1 - gel.swelling_equilibrium(T, RHO0, m, c) / J_s for T in Ts])
-    return GelNumbers(float(m.chi(300.0, 1 / J[300.0])), float(m.chi(310.0, 1 / J[310.0])), float(1 - J[300.0] / J_s),
-                      float(1 - J[310.0] / J_s), float(1 - J[330.0] / J_s), float(J[300.0] / J[310.0]),
-                      float(Ts[np.argmax(np.diff(vs))] + 0.025))
+    return GelNumbers(chi_300K=float(m.chi(300.0, 1 / J[300.0])), chi_310K=float(m.chi(310.0, 1 / J[310.0])),
+                      V_star_300K=float(1 - J[300.0] / J_s), V_star_310K=float(1 - J[310.0] / J_s),
+                      V_star_330K=float(1 - J[330.0] / J_s), drop_300_to_310K=float(J[300.0] / J[310.0]),
+                      T_transition_K=float(Ts[np.argmax(np.diff(vs))] + 0.025))
 
 
 def _density_at(folder, x):
@@ -242,7 +243,7 @@ def _density_at(folder, x):
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GelNumbers:
     """Eq. 1's swelling at rho0 against Sec. 2.1 and Fig. 2 (J_s at T_ref = 293 K)."""
 
@@ -305,7 +306,7 @@ class AlphaSweepNumbers:
     volume_slope: float          # d log(mean volume) / d log(alpha), alpha <= 1
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Fig9Row:
     """One of Fig. 9a's conditions [1/mm^2]; None where a run or a statement has none."""
 
@@ -448,10 +449,12 @@ def _fig9_numbers(runs, pred, statements):
             row, cs, co = paper_chi.get((r, t)), cai_suo.get((r, t)), collapse.get((r, t))
             if row is None:
                 continue
-            rows.append(Fig9Row(r, t, said.get((r, t)), row["density_mean_per_mm2"], row["density_std_per_mm2"],
-                                row["density_late_mean_per_mm2"], row["density_late_std_per_mm2"], pred.at[r, t],
-                                cs["density_mean_per_mm2"] if cs else math.nan,
-                                co["density_mean_per_mm2"] if co else None, co["density_std_per_mm2"] if co else None))
+            rows.append(Fig9Row(rho_rel=r, T_K=t, blisters_observed=said.get((r, t)), mean=row["density_mean_per_mm2"],
+                                std=row["density_std_per_mm2"], late_mean=row["density_late_mean_per_mm2"],
+                                late_std=row["density_late_std_per_mm2"], eq11=pred.at[r, t],
+                                cai_suo_mean=cs["density_mean_per_mm2"] if cs else math.nan,
+                                collapse_mean=co["density_mean_per_mm2"] if co else None,
+                                collapse_std=co["density_std_per_mm2"] if co else None))
     spec = runs["fig9"][0]
     return Fig9Numbers(sites=spec.lattice.sites, spacing_m=spec.lattice.spacing_m, gel_volume_m3=spec.model.gel_volume_m3,
                        replicates=spec.replicates, stall_fraction=spec.read.stall_fraction,

@@ -26,7 +26,7 @@ def compute(spec, curve):
     coef, rms, worst = sb.fit_eq5(R, TT, b)
     bT = np.array(grid.boundary_T_K)
     return phase_file.PhaseDiagram(
-        rho_rel, T_K, b, V_eq, gamma, inflated.astype(float), bT,
+        rho_rel=rho_rel, T_K=T_K, beta=b, V_eq_star=V_eq, gamma=gamma, inflated=inflated.astype(float), boundary_T_K=bT,
         rho_rel_gamma=criteria.boundary(model, curve, bT) / RHO0,
         rho_rel_beta=criteria.boundary(model, curve, bT, criterion="beta") / RHO0,
         rho_rel_lattice=criteria.boundary(model, curve, bT, criterion="lattice", lattice=spec.lattice) / RHO0,

@@ -23,7 +23,8 @@ def case_curve(case, curve, n_points=400):
     V_d, P_d = sk.onset(curve)
     skin = {k: v for k, v in vars(case.skin).items() if k != "gel"}     # the gel is the table's own
     inputs = {"rho_rel": case.rho_rel, "T_K": case.T_K, "skin": skin}
-    return table.PVCurve(inputs, V, P, neck, sk.E, sk.g0, V_c, P_c, V_d, P_d)
+    return table.PVCurve(inputs=inputs, V_m3=V, P_Pa=P, neck_radius_m=neck, E_Pa=sk.E, g0=sk.g0, V_c_m3=V_c,
+                         P_c_Pa=P_c, V_d_m3=V_d, P_d_Pa=P_d)
 
 
 def write_table(path, spec, force=False):

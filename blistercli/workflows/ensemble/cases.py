@@ -14,6 +14,18 @@ from blistercli.physics.gel import Gel
 
 
 @dataclass(frozen=True)
+class Critical:
+    """A case's pressure maximum for its mean defect, and its skin's modulus."""
+
+    v_c: float              # critical V/R0^3
+    p_c: float              # critical P R0/(mu H)
+    v_d: float              # delamination onset V/R^3 (inf: none)
+    V_c_m3: float
+    P_c_Pa: float
+    E_Pa: float
+
+
+@dataclass(frozen=True, kw_only=True)
 class CaseSetup:
     """Everything one case's replicates share (computed once per case)."""
 
@@ -63,22 +75,26 @@ def case_setups(spec, curve):
         V_c, P_c, v_d, mu = model.skin.critical(curve, rho_rel * RHO0, T)
         V_c, P_c, v_d, mu = (float(np.ravel(x)[0]) for x in (V_c, P_c, v_d, mu))
         R0, H = model.skin.R0_m, model.skin.H_m
-        return V_c / R0**3, P_c * R0 / (mu * H), v_d, V_c, P_c, 3.0 * mu
+        return Critical(V_c / R0**3, P_c * R0 / (mu * H), v_d, V_c, P_c, 3.0 * mu)
+
+    def shared(c):
+        return dict(v_c=c.v_c, p_c=c.p_c, v_d=c.v_d, V_c_m3=c.V_c_m3, P_c_Pa=c.P_c_Pa, E_Pa=c.E_Pa)
 
     for i, case in enumerate(spec.cases):
         own = case_model(model, case)
-        v_c, p_c, v_d, V_c, P_c, E = critical(own, case.rho_rel, case.T_K)
-        J_s = float(model.gel.swollen_ratio(case.rho_rel * RHO0)[0])
-        out.append(CaseSetup(labels[i], "rho-T", case.rho_rel, case.T_K, np.nan, v_c, p_c, v_d, V_c, P_c,
-                             spec.l_over_lc, V_c / (model.gel_volume_m3 * lattice.n_sites), J_s, np.inf,
-                             model.gel, own.skin.R0_m, E_Pa=E))
+        c = critical(own, case.rho_rel, case.T_K)
+        out.append(CaseSetup(label=labels[i], kind="rho-T", rho_rel=case.rho_rel, T_K=case.T_K, alpha=np.nan,
+                             l_over_lc=spec.l_over_lc, vc_over_vs=c.V_c_m3 / (model.gel_volume_m3 * lattice.n_sites),
+                             J_s=float(model.gel.swollen_ratio(case.rho_rel * RHO0)[0]), t_end=np.inf,
+                             gel=model.gel, R0_m=own.skin.R0_m, **shared(c)))
     ref = spec.alpha_reference
-    v_c, p_c, v_d, V_c, P_c, E = critical(model, ref.rho_rel, ref.T_K)
+    c = critical(model, ref.rho_rel, ref.T_K)
     J_s = float(model.gel.swollen_ratio(ref.rho_rel * RHO0)[0])
-    water = spec.read.water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / V_c       # [V_c] per site
+    water = spec.read.water_fraction * model.gel_volume_m3 * (1.0 - 1.0 / J_s) / c.V_c_m3       # [V_c] per site
     for i, a in enumerate(spec.alphas):
-        out.append(CaseSetup(labels[len(spec.cases) + i], "alpha", np.nan, np.nan, a, v_c, p_c, v_d, V_c, P_c,
-                             1.0, 0.0, J_s, water / a, R0_m=model.skin.R0_m, injected_per_site=water, E_Pa=E))
+        out.append(CaseSetup(label=labels[len(spec.cases) + i], kind="alpha", rho_rel=np.nan, T_K=np.nan, alpha=a,
+                             l_over_lc=1.0, vc_over_vs=0.0, J_s=J_s, t_end=water / a, R0_m=model.skin.R0_m,
+                             injected_per_site=water, **shared(c)))
     return out
 
 

@@ -10,11 +10,28 @@ each round, until the count no longer changes and the volumes have stopped movin
 (:func:`settle`). ``read.at`` says which of the two the density columns give. An alpha
 replicate is read once, when its water is in.
 """
+from dataclasses import dataclass
+
 import numpy as np
 
 from blistercli.lattice import skiprule
-from blistercli.lattice.integrate import draw_radii, integrate
+from blistercli.lattice.integrate import EarlierRead, draw_radii, integrate
 from blistercli.store.ensemble import History, ReplicateResult
+
+
+@dataclass(frozen=True)
+class Settled:
+    """Where :func:`settle` stopped: the state, its time [tau], the steps and the water
+    [V_c] it added, whether the state settled (or the settling reached its cap), and its
+    history rows (t, V*, n inflated, influx), timed to continue the run's."""
+
+    v: np.ndarray
+    neck: np.ndarray
+    t: float
+    steps: int
+    given: float
+    settled: bool
+    rows: list
 
 
 def settle(model, feed, integrator, lattice, res, read):
@@ -26,8 +43,7 @@ def settle(model, feed, integrator, lattice, res, read):
     past its peaks sits still for a while before it coarsens); or until
     ``read.settle_max_tau``.
 
-    Returns (v, neck, t, extra steps, extra water given, settled, history rows), the rows
-    with times offset to continue ``res``'s history."""
+    Returns the :class:`Settled` state."""
     crit = model.critical_volume()
     v, neck, t = res.v, res.neck, res.t
     t_stop = max(read.settle_max_tau, t)
@@ -45,9 +61,9 @@ def settle(model, feed, integrator, lattice, res, read):
         v, neck, t = more.v, more.neck, t + span
         falling = np.any(model.pressure(v, neck)[1] < 0.0)
         if new == count and moved < read.settle_tolerance and not falling:
-            return v, neck, t, steps, given, True, rows
+            return Settled(v, neck, t, steps, given, True, rows)
         count = new
-    return v, neck, t, steps, given, False, rows
+    return Settled(v, neck, t, steps, given, False, rows)
 
 
 def seed_for(seed, case_index, replicate):
@@ -70,8 +86,9 @@ def run_replicate(setup, lattice, integrator, read, curve, seed_seq, allow_skip=
         v = skiprule.resting_state(setup, curve, radii)   # not integrated: no history
         none = np.zeros(n_sites, bool)
         V_star = float(np.sum(v) * setup.vc_over_vs)
-        return ReplicateResult(radii, v, np.ones(n_sites), none, v, none, True, 0.0, 0, float(np.sum(v)),
-                               np.nan, V_star, np.nan, V_star, History.from_array(np.zeros((1, 4))),
+        return ReplicateResult(radii=radii, v=v, neck=np.ones(n_sites), inflated=none, v_late=v, inflated_late=none,
+                               skipped=True, t=0.0, steps=0, given=float(np.sum(v)), read_t=np.nan, read_V_star=V_star,
+                               late_t=np.nan, late_V_star=V_star, history=History.from_array(np.zeros((1, 4))),
                                stall_V_star=V_star)
     model = setup.site_model(curve, radii)
     alpha = setup.kind == "alpha"
@@ -84,18 +101,20 @@ def run_replicate(setup, lattice, integrator, read, curve, seed_seq, allow_skip=
     if alpha:
         V_star = h["injected"] / (n_sites * setup.injected_per_site)
         return ReplicateResult(
-            radii, res.v, res.neck, res.v > crit, res.v, res.v > crit, False, res.t, res.steps, res.given,
-            res.t, float(V_star[-1]), np.nan, np.nan, History(h["t"], V_star, h["n_inflated"], h["influx"]),
+            radii=radii, v=res.v, neck=res.neck, inflated=res.v > crit, v_late=res.v, inflated_late=res.v > crit,
+            skipped=False, t=res.t, steps=res.steps, given=res.given, read_t=res.t, read_V_star=float(V_star[-1]),
+            late_t=np.nan, late_V_star=np.nan, history=History(h["t"], V_star, h["n_inflated"], h["influx"]),
             stall_count=int(np.sum(res.v > crit)))
-    stall = res.read or {"v": res.v, "neck": res.neck, "t": res.t, "V_star": float(h["V_star"][-1])}
-    v, neck, t, steps, given, settled, rows = settle(model, setup.feed(), integrator, lattice, res, read)
+    stall = res.read or EarlierRead(res.t, res.steps, float(h["V_star"][-1]), int(np.sum(res.v > crit)), res.v, res.neck)
+    end = settle(model, setup.feed(), integrator, lattice, res, read)
     history = History.from_array(np.vstack([np.column_stack([h["t"], h["V_star"], h["n_inflated"], h["influx"]])]
-                                           + rows))
-    V_end = float(np.sum(v) * setup.vc_over_vs)
+                                           + end.rows))
+    V_end = float(np.sum(end.v) * setup.vc_over_vs)
     at_end = read.at == "end"
-    shown_v, shown_neck = (v, neck) if at_end else (stall["v"], stall["neck"])
+    shown_v, shown_neck = (end.v, end.neck) if at_end else (stall.v, stall.neck)
     return ReplicateResult(
-        radii, shown_v, shown_neck, shown_v > crit, v, v > crit, False, t, res.steps + steps, res.given + given,
-        t if at_end else stall["t"], V_end if at_end else stall["V_star"], t, V_end, history,
-        stall_count=int(np.sum(stall["v"] > crit)), stall_t=stall["t"], stall_V_star=stall["V_star"],
-        settled=settled)
+        radii=radii, v=shown_v, neck=shown_neck, inflated=shown_v > crit, v_late=end.v, inflated_late=end.v > crit,
+        skipped=False, t=end.t, steps=res.steps + end.steps, given=res.given + end.given,
+        read_t=end.t if at_end else stall.t, read_V_star=V_end if at_end else stall.V_star, late_t=end.t,
+        late_V_star=V_end, history=history, stall_count=int(np.sum(stall.v > crit)), stall_t=stall.t,
+        stall_V_star=stall.V_star, settled=end.settled)

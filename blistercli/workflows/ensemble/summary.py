@@ -110,7 +110,9 @@ def alpha_fit(rows, saturation=0.8, alpha_max=None):
             fit = np.exp(X @ coef)
             power = float(np.sum(((n - fit) / se) ** 2) / (len(a) - 2))
             p_se = float(np.sqrt(cov[1, 1] * max(power, 1.0)))
-    return AlphaFit(S, R2, len(pts), float(a.min()), float(a.max()), line, p, p_se, power, saturation)
+    return AlphaFit(S_per_mm2=S, R2=R2, cases=len(pts), alpha_min=float(a.min()), alpha_max=float(a.max()),
+                    line_chi2_per_dof=line, exponent=p, exponent_se=p_se, power_chi2_per_dof=power,
+                    saturation=saturation)
 
 
 def describe_alpha_fit(fit):
