@@ -417,3 +417,26 @@ def test_many_observations_at_one_condition_cost_what_their_conditions_do(tmp_pa
     import matplotlib.image
     path = observations_figure(many, conditions, [0.05, 0.0], tmp_path / "obs.png")
     assert matplotlib.image.imread(path).shape[1] <= 5.5 * 150 + 1          # the narrowest figure
+
+
+def test_a_prediction_shows_one_bar_over_all_its_runs_that_ends_full(synthetic, tmp_path, monkeypatch):
+    """Issue 35: one bar, whose total is every replicate of every parameter set and of the
+    central run, moving only forward, ending at 100 %; none per set."""
+    import tqdm
+    bars = []
+
+    class Recording(tqdm.tqdm):
+        def __init__(self, *a, **k):
+            super().__init__(*a, **k)
+            bars.append(self)
+            self.seen = [0]
+
+        def update(self, n=1):
+            super().update(n)
+            self.seen.append(self.n)
+    monkeypatch.setattr(tqdm, "tqdm", Recording)
+    cal_dir, cfg = _copy_of(synthetic, tmp_path)
+    invoke("ensemble", cfg, "--calibration", cal_dir, "--out", tmp_path / "p", cwd=tmp_path, check=True)
+    sets = len(synthetic[1].samples)
+    assert len(bars) == 1 and bars[0].total == (sets + 1) * 1 * BASE["replicates"]
+    assert bars[0].seen[-1] == bars[0].total and bars[0].seen == sorted(bars[0].seen)

@@ -28,8 +28,9 @@ def test_paper_quick_writes_every_figure_and_the_table(tmp_path):
     default = [line for line in doc.splitlines() if line.startswith("| default: gent, constant, paper chi |")]
     assert len(default) == 1
     runs = {(r["rho_rel"], r["T_K"]): r for r in read_summary(tmp_path / "paper" / "combinations" / "default")}
+    from blistercli.calibration.objective import statement_met
     from blistercli.config.observations import statements
-    met = sum((runs[r, t]["blistering_fraction"] > 0.5) == b for r, t, b in statements())
+    met = sum(statement_met(b, runs[r, t]["blistering_fraction"]) for r, t, b in statements())
     assert default[0].split("|")[4].strip() == f"{met} of 12"
     # nothing changed: the second run redraws nothing (figure stamps) and is fast
     mtimes = {p: p.stat().st_mtime_ns for p in figs.glob("*.png")}

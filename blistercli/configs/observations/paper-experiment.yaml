@@ -30,3 +30,7 @@ trends:
   - {density: rises_with_T, rho_rel: [0.54, 1.0, 1.58], note: "Sec. 2.1"}
   # "decreasing the crosslink density ... led to a higher blister density"
   - {density: falls_with_rho, T_K: [310, 320, 330], note: "Sec. 2.1"}
+# how much the fit may spend (the defaults; --max-evaluations and --parameter-sets override)
+budget:
+  max_evaluations: null   # the search's; null: 30 for one key, 40 per key (here 80); profiles on top
+  parameter_sets: 8       # drawn from the intervals: a prediction runs each as a sub-run

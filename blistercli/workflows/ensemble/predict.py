@@ -26,16 +26,32 @@ def run_prediction(load, fitted, samples, folder, observations=None, calibration
     central = load(fitted)
     # the folder is checked before any parameter set runs into it
     ensemble_store.EnsembleFolder(folder).check_can_hold(central.resolved, run_kw.get("force", False))
+    bar = None
+    if run_kw.pop("progress", False):
+        # one bar over every replicate of every run: the sets', then the central run's
+        from tqdm import tqdm
+        per_run = (len(central.cases) + len(central.alphas)) * central.replicates
+        bar = tqdm(total=per_run * (len(samples) + 1), unit="replicate", leave=False,
+                   desc=f"{central.name}: prediction")
     per_case = {}
-    for k, values in enumerate(samples):
-        spec = load(dict(values, seed=central.seed + k + 1))
-        sub = folder / "parameter-samples" / f"set_{k:02d}"
-        log.info("parameter set %d of %d: %s", k + 1, len(samples),
-                 ", ".join(f"{key} = {v:.4g}" for key, v in values.items()))
-        run_ensemble(spec, sub, **dict(run_kw, progress=False))
-        results = ensemble_store.read_results(sub)
-        for case in results.cases:
-            per_case.setdefault(case.label, []).append(
-                [r.inflated.sum() / results.area_mm2 for r in case.replicates])
-    extra = {label: summary.pooled(sets) for label, sets in per_case.items()}
-    return run_ensemble(central, folder, extra=extra, observations=observations, calibration=calibration, **run_kw)
+    try:
+        for k, values in enumerate(samples):
+            spec = load(dict(values, seed=central.seed + k + 1))
+            sub = folder / "parameter-samples" / f"set_{k:02d}"
+            log.info("parameter set %d of %d: %s", k + 1, len(samples),
+                     ", ".join(f"{key} = {v:.4g}" for key, v in values.items()))
+            if bar is not None:
+                bar.set_description_str(f"{central.name}: parameter set {k + 1} of {len(samples)}")
+            run_ensemble(spec, sub, progress=bar if bar is not None else False, **run_kw)
+            results = ensemble_store.read_results(sub)
+            for case in results.cases:
+                per_case.setdefault(case.label, []).append(
+                    [r.inflated.sum() / results.area_mm2 for r in case.replicates])
+        extra = {label: summary.pooled(sets) for label, sets in per_case.items()}
+        if bar is not None:
+            bar.set_description_str(f"{central.name}: the fitted values")
+        return run_ensemble(central, folder, extra=extra, observations=observations, calibration=calibration,
+                            progress=bar if bar is not None else False, **run_kw)
+    finally:
+        if bar is not None:
+            bar.close()

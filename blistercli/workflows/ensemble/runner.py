@@ -230,7 +230,9 @@ def run_ensemble(spec, folder, n_jobs=None, force=False, progress=False, curve=N
 
     Holds the folder's lock, so two runs never mix files. ``backend``: "joblib"
     (local processes) or "dask" (a cluster at ``scheduler``, or a local one);
-    ``mapper`` replaces both. ``extra``: {case label: {column: value}} for the summary rows
+    ``mapper`` replaces both. ``progress``: True for a bar of its own, or a bar (tqdm) to
+    advance by every replicate of the run, kept ones at once (a prediction's one bar over its
+    runs). ``extra``: {case label: {column: value}} for the summary rows
     (a prediction's pooled columns); ``observations``: what a calibration was fitted to,
     recorded in results.h5 for its figures; ``calibration``: {path, input_hash} of the
     calibration a run applied, recorded beside them.
@@ -274,10 +276,13 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
         warn_if_defects_overlap(spec)
     log.info("%d of %d replicates to run (%d kept from an earlier run)", len(todo), total,
              total - len(todo))
-    bar = None
-    if progress and todo:
+    bar, own_bar = None, progress is True
+    if own_bar and todo:
         from tqdm import tqdm
         bar = tqdm(total=len(todo), unit="replicate", desc=spec.name, leave=False)
+    elif progress is not None and not isinstance(progress, bool):
+        bar = progress
+        bar.update(total - len(todo))           # kept from an earlier run: done already
     fresh, kept_bytes = {}, 0
     opened = mapper if isinstance(mapper, DaskMapper) and owns_mapper else None
     try:
@@ -288,10 +293,10 @@ def _run_locked(spec, folder, n_jobs, force, progress, curve, backend, scheduler
             if kept_bytes + size <= FRESH_BUDGET_BYTES:
                 fresh[c, r] = result
                 kept_bytes += size
-            if bar:
+            if bar is not None:
                 bar.update()
     finally:
-        if bar:
+        if bar is not None and own_bar:
             bar.close()
         if opened:
             opened.close()
