@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed-stamp
 # one BLAS thread per process: tests and benchmarks run two processes on two cores
 PIN    := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: venv run test test-quick bench sensitivity combinations paper figures check-install clean distclean
+.PHONY: venv run test test-quick test-workflows test-all bench sensitivity combinations paper figures check-install clean distclean
 
 $(STAMP): pyproject.toml
 	@echo "making $(VENV): blistercli with its test, plot and dask extras (about a minute)"
@@ -23,13 +23,20 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/blister ensemble configs/default.yaml
 
-## test: the whole test suite (what CI runs), on two processes
+## test: the test suite but the end-to-end workflows (-m "not workflow"), on two processes
 test: $(STAMP)
-	$(PIN) $(BIN)/python -m pytest -q -n 2
+	$(PIN) $(BIN)/python -m pytest -q -n 2 -m "not workflow"
 
-## test-quick: the suite without the tests that start processes or run the paper (-m "not slow")
+## test-workflows: the end-to-end workflows (paper --quick, the tutorial, the recoveries, dask)
+test-workflows: $(STAMP)
+	$(PIN) $(BIN)/python -m pytest -q -n 2 -m workflow
+
+## test-all: both lanes, as CI runs them
+test-all: test test-workflows
+
+## test-quick: the inner loop: neither workflows nor tests that start processes
 test-quick: $(STAMP)
-	$(PIN) $(BIN)/python -m pytest -q -n 2 -m "not slow"
+	$(PIN) $(BIN)/python -m pytest -q -n 2 -m "not slow and not workflow"
 
 BENCH_STAMP := $(VENV)/.bench-stamp
 $(BENCH_STAMP): $(STAMP)

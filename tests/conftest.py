@@ -61,9 +61,15 @@ def figures_pass_review(monkeypatch):
     (blistercli.viz.layout): the test fails, naming each figure and its defects, if any
     has one."""
     from blistercli.viz import common, layout
-    save, found = common.save, []
+    save, found, seen = common.save, [], set()
 
     def reviewed(fig, path, style=None):
+        # a figure saved again under its name (another format, a --force) is the same
+        # layout: reviewed once per test
+        key = str(Path(path).with_suffix(""))
+        if key in seen:
+            return save(fig, path, style)
+        seen.add(key)
         defects = layout.layout_defects(fig, common.saved_canvas(fig))
         written = save(fig, path, style)
         if written.suffix == ".png":

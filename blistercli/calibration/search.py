@@ -50,7 +50,9 @@ def minimise(f, lo, hi, start=None, budget=60, design=None, refine_from=2, xatol
 
     if start is not None:
         g(start)
-    n_design = design or max(8, budget // 3)
+    # about a third of the budget, 8 at least where the budget allows (a small budget,
+    # a smoke test's, is kept to within a refinement's few evaluations)
+    n_design = design or max(2, min(8, budget // 2), budget // 3)
     for u in sobol_design(lo, hi, n_design, seed):
         g(u)
     ranked = sorted(points, key=lambda p: p[1])
@@ -60,10 +62,10 @@ def minimise(f, lo, hi, start=None, budget=60, design=None, refine_from=2, xatol
             starts.append(u)
         if len(starts) == refine_from:
             break
-    left = max(budget - len(points), 4 * len(starts))
+    left = max(budget - len(points), 2 * len(starts))
     converged, messages = [], []
     for s in starts:
-        per = max(left // len(starts), 4)
+        per = max(left // len(starts), 2)
         if lo.size == 1:
             width = 0.1 * (hi[0] - lo[0])
             a, b = max(lo[0], s[0] - width), min(hi[0], s[0] + width)
@@ -85,8 +87,8 @@ def minimise(f, lo, hi, start=None, budget=60, design=None, refine_from=2, xatol
         message = (f"converged: the local search shrank below {xatol:g} (log units) with the objective "
                    f"changing by less than {fatol:g}")
     else:
-        over = (f"; it made {len(points)}, as the design takes at least 8 and each refinement 4"
-                if len(points) > budget else "")
+        over = (f"; it made {len(points)}: the design takes at least 2 and each refinement "
+                "its first steps" if len(points) > budget else "")
         message = (f"stopped at the budget of {budget} evaluations before converging "
                    f"({messages[0] if messages else ''}{over})")
     return SearchResult(best_u, best, len(points), ok, message, points)

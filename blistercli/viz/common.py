@@ -87,7 +87,7 @@ def saved_canvas(fig):
     """The area ``save`` writes, in display pixels: the figure, or, when something drawn
     lies outside it, the tight box around all ink plus PAD_INCHES."""
     from matplotlib.transforms import Bbox
-    fig.canvas.draw()
+    fig.draw_without_rendering()        # the layout and the extents, no pixels
     ink = fig.get_tightbbox(fig.canvas.get_renderer())
     w, h = fig.get_size_inches()
     if ink.x0 >= 0 and ink.y0 >= 0 and ink.x1 <= w and ink.y1 <= h:

@@ -23,7 +23,7 @@ def layout_defects(fig, canvas=None):
     matplotlib Bbox in display pixels (default the figure; viz.common.saved_canvas gives the
     tight box save writes when something runs past the figure). The figure is drawn again here: a
     constrained layout settles over two draws, and savefig's is the second."""
-    fig.canvas.draw()
+    fig.draw_without_rendering()          # positions and extents; no pixels needed
     renderer = fig.canvas.get_renderer()
     canvas = canvas or fig.bbox
     defects = []

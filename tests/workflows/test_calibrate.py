@@ -287,7 +287,7 @@ CONDITIONS_2D = [(0.54, 310.0), (1.0, 310.0), (0.54, 320.0), (1.0, 320.0), (1.58
                  (1.58, 330.0), (2.23, 330.0)]
 
 
-@pytest.mark.slow
+@pytest.mark.workflow
 @pytest.mark.parametrize("truth", [(100.0, 0.2), (200.0, 0.4)])
 def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     """Densities the tool made at a truth (the default collapse law; another seed, twice
@@ -330,7 +330,7 @@ def test_two_parameters_are_recovered_from_a_far_start(tmp_path, curve, truth):
     assert "68 % interval" in report and "Correlation" in report and "profile only" in report
 
 
-@pytest.mark.slow
+@pytest.mark.workflow
 def test_a_calibration_on_dask_gives_joblibs_numbers(tmp_path):
     pytest.importorskip("dask.distributed")
     (tmp_path / "base.yaml").write_text(yaml.safe_dump({"seed": 3, "replicates": 2, "n_jobs": 2,

@@ -7,7 +7,7 @@ FIGURES = ["fig2b-paper", "fig2b-cai-suo", "fig3d", "fig4", "fig5a", "fig6a", "f
            "fig8c", "fig8d", "fig9a", "fig9b"]
 
 
-@pytest.mark.slow
+@pytest.mark.workflow
 def test_paper_quick_writes_every_figure_and_the_table(tmp_path):
     invoke("-q", "paper", "--quick", "--out", tmp_path / "paper", cwd=tmp_path, check=True)
     figs = tmp_path / "paper" / "figures"

@@ -22,7 +22,7 @@ def _steps():
                     yield "command", shlex.split(line[2:]), None
 
 
-@pytest.mark.slow
+@pytest.mark.workflow
 def test_the_tutorial_runs_as_written(tmp_path):
     steps = list(_steps())
     assert sum(kind == "command" for kind, *_ in steps) >= 5
