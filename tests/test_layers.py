@@ -172,3 +172,44 @@ def test_every_test_file_the_sources_and_docs_name_exists():
         if not (top / file).is_file() or (test and f"def {test}(" not in (top / file).read_text()):
             missing.append(f"{where}: {ref}")
     assert len(named) > 5 and missing == []
+
+
+# where a flat tuple or a dict of named fields is the format, not a record: the compiled
+# kernels' arguments and returns (numba types them), a summary.csv row and its columns,
+# a file's stamp, and a record's own list of its arrays
+FLAT_ALLOWED = {"blistercli.lattice.kernels", "blistercli.physics.gel:kernel_terms",
+                "blistercli.workflows.ensemble.summary:summarise", "blistercli.workflows.ensemble.summary:pooled",
+                "blistercli.store.stamps:stamp", "blistercli.store.stamps:provenance",
+                "blistercli.store.ensemble:identity", "blistercli.lattice.network:arrays",
+                "blistercli.lattice.integrate:kernel_args", "blistercli.lattice.network:factor_workspace"}
+
+
+def _flat_results():
+    found = []
+    for name, path in MODULES.items():
+        for fn in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(fn, ast.FunctionDef):
+                continue
+            where = f"{name}:{fn.name}"
+            if where in FLAT_ALLOWED or any(name.startswith(a + ".") or name == a for a in FLAT_ALLOWED):
+                continue
+            for node in ast.walk(fn):
+                v = node.value if isinstance(node, ast.Return) else None
+                if isinstance(v, ast.Tuple) and len(v.elts) > 4:
+                    found.append(f"{where}:{node.lineno} returns a {len(v.elts)}-tuple")
+                if (isinstance(v, ast.Dict) and len(v.keys) > 4
+                        and all(isinstance(k, ast.Constant) and isinstance(k.value, str) for k in v.keys)):
+                    found.append(f"{where}:{node.lineno} returns a dict of {len(v.keys)} named fields")
+                if (isinstance(node, ast.Call) and isinstance(node.func, (ast.Name, ast.Attribute))
+                        and (node.func.id if isinstance(node.func, ast.Name) else node.func.attr)[:1].isupper()
+                        and len(node.args) > 6):
+                    found.append(f"{where}:{node.lineno} builds a record from {len(node.args)} positional values")
+    return found
+
+
+def test_no_result_crosses_a_module_as_a_long_tuple_or_a_dict_of_named_fields():
+    """Results are records (frozen dataclasses, built by keyword where they have many
+    fields): no function returns a tuple of more than 4 or a dict of more than 4 named
+    fields, and no record is built from more than 6 positional values, but where the
+    format is flat by nature (FLAT_ALLOWED)."""
+    assert _flat_results() == []

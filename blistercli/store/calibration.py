@@ -255,9 +255,19 @@ def read_samples(folder):
     return [dict(s) for s in read_calibration(folder).samples]
 
 
+@dataclass(frozen=True)
+class ProfileCurve:
+    """One key's profile as calibration.h5 records it: its values [config units], Delta
+    chi^2 there, the intervals {level: (low, high)} and whether the data constrain it."""
+
+    values: np.ndarray
+    d_chi2: np.ndarray
+    intervals: dict
+    constrained: str
+
+
 def read_profiles(folder):
-    """{key: (values [config units], Delta chi^2, {level: (lo, hi)}, constrained)} of the
-    calibration in ``folder``, and its best values ({key: value})."""
+    """({key: :class:`ProfileCurve`}, {key: best value}) of the calibration in ``folder``."""
     import h5py
     cal = read_calibration(folder)
     out = {}
@@ -266,9 +276,9 @@ def read_profiles(folder):
             for key in cal.fit_keys:
                 g = f[f"profiles/{key}"]
                 chi2 = g["chi2"][()]
-                out[key] = (np.exp(g["log_value"][()]), chi2 - chi2.min(),
-                            {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
-                            str(g.attrs["constrained"]))
+                out[key] = ProfileCurve(np.exp(g["log_value"][()]), chi2 - chi2.min(),
+                                        {level: tuple(g.attrs[f"interval_{level}"]) for level in ("68", "95")},
+                                        str(g.attrs["constrained"]))
     except (KeyError, OSError) as exc:
         from blistercli.errors import InputError
         raise InputError("calibration", f"{cal.path} has no complete profile of every key ({exc})",

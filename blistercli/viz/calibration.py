@@ -19,7 +19,8 @@ def profile_figure(profiles, fitted, path, title="calibration", style=None, unit
     units = units or {}
     fig, axes = plt.subplots(1, len(keys), figsize=(4.8 * len(keys), 4.0), squeeze=False, layout="constrained")
     for ax, key in zip(axes[0], keys):
-        x, d_chi2, intervals, constrained = profiles[key]
+        prof = profiles[key]                       # a store.calibration.ProfileCurve
+        x, d_chi2, intervals, constrained = prof.values, prof.d_chi2, prof.intervals, prof.constrained
         order = np.argsort(x)
         ax.plot(*_interpolant(x[order], d_chi2[order]), "-", color="0.5", lw=0.8,
                 label="as the intervals interpolate")

@@ -19,7 +19,7 @@ from blistercli.lattice.integrate import EarlierRead, draw_radii, integrate
 from blistercli.store.ensemble import History, ReplicateResult
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Settled:
     """Where :func:`settle` stopped: the state, its time [tau], the steps and the water
     [V_c] it added, whether the state settled (or the settling reached its cap), and its
@@ -61,9 +61,9 @@ def settle(model, feed, integrator, lattice, res, read):
         v, neck, t = more.v, more.neck, t + span
         falling = np.any(model.pressure(v, neck)[1] < 0.0)
         if new == count and moved < read.settle_tolerance and not falling:
-            return Settled(v, neck, t, steps, given, True, rows)
+            return Settled(v=v, neck=neck, t=t, steps=steps, given=given, settled=True, rows=rows)
         count = new
-    return Settled(v, neck, t, steps, given, False, rows)
+    return Settled(v=v, neck=neck, t=t, steps=steps, given=given, settled=False, rows=rows)
 
 
 def seed_for(seed, case_index, replicate):
