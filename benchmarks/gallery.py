@@ -33,9 +33,12 @@ FIGURES = [
     ("phase-fig5a.png", "phase/phase-fig5a.png",
      "`blister phase-diagram --plot`: the gel's forcing pressure (solid) against the skin's resisting "
      "pressure (dashed) at rho0; where they cross, one blister is in equilibrium (o stable, x unstable)."),
-    ("phase-fig6a.png", "phase/phase-fig6a.png",
+    ("phase-fig6a.png", "phase-nh/phase-fig6a.png",
      "The rho-T map coloured by the single-blister criterion gamma: blisters below each line "
-     "(beta = 1 the paper's criterion, gamma = 1 one blister inflating, squares the lattice's boundary)."),
+     "(beta = 1 the paper's criterion, gamma = 1 one blister inflating, green the lattice's: where its "
+     "first blister appears, solved across the map). With the default skin one blister inflates "
+     "everywhere on the map and the figure says so in its legend; this one is the paper's neo-Hookean "
+     "skin (`--material neo-hookean`), which has lines."),
     ("phase-fig6bc.png", "phase/phase-fig6bc.png",
      "The equilibrium blister volume V* against rho at the boundary temperatures (b) and against T (c)."),
     ("ensemble-rho-T.png", "run/figures/ensemble-rho-T.png",
@@ -93,6 +96,7 @@ def main():
         _blister("pv-table", "--out", "pv/table.h5", "--rho-rel", "1.0", "--T-K", "320", cwd=tmp)
         _blister("plot", "pv/table.h5", cwd=tmp)
         _blister("phase-diagram", "--out", "phase/phase.h5", "--plot", cwd=tmp)
+        _blister("phase-diagram", "--out", "phase-nh/phase.h5", "--plot", "--material", "neo-hookean", cwd=tmp)
         _blister("ensemble", "run.yaml", "--out", "run", cwd=tmp)
         _blister("calibrate", "observations.yaml", "--out", "fit", "--max-evaluations", "16", cwd=tmp)
         _blister("plot", "run", "--observations", "observations.yaml", cwd=tmp)

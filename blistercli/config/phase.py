@@ -22,7 +22,8 @@ GRID = {
     "T_max_K": replace(sections.T_K, default=335.0, help="highest temperature of the grid"),
     "T_points": Field(int, default=61, low=2, high=2000, help="grid points in T"),
     "boundary_T_K": Field(list, default=[310.0, 320.0, 330.0], items=sections.T_K,
-                          help="temperatures at which rho_c of each criterion is solved for"),
+                          help="temperatures at which rho_c of each criterion is solved for (the table, "
+                               "Figs. 5a and 6b); Fig. 6a's lattice line is solved across the map"),
 }
 SCHEMA = dict({"grid": Field(dict, items=GRID),
                "conditions": Field(list, default=[], items=sections.CASE,

@@ -9,7 +9,8 @@ grid:
   T_max_K: 335.0           # highest [K]
   T_points: 61             # grid points in T (2-2000)
   boundary_T_K: [310.0, 320.0, 330.0]   # where rho_c of each criterion is solved for; also the
-                           # temperatures of Figs. 5a and 6b (--plot)
+                           # temperatures of Figs. 5a and 6b (--plot); Fig. 6a's lattice line is
+                           # solved across the map, T_min_K to T_max_K
 conditions: []             # your conditions, marked on Fig. 6a: [{rho_rel: 1.2, T_K: 315}, ...]
 skin:                      # defaults: the calibration of the modulus law (docs/model.md)
   R0_m: 1.0e-3             # mean defect radius [m]

@@ -1,7 +1,8 @@
 """Phase-diagram files: the one owner of what ``blister phase-diagram`` writes.
 
 HDF5: ``/grid`` (rho_rel, T_K, beta, gamma, V_eq_star, inflated), ``/boundary``
-(T_K and rho_c/rho0 of each criterion), the eq. 5 coefficients as root attributes,
+(T_K and rho_c/rho0 of each criterion), ``/lattice_boundary`` (the lattice criterion's
+across the map's temperatures), the eq. 5 coefficients as root attributes,
 the stamp and the resolved config; beside it a CSV of the boundary.
 """
 import json
@@ -49,6 +50,10 @@ class PhaseDiagram:
     rms: float
     worst: float
     config: dict = None
+    # the lattice boundary across the map's temperatures, Fig. 6a's line (None: a file of 0.12
+    # or before, which has it at boundary_T_K only)
+    curve_T_K: np.ndarray = None
+    rho_rel_lattice_curve: np.ndarray = None
 
 
 def write(path, resolved, d):
@@ -62,6 +67,12 @@ def write(path, resolved, d):
         for key, (units, what) in BOUNDARY.items():
             value = d.boundary_T_K if key == "T_K" else getattr(d, key)
             hdf5.add_dataset(bg, _STORED.get(key, key), value, units, what)
+        if d.curve_T_K is not None:
+            cg = f.create_group("lattice_boundary")
+            hdf5.add_dataset(cg, "T_K", np.asarray(d.curve_T_K, float), "K",
+                             "temperatures across the map where the lattice boundary is solved for (Fig. 6a)")
+            hdf5.add_dataset(cg, "rho_rel", np.asarray(d.rho_rel_lattice_curve, float), "1",
+                             "rho_c/rho0 where the lattice's median largest defect reaches its peak (nan: none)")
         f.attrs["beta0"], f.attrs["beta1"], f.attrs["beta2"] = d.coef
         f.attrs["beta0_units"], f.attrs["beta1_units"], f.attrs["beta2_units"] = "1", "mol/m^3", "mol/(m^3 K)"
         f.attrs["eq5_fit_rms"], f.attrs["eq5_fit_max_abs"] = d.rms, d.worst
@@ -99,7 +110,9 @@ def read(path):
     with h5py.File(path, "r") as f:
         grid = {k: f[f"grid/{k}"][()] for k in GRID}
         bnd = {k: f[f"boundary/{_STORED.get(k, k)}"][()] for k in BOUNDARY}
-        return PhaseDiagram(**grid, boundary_T_K=bnd.pop("T_K"), **bnd,
+        curve = ({"curve_T_K": f["lattice_boundary/T_K"][()], "rho_rel_lattice_curve": f["lattice_boundary/rho_rel"][()]}
+                 if "lattice_boundary" in f else {})
+        return PhaseDiagram(**grid, boundary_T_K=bnd.pop("T_K"), **bnd, **curve,
                             coef=tuple(float(f.attrs[k]) for k in ("beta0", "beta1", "beta2")),
                             rms=float(f.attrs["eq5_fit_rms"]), worst=float(f.attrs["eq5_fit_max_abs"]),
                             config=json.loads(f.attrs["inputs"]))

@@ -78,15 +78,22 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
         side = "inflates" if np.nanmin(np.where(np.isfinite(gamma), gamma, np.inf)) > 1.0 else "stays flat"
         handles.append(Line2D([], [], ls="", label=f"no beta = 1 or gamma = 1 line: one blister {side} "
                                                    "everywhere on the map"))
-    inside = (b_lattice >= rho_rel[0]) & (b_lattice <= rho_rel[-1])
+    # the lattice boundary across the map where the file has it (0.13 on), else at the
+    # boundary temperatures, as markers when they are few
+    line_T, line_rho = ((diagram.curve_T_K, diagram.rho_rel_lattice_curve) if diagram.curve_T_K is not None
+                        else (np.asarray(bT), b_lattice))
+    inside = (line_rho >= rho_rel[0]) & (line_rho <= rho_rel[-1])
     if np.any(inside):
-        # the lattice boundary is computed at a few temperatures: joined only when they are many
-        style_ = "ks-" if np.sum(inside) >= 5 else "ks"
-        handles += ax.plot(np.asarray(bT)[inside], b_lattice[inside], style_, ms=5, lw=0.8,
-                           label=f"lattice: the first blister appears below (at {int(np.sum(inside))} T)")
-    outside = [f"{T:g} K" for T, r in zip(bT, b_lattice) if not (rho_rel[0] <= r <= rho_rel[-1])]
-    if outside:
-        handles.append(Line2D([], [], ls="", label=f"lattice boundary beyond the range at {', '.join(outside)}"))
+        dense = np.sum(inside) >= 5
+        handles += ax.plot(np.where(inside, line_T, np.nan), np.where(inside, line_rho, np.nan),
+                           "-" if dense else "s", color="tab:green", ms=5, lw=2.0,
+                           label="lattice: the first blister appears below" + ("" if dense else
+                                                                               f" (at {int(np.sum(inside))} T)"))
+    outside = np.asarray(line_T)[~inside]
+    if outside.size:
+        span = (f"{outside.min():g}-{outside.max():g} K" if outside.size > 3
+                else ", ".join(f"{T:g} K" for T in outside))
+        handles.append(Line2D([], [], ls="", label=f"lattice boundary beyond the map's rho range at {span}"))
     if conditions:
         handles += ax.plot([c.T_K for c in conditions], [c.rho_rel for c in conditions], "o", mfc="none",
                            mec="k", ms=7, mew=1.2, label="your conditions")
@@ -97,8 +104,9 @@ def phase_figures(diagram, model, curve, stem, conditions=(), style=None):
     ax.set_ylabel(common.RHO_AXIS)
     ax.set_title("Fig. 6a: phase diagram (blisters below each line), coloured by\nthe "
                  f"single-blister criterion $\\gamma$; {model.skin.describe()}", fontsize=9)
-    ax.legend(handles=handles, fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2,
-              frameon=False)
+    wide = max(len(h.get_label()) for h in handles) > 45       # long entries: one column
+    ax.legend(handles=handles, fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.12),
+              ncol=1 if wide else 2, frameon=False)
     save(fig, "fig6a")
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.4), layout="constrained")

@@ -14,6 +14,7 @@ from blistercli.store import phase as phase_file
 from blistercli.store.atomic import check_writable
 
 log = logging.getLogger("blistercli")
+LATTICE_CURVE_POINTS = 31       # Fig. 6a's lattice line: temperatures across the map
 
 
 def compute(spec, curve):
@@ -25,13 +26,18 @@ def compute(spec, curve):
     R, TT = np.meshgrid(rho_rel * RHO0, T_K, indexing="ij")
     coef, rms, worst = sb.fit_eq5(R, TT, b)
     bT = np.array(grid.boundary_T_K)
+    # Fig. 6a's lattice line: across the map (cheap: a root per temperature), apart from the
+    # few temperatures of the table and of Figs. 5a and 6b
+    curve_T = np.linspace(grid.T_min_K, grid.T_max_K, LATTICE_CURVE_POINTS)
     return phase_file.PhaseDiagram(
         rho_rel=rho_rel, T_K=T_K, beta=b, V_eq_star=V_eq, gamma=gamma, inflated=inflated.astype(float), boundary_T_K=bT,
         rho_rel_gamma=criteria.boundary(model, curve, bT) / RHO0,
         rho_rel_beta=criteria.boundary(model, curve, bT, criterion="beta") / RHO0,
         rho_rel_lattice=criteria.boundary(model, curve, bT, criterion="lattice", lattice=spec.lattice) / RHO0,
         rho_rel_eq6=(coef[1] + coef[2] * bT) / (1.0 - coef[0]) / RHO0,
-        coef=tuple(float(c) for c in coef), rms=rms, worst=worst, config=spec.resolved)
+        coef=tuple(float(c) for c in coef), rms=rms, worst=worst, config=spec.resolved,
+        curve_T_K=curve_T, rho_rel_lattice_curve=criteria.boundary(model, curve, curve_T, criterion="lattice",
+                                                                   lattice=spec.lattice) / RHO0)
 
 
 def run(spec, out, force=False, curve=None, replace_other=False):

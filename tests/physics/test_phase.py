@@ -194,6 +194,13 @@ def test_phase_diagram_command(tmp_path):
     # the paper's law: inflation is favoured by T, hindered by rho: the boundary rises with T
     for rho_c in (d.rho_rel_gamma, d.rho_rel_lattice):
         assert np.all(np.diff(rho_c) > 0) and np.all(np.isfinite(rho_c))
+    # Fig. 6a's lattice line runs across the map, through the table's points (issue 36)
+    from blistercli.workflows.phasediagram import LATTICE_CURVE_POINTS
+    assert d.curve_T_K[0] == 305.0 and d.curve_T_K[-1] == 335.0 and d.curve_T_K.size == LATTICE_CURVE_POINTS
+    finite = np.isfinite(d.rho_rel_lattice_curve)
+    assert finite.sum() >= 5
+    np.testing.assert_allclose(np.interp(d.boundary_T_K, d.curve_T_K[finite], d.rho_rel_lattice_curve[finite]),
+                               d.rho_rel_lattice, rtol=2e-3)
     with h5py.File(out) as f:                           # the layout: units beside the coefficients
         assert all(f.attrs[f"beta{k}_units"] for k in range(3))
     assert (tmp_path / "pd.boundary.csv").read_text().startswith("T_K,")
