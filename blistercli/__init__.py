@@ -14,7 +14,7 @@ The layers, from the physics up (docs/model.md maps each to the paper; the READM
 """
 import logging
 
-__version__ = "0.12.0"
+__version__ = "0.13.0"
 
 logger = logging.getLogger("blistercli")
 logger.addHandler(logging.NullHandler())
