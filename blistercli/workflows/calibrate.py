@@ -142,7 +142,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                 reused[0] += 1
             total, terms, worst = objective(values, observations, conditions, trends, spec.full_density_per_mm2)
             trace.append(TraceEntry(x=x, objective=total, terms=terms, worst_margin=worst, values=values))
-            if bar:
+            if bar is not None:
                 bar.step()
             return total
         try:
@@ -152,7 +152,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
             # then the profiles start again from it (twice at most), so that the intervals
             # are those of the best point; profiles that find none check the optimum
             for _ in range(3 if intervals else 0):
-                if bar:
+                if bar is not None:
                     bar.profiles()
                 profiles = [profile(f, best_u, lo, hi, j) for j in range(len(keys))]
                 seen_u, seen = min(((np.log(t.x), t.objective) for t in trace), key=lambda p: p[1])
@@ -161,7 +161,7 @@ def calibrate(obs_path, out, base_override=None, n_jobs=None, progress=False, cu
                     break
                 best_u, best_value = seen_u, seen
         finally:
-            if bar:
+            if bar is not None:
                 bar.close()
         if not found.converged:
             log.warning("calibrate: the search %s%s; raise budget.max_evaluations in the observations file "
