@@ -90,5 +90,5 @@ def minimise(f, lo, hi, start=None, budget=60, design=None, refine_from=2, xatol
         over = (f"; it made {len(points)}: the design takes at least 2 and each refinement "
                 "its first steps" if len(points) > budget else "")
         message = (f"stopped at the budget of {budget} evaluations before converging "
-                   f"({messages[0] if messages else ''}{over})")
+                   f"({messages[0].rstrip('.') if messages else ''}{over})")
     return SearchResult(best_u, best, len(points), ok, message, points)

@@ -221,7 +221,8 @@ class _StagedBar:
     def step(self):
         self.done += 1
         self.evaluations += 1
-        self.bar.set_postfix_str(f"{self.evaluations} evaluations", refresh=False)
+        self.bar.set_postfix_str(f"{self.evaluations} evaluation{'' if self.evaluations == 1 else 's'}",
+                                 refresh=False)
         # within the stage: up to 95 % of its width, the rest when the stage ends
         self._show(self.start + self.width * min(0.95, self.done / max(self.expected, 1)))
 
