@@ -22,7 +22,7 @@ def bench_replicates(lines):
               "cycling over cases; replicates that the skip rule answers are timed apart. Each config "
               "on the default skin, whose rho-T replicates integrate on until the count settles, and "
               "on the paper's neo-Hookean skin read at the stall without that integration "
-              "(`read.settle_max_tau` 1e-3: what a replicate cost before the settled read).", "",
+              "(`read.settle_max_tau` 1e-3: the stall read alone, what a config with `read.at: stall` costs).", "",
               "| config | skin, read | integrated | median [ms] | min [ms] | max [ms] | skipped | median skip [ms] |",
               "|---|---|---:|---:|---:|---:|---:|---:|"]
     variants = (("default (gent, settled)", {}),

@@ -4,6 +4,7 @@ is computed before a line is written)."""
 import math
 
 from blistercli.physics.ranges import SKIN_MODULUS
+from blistercli.reports.calibration import interval_text
 
 PAPER, CAI_SUO = "paper", "cai-suo"
 
@@ -26,9 +27,7 @@ def _intervals(fit):
         return "not computed (--quick)"
     out = []
     for key, ivs in fit.intervals.items():
-        iv = ivs["95"]
-        out.append(f"{key.split('.')[-1]} {'<' if iv.open_low else ''}{iv.low:.3g} - {iv.high:.3g}"
-                   f"{'>' if iv.open_high else ''} (constrained: {fit.constrained[key]})")
+        out.append(f"{key.split('.')[-1]} {interval_text(ivs['95'], digits=3)} (constrained: {fit.constrained[key]})")
     return "; ".join(out)
 
 
